@@ -1,0 +1,51 @@
+# handlegrasp: `make setup`, `make test`, `make bench`. Everything installs into .venv from nothing.
+SHELL := bash
+.SHELLFLAGS := -euo pipefail -c
+.DEFAULT_GOAL := help
+MAKEFLAGS += --warn-undefined-variables --no-builtin-rules
+
+PYTHON ?= python3
+VENV := .venv
+PY := $(VENV)/bin/python
+PIP := $(PY) -m pip
+STAMP := $(VENV)/.installed
+BENCH_OUT ?= results/bench
+export MUJOCO_GL ?= osmesa
+export PYOPENGL_PLATFORM ?= osmesa
+export RAY_USAGE_STATS_ENABLED := 0
+
+.PHONY: help setup system-deps test bench bench-quick bench-components lint clean
+
+help: ## list the targets
+	@grep -E '^[a-zA-Z_-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-18s %s\n", $$1, $$2}'
+
+$(STAMP): pyproject.toml
+	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PIP) install --quiet --upgrade pip
+	# the CPU build of torch lies on this disk; a bare `torch` requirement would pull CUDA
+	$(PIP) install --quiet torch==2.13.0
+	$(PIP) install --quiet -e '.[dev,ycb,distributed]'
+	@touch $(STAMP)
+
+setup: system-deps $(STAMP) ## create .venv and install the project (idempotent)
+
+system-deps: ## off-screen GL for MuJoCo snapshots (Debian's libosmesa6), when root and missing
+	@if ! ldconfig -p 2>/dev/null | grep -q libOSMesa; then \
+	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null; then \
+	    (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libosmesa6 >/dev/null) \
+	      || echo "note: could not install libosmesa6; PNG snapshots will be skipped"; \
+	  else echo "note: libosmesa6 missing; PNG snapshots will be skipped"; fi; \
+	fi
+
+test: setup ## run the whole test suite
+	$(PY) -m pytest -q
+
+bench: setup ## the main job: the grasp benchmark on the default corpora
+	$(VENV)/bin/handlegrasp info --bundled mug
+
+lint: setup ## ruff
+	$(VENV)/bin/ruff check handlegrasp envs benchmarks tests
+
+clean: ## remove the venv, caches and results
+	rm -rf $(VENV) results .pytest_cache .ruff_cache build *.egg-info
+	find . -name __pycache__ -type d -prune -exec rm -rf {} +

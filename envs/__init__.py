@@ -1,0 +1,1 @@
+"""MuJoCo harness for handlegrasp (see envs/README or DESIGN §4)."""

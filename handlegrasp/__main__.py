@@ -1,0 +1,3 @@
+from handlegrasp.cli import main
+
+raise SystemExit(main())

@@ -1,0 +1,82 @@
+"""The handlegrasp error family.
+
+Every error the library raises on purpose derives from :class:`HandleGraspError`, so a caller
+can catch the whole family with one ``except``. Errors about bad *input* also derive from
+``ValueError`` so that generic code that expects ``ValueError`` for bad arguments keeps working.
+Messages say what is wrong and, where it helps, what would have been valid.
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "HandleGraspError",
+    "InputError",
+    "MeshError",
+    "FitError",
+    "SegmentationError",
+    "GraspError",
+    "PlanError",
+    "WeightsError",
+    "TrialError",
+    "DecompositionError",
+    "BenchError",
+    "MissingExtraError",
+]
+
+
+class HandleGraspError(Exception):
+    """Root of every error handlegrasp raises on purpose."""
+
+
+class InputError(HandleGraspError, ValueError):
+    """An argument has the wrong shape, type, range or value."""
+
+
+class MeshError(InputError):
+    """A mesh could not be loaded, or is not usable (empty, NaN, degenerate, too large...)."""
+
+
+class FitError(InputError):
+    """A superquadric could not be fitted to the given points (too few, non-finite, degenerate)."""
+
+
+class SegmentationError(HandleGraspError):
+    """A mesh could not be segmented into parts."""
+
+
+class GraspError(HandleGraspError):
+    """No force-closure grasp was found within the sampling budget."""
+
+
+class PlanError(HandleGraspError):
+    """The whole pipeline could not produce a grasp plan; the message says which stage failed."""
+
+
+class WeightsError(HandleGraspError):
+    """The handle network's weights are missing or do not match the network."""
+
+
+class TrialError(InputError):
+    """A physics trial was given contacts or a configuration it cannot run."""
+
+
+class DecompositionError(HandleGraspError):
+    """The convex decomposition of a mesh failed and no fallback was allowed."""
+
+
+class BenchError(InputError):
+    """A benchmark run was asked for an unknown corpus, planner or bad option."""
+
+
+class MissingExtraError(HandleGraspError, ImportError):
+    """An optional dependency is not installed; the message names the extra to install."""
+
+
+def choices(valid: object) -> str:
+    """Format a collection of valid choices for an error message: ``'a', 'b' or 'c'``."""
+    items = [repr(v) for v in valid]  # type: ignore[attr-defined]
+    if not items:
+        return "(none)"
+    if len(items) == 1:
+        return items[0]
+    return ", ".join(items[:-1]) + " or " + items[-1]

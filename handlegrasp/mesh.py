@@ -1,0 +1,213 @@
+"""Load, validate and repair triangle meshes.
+
+:func:`load_mesh` is the one door through which every mesh enters handlegrasp. It reads OFF, OBJ,
+STL, PLY and GLB/GLTF files (or takes a :class:`trimesh.Trimesh` or :class:`trimesh.Scene`),
+turns a scene into one mesh, rejects what cannot be used with a :class:`~handlegrasp.errors.MeshError`
+that says what is wrong, and repairs only what is safe to repair:
+
+- duplicate vertices are merged (face order and count unchanged);
+- degenerate (zero-area) and duplicate faces are dropped;
+- winding is made consistent and, for a closed mesh, normals point outward.
+
+A mesh that needed none of this keeps its faces exactly, in order: segmentation results are
+compared face by face. What was changed is listed in ``mesh.metadata["repairs"]`` (a list of
+strings) and logged at INFO level on the ``handlegrasp.mesh`` logger.
+"""
+
+from __future__ import annotations
+
+import logging
+from os import PathLike
+from pathlib import Path
+
+import numpy as np
+import trimesh
+
+from handlegrasp.errors import MeshError, choices
+
+__all__ = ["load_mesh", "SUPPORTED_FORMATS", "MAX_FACES", "MIN_EXTENT", "MAX_EXTENT"]
+
+log = logging.getLogger(__name__)
+
+SUPPORTED_FORMATS: tuple[str, ...] = ("off", "obj", "stl", "ply", "glb", "gltf")
+MAX_FACES = 2_000_000
+# Longest bounding-box extent outside this range is taken for a unit error (metres vs microns).
+MIN_EXTENT = 1e-6
+MAX_EXTENT = 1e6
+
+MeshSource = str | PathLike[str] | trimesh.Trimesh | trimesh.Scene
+
+
+def load_mesh(source: MeshSource, *, max_faces: int = MAX_FACES, repair: bool = True) -> trimesh.Trimesh:
+    """Load, validate and (safely) repair a triangle mesh.
+
+    Parameters
+    ----------
+    source
+        A path to an OFF, OBJ, STL, PLY, GLB or GLTF file, or a ``trimesh.Trimesh`` /
+        ``trimesh.Scene`` (which is copied, never modified).
+    max_faces
+        Refuse meshes with more faces than this (default 2,000,000).
+    repair
+        Apply the safe repairs listed in the module docstring. With ``False`` the mesh is only
+        validated.
+
+    Returns
+    -------
+    trimesh.Trimesh
+        The mesh; ``mesh.metadata["repairs"]`` lists what was changed (empty when nothing was).
+
+    Raises
+    ------
+    MeshError
+        Missing path, a directory, an unknown or unreadable format, an empty file, points without
+        faces, NaN or infinite coordinates, face indices out of range, zero area, an absurd scale
+        or too many faces.
+    """
+    if isinstance(source, trimesh.Trimesh):
+        mesh = trimesh.Trimesh(
+            vertices=np.array(source.vertices, dtype=float),
+            faces=np.array(source.faces, dtype=np.int64),
+            process=False,
+        )
+        name = "the given mesh"
+    elif isinstance(source, trimesh.Scene):
+        mesh = _scene_to_mesh(source, "the given scene")
+        name = "the given scene"
+    elif isinstance(source, str | PathLike):
+        path = Path(source)
+        name = str(path)
+        mesh = _read(path)
+    else:
+        raise MeshError(
+            f"cannot load a mesh from {type(source).__name__}; "
+            "pass a file path or a trimesh.Trimesh / trimesh.Scene"
+        )
+    _validate(mesh, name, max_faces)
+    repairs = _repair(mesh) if repair else []
+    if len(mesh.faces) == 0:
+        raise MeshError(f"{name}: no faces are left after dropping degenerate ones")
+    mesh.metadata["repairs"] = repairs
+    mesh.metadata["source"] = name
+    for what in repairs:
+        log.info("%s: %s", name, what)
+    return mesh
+
+
+def _read(path: Path) -> trimesh.Trimesh:
+    if not path.exists():
+        raise MeshError(f"{path}: no such file")
+    if path.is_dir():
+        raise MeshError(f"{path}: is a directory, not a mesh file")
+    ext = path.suffix.lower().lstrip(".")
+    if ext not in SUPPORTED_FORMATS:
+        raise MeshError(
+            f"{path}: unknown mesh format {path.suffix or '(no extension)'!r}; "
+            f"valid formats are {choices(SUPPORTED_FORMATS)}"
+        )
+    if path.stat().st_size == 0:
+        raise MeshError(f"{path}: the file is empty")
+    try:
+        loaded = trimesh.load(path, file_type=ext, process=False, force=None)
+    except Exception as exc:  # trimesh raises many types for corrupt files
+        text = str(exc)
+        if "out of bounds" in text or "outside the range" in text:
+            raise MeshError(f"{path}: face indices out of range of the vertices ({text})") from exc
+        raise MeshError(f"{path}: cannot read it as {ext.upper()}: {text}") from exc
+    if isinstance(loaded, trimesh.Scene):
+        return _scene_to_mesh(loaded, str(path))
+    if isinstance(loaded, trimesh.Trimesh):
+        return trimesh.Trimesh(
+            vertices=np.array(loaded.vertices, dtype=float),
+            faces=np.array(loaded.faces, dtype=np.int64),
+            process=False,
+        )
+    if isinstance(loaded, trimesh.PointCloud) or hasattr(loaded, "vertices"):
+        raise MeshError(f"{path}: has points but no faces; a triangle mesh is needed")
+    raise MeshError(f"{path}: holds a {type(loaded).__name__}, not a triangle mesh")
+
+
+def _scene_to_mesh(scene: trimesh.Scene, name: str) -> trimesh.Trimesh:
+    meshes = []
+    for node in scene.graph.nodes_geometry:
+        transform, geom_name = scene.graph[node]
+        geom = scene.geometry[geom_name]
+        if isinstance(geom, trimesh.Trimesh) and len(geom.faces):
+            part = trimesh.Trimesh(np.array(geom.vertices, float), np.array(geom.faces), process=False)
+            part.apply_transform(transform)
+            meshes.append(part)
+    if not meshes:
+        raise MeshError(f"{name}: the scene holds no triangle mesh with faces")
+    vertices, faces, offset = [], [], 0
+    for part in meshes:
+        vertices.append(part.vertices)
+        faces.append(part.faces + offset)
+        offset += len(part.vertices)
+    return trimesh.Trimesh(np.vstack(vertices), np.vstack(faces), process=False)
+
+
+def _validate(mesh: trimesh.Trimesh, name: str, max_faces: int) -> None:
+    vertices = np.asarray(mesh.vertices)
+    faces = np.asarray(mesh.faces)
+    if len(faces) == 0:
+        if len(vertices):
+            raise MeshError(f"{name}: has {len(vertices)} points but no faces; a triangle mesh is needed")
+        raise MeshError(f"{name}: has no vertices and no faces")
+    if len(faces) > max_faces:
+        raise MeshError(
+            f"{name}: has {len(faces):,} faces, more than the limit of {max_faces:,}; "
+            "simplify it, or pass max_faces=N to load_mesh to raise the limit"
+        )
+    if not np.isfinite(vertices).all():
+        bad = int((~np.isfinite(vertices)).any(axis=1).sum())
+        raise MeshError(f"{name}: {bad} vertices have NaN or infinite coordinates")
+    if faces.ndim != 2 or faces.shape[1] != 3:
+        raise MeshError(f"{name}: faces must be triangles, shape (n, 3); got {faces.shape}")
+    if faces.min() < 0 or faces.max() >= len(vertices):
+        raise MeshError(
+            f"{name}: face indices out of range: they span {faces.min()}..{faces.max()}, "
+            f"valid is 0..{len(vertices) - 1}"
+        )
+    extent = float(np.ptp(vertices[np.unique(faces)], axis=0).max())
+    if not MIN_EXTENT <= extent <= MAX_EXTENT:
+        raise MeshError(
+            f"{name}: absurd scale, the longest extent is {extent:.3g}; "
+            f"valid is {MIN_EXTENT:g} to {MAX_EXTENT:g} (rescale the mesh)"
+        )
+    if float(mesh.area) <= (extent * 1e-9) ** 2:
+        raise MeshError(f"{name}: the surface has zero area (all faces are degenerate)")
+
+
+def _repair(mesh: trimesh.Trimesh) -> list[str]:
+    repairs: list[str] = []
+    n_vertices = len(mesh.vertices)
+    mesh.merge_vertices(merge_tex=True, merge_norm=True)
+    if len(mesh.vertices) != n_vertices:
+        repairs.append(f"merged {n_vertices - len(mesh.vertices)} duplicate vertices")
+    keep = mesh.nondegenerate_faces(height=None) & _nonzero_area(mesh)
+    unique = np.zeros(len(mesh.faces), dtype=bool)
+    unique[mesh.unique_faces()] = True
+    dropped = not (keep & unique).all()
+    if not keep.all():
+        repairs.append(f"dropped {int((~keep).sum())} degenerate faces")
+    if not unique.all():
+        repairs.append(f"dropped {int((~unique).sum())} duplicate faces")
+    if dropped:
+        mesh.update_faces(keep & unique)
+        mesh.remove_unreferenced_vertices()
+    if len(mesh.faces) == 0:
+        return repairs
+    before = mesh.faces.copy()
+    if not mesh.is_winding_consistent:
+        trimesh.repair.fix_winding(mesh)
+    if mesh.is_watertight and mesh.volume < 0:
+        mesh.invert()
+    changed = int((before != mesh.faces).any(axis=1).sum())
+    if changed:
+        repairs.append(f"flipped the winding of {changed} faces (now consistent and outward)")
+    return repairs
+
+
+def _nonzero_area(mesh: trimesh.Trimesh) -> np.ndarray:
+    extent = float(np.ptp(mesh.vertices, axis=0).max())
+    return np.asarray(mesh.area_faces) > (extent * 1e-12) ** 2

@@ -1,0 +1,125 @@
+"""load_mesh: every format round-trips, safe repairs are reported, every bad input is refused."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import trimesh
+
+from handlegrasp import MeshError, load_mesh
+from handlegrasp.mesh import SUPPORTED_FORMATS
+
+# Coordinates survive a text format round trip to this (OFF/OBJ/PLY write ~8 significant digits).
+ROUND_TRIP_ATOL = 1e-6
+
+
+def _shape() -> trimesh.Trimesh:
+    return trimesh.creation.annulus(r_min=0.2, r_max=0.5, height=0.3, sections=24)
+
+
+@pytest.mark.parametrize("ext", SUPPORTED_FORMATS)
+def test_every_format_round_trips(tmp_path: Path, ext: str) -> None:
+    original = _shape()
+    path = tmp_path / f"shape.{ext}"
+    original.export(path)
+    mesh = load_mesh(path)
+    assert len(mesh.faces) == len(original.faces)
+    assert mesh.is_watertight
+    assert mesh.volume == pytest.approx(original.volume, rel=1e-5)
+    assert np.allclose(np.sort(mesh.vertices, axis=0), np.sort(original.vertices, axis=0),
+                       atol=ROUND_TRIP_ATOL)
+
+
+def test_clean_mesh_keeps_faces_exactly() -> None:
+    original = _shape()
+    mesh = load_mesh(original)
+    assert mesh.metadata["repairs"] == []
+    assert np.array_equal(mesh.faces, original.faces)
+    assert mesh is not original
+
+
+def test_stl_duplicate_vertices_are_merged_without_touching_faces(tmp_path: Path) -> None:
+    original = _shape()
+    path = tmp_path / "shape.stl"
+    original.export(path)  # STL stores three vertices per face
+    mesh = load_mesh(path)
+    assert len(mesh.vertices) == len(original.vertices)
+    assert any("merged" in r for r in mesh.metadata["repairs"])
+    assert np.allclose(mesh.triangles, original.triangles, atol=ROUND_TRIP_ATOL)
+
+
+def test_repairs_degenerate_duplicate_and_inverted_faces() -> None:
+    box = trimesh.creation.box()
+    faces = np.vstack([box.faces[:, ::-1], box.faces[:1, ::-1], [[0, 0, 1]]])
+    mesh = load_mesh(trimesh.Trimesh(box.vertices, faces, process=False))
+    repairs = " ".join(mesh.metadata["repairs"])
+    assert "degenerate" in repairs and "duplicate faces" in repairs and "flipped" in repairs
+    assert len(mesh.faces) == 12
+    assert mesh.is_watertight and mesh.volume == pytest.approx(1.0)
+
+
+def test_scene_becomes_one_mesh_with_transforms(tmp_path: Path) -> None:
+    scene = trimesh.Scene()
+    scene.add_geometry(trimesh.creation.box(), transform=trimesh.transformations.translation_matrix((5, 0, 0)))
+    scene.add_geometry(trimesh.creation.icosphere(1))
+    path = tmp_path / "scene.glb"
+    scene.export(path)
+    mesh = load_mesh(path)
+    assert len(mesh.faces) == 12 + 80
+    assert mesh.bounds[1][0] == pytest.approx(5.5)
+
+
+def _write(tmp_path: Path, name: str, text: str) -> Path:
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+BAD_INPUTS = {
+    "missing": (lambda d: d / "nope.off", "no such file"),
+    "directory": (lambda d: d, "is a directory"),
+    "unknown format": (lambda d: _write(d, "x.xyz", "1 2 3\n"), "valid formats are"),
+    "empty file": (lambda d: _write(d, "x.off", ""), "empty"),
+    "unreadable": (lambda d: _write(d, "x.ply", "garbage\x00garbage"), "cannot read"),
+    "points only": (lambda d: _write(d, "x.off", "OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n"), "no faces"),
+    "nan": (lambda d: _write(d, "x.off", "OFF\n3 1 0\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n"), "NaN"),
+    "index out of range (obj)": (
+        lambda d: _write(d, "x.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n"), "out of range"),
+    "index out of range": (
+        lambda d: _write(d, "x.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n"), "out of range"),
+    "zero area": (lambda d: _write(d, "x.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n2 0 0\n3 0 1 2\n"), "zero area"),
+    "absurd scale": (
+        lambda d: _write(d, "x.off", "OFF\n3 1 0\n0 0 0\n1e9 0 0\n0 1e9 0\n3 0 1 2\n"), "absurd scale"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD_INPUTS))
+def test_bad_input_raises_mesh_error_with_reason(tmp_path: Path, case: str) -> None:
+    make, reason = BAD_INPUTS[case]
+    with pytest.raises(MeshError, match=reason):
+        load_mesh(make(tmp_path))
+
+
+def test_too_many_faces_says_how_to_raise_the_limit() -> None:
+    with pytest.raises(MeshError, match="max_faces"):
+        load_mesh(trimesh.creation.icosphere(3), max_faces=100)
+    assert len(load_mesh(trimesh.creation.icosphere(3), max_faces=2000).faces) == 1280
+
+
+def test_in_memory_mesh_with_bad_indices_is_refused() -> None:
+    bad = trimesh.Trimesh(np.eye(3), [[0, 1, 5]], process=False, validate=False)
+    with pytest.raises(MeshError, match="valid is 0..2"):
+        load_mesh(bad)
+
+
+def test_wrong_type_is_refused() -> None:
+    with pytest.raises(MeshError, match="file path or a trimesh"):
+        load_mesh(42)  # type: ignore[arg-type]
+
+
+def test_mesh_error_is_a_value_error_of_the_family() -> None:
+    from handlegrasp import HandleGraspError
+
+    assert issubclass(MeshError, HandleGraspError) and issubclass(MeshError, ValueError)

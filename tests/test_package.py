@@ -1,0 +1,30 @@
+"""The public surface: `from handlegrasp import *` works and every listed name exists."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import handlegrasp
+
+
+def test_star_import_gives_every_public_name() -> None:
+    namespace: dict[str, object] = {}
+    exec("from handlegrasp import *", namespace)
+    missing = [name for name in handlegrasp.__all__ if name not in namespace]
+    assert not missing
+
+
+def test_import_is_cheap_and_lazy() -> None:
+    code = "import sys, handlegrasp; print(any(m in sys.modules for m in ('torch', 'mujoco', 'trimesh')))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
+
+
+def test_errors_form_one_family() -> None:
+    from handlegrasp import errors
+
+    for name in errors.__all__:
+        obj = getattr(errors, name)
+        if isinstance(obj, type):
+            assert issubclass(obj, errors.HandleGraspError), name
