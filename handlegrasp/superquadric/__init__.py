@@ -1,0 +1,31 @@
+"""Deformable superquadrics: the 15-parameter model, sampling, meshing, recovery, 7 shapes."""
+
+from __future__ import annotations
+
+from handlegrasp.superquadric.model import (
+    E_MAX,
+    E_MIN,
+    MAX_BEND_ANGLE,
+    PARAM_NAMES,
+    TAPER_MAX,
+    Superquadric,
+    max_curvature,
+)
+from handlegrasp.superquadric.shapes import (
+    SHAPE_NAMES,
+    representative_shapes,
+    shape_class,
+)
+
+__all__ = [
+    "Superquadric",
+    "PARAM_NAMES",
+    "E_MIN",
+    "E_MAX",
+    "TAPER_MAX",
+    "MAX_BEND_ANGLE",
+    "max_curvature",
+    "SHAPE_NAMES",
+    "representative_shapes",
+    "shape_class",
+]
