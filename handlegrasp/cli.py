@@ -76,6 +76,71 @@ def _cmd_info(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_grasp(args: argparse.Namespace) -> int:
+    from handlegrasp.pipeline import plan_grasp
+
+    gravity = None if args.gravity is None else [float(v) for v in args.gravity]
+    plan = plan_grasp(_mesh_arg(args), fingers=args.fingers, mu=args.mu, seed=args.seed,
+                      gravity=gravity)
+    if args.rrd:
+        from handlegrasp.viz import log_plan
+
+        log_plan(_mesh_arg(args), plan, args.rrd)
+    if args.json:
+        text = json.dumps(plan.to_dict(), indent=2)
+        if args.json == "-":
+            print(text)
+        else:
+            with open(args.json, "w") as fh:
+                fh.write(text + "\n")
+    if args.json != "-":
+        part = plan.parts[plan.handle]
+        print(f"handle      part {plan.handle} of {len(plan.parts)} ({len(part.faces)} faces, "
+              f"score {part.score:.3f})")
+        if plan.grasp_part != plan.handle:
+            print(f"grasped     part {plan.grasp_part} (no grasp closed on the handle)")
+        fc = plan.force_closure
+        print(f"grasp       {plan.fingers} fingers, mu {plan.mu}: sufficient {fc['sufficient']}, "
+              f"hull {fc['hull']}, epsilon {fc['epsilon']:.4f}")
+        for c, n in zip(plan.contacts, plan.normals):
+            print(f"  contact   {np.round(c, 5).tolist()}  normal {np.round(n, 3).tolist()}")
+        print("timings     " + ", ".join(f"{k} {v * 1000:.0f} ms" for k, v in plan.timings.items()))
+        if args.rrd:
+            print(f"recording   {args.rrd}")
+    return 0
+
+
+def _cmd_train(args: argparse.Namespace) -> int:
+    from handlegrasp.handle import train
+
+    result = train(out=args.out, seed=args.seed)
+    print(result if isinstance(result, str) else json.dumps(result, indent=2, default=str))
+    return 0
+
+
+def _cmd_replay(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    target = Path(args.target)
+    if not target.exists():
+        raise HandleGraspError(f"{target}: no such file or directory")
+    if target.is_dir():
+        from benchmarks.report import list_replays
+
+        replays = list_replays(target)
+        if not replays:
+            raise HandleGraspError(f"{target}: holds no .rrd replay")
+        for path in replays:
+            print(path)
+        if args.open is None:
+            return 0
+        target = replays[args.open]
+    from envs import open_replay
+
+    print(open_replay(target))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="handlegrasp", description="Grasp objects by their handles.")
     parser.add_argument("--debug", action="store_true", help="show tracebacks on errors")
@@ -88,13 +153,40 @@ def build_parser() -> argparse.ArgumentParser:
     info.add_argument("--max-faces", type=int, default=2_000_000, help="refuse larger meshes")
     info.set_defaults(handler=_cmd_info)
 
-    for register in _EXTRA_COMMANDS:
+    grasp = sub.add_parser("grasp", help="plan a force-closure grasp on the object's handle")
+    grasp.add_argument("mesh", nargs="?", metavar="MESH", help="OFF, OBJ, STL, PLY, GLB or GLTF file")
+    grasp.add_argument("--bundled", metavar="NAME", help="use a mesh shipped with the package (mug)")
+    grasp.add_argument("--fingers", type=int, default=4, help="number of contacts, >= 4 (default 4)")
+    grasp.add_argument("--mu", type=float, default=0.5, help="friction coefficient (default 0.5)")
+    grasp.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    grasp.add_argument("--gravity", type=float, nargs=3, metavar=("GX", "GY", "GZ"),
+                       help="gravity direction in the mesh's coordinates")
+    grasp.add_argument("--json", metavar="OUT", help="write the plan as JSON to OUT ('-' = stdout)")
+    grasp.add_argument("--rrd", metavar="FILE", help="write a rerun recording of the plan")
+    grasp.set_defaults(handler=_cmd_grasp)
+
+    train = sub.add_parser("train", help="train the handle network (reproduces the shipped weights)")
+    train.add_argument("--out", metavar="WEIGHTS", help="where to write the weights")
+    train.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    train.set_defaults(handler=_cmd_train)
+
+    replay = sub.add_parser("replay", help="open a trial's rerun recording, or list a run's")
+    replay.add_argument("target", metavar="RESULTS_DIR_OR_RRD", help="an .rrd file or a bench --out folder")
+    replay.add_argument("--open", type=int, metavar="K", help="with a folder: open its K-th replay")
+    replay.set_defaults(handler=_cmd_replay)
+
+    for register in _extra_commands():
         register(sub)
     return parser
 
 
-# Subcommands defined in other modules register here (each takes the subparsers object).
-_EXTRA_COMMANDS: list[Callable[[argparse._SubParsersAction], None]] = []
+def _extra_commands() -> list[Callable[[argparse._SubParsersAction], None]]:
+    """Subcommands defined outside the library (the benchmark), when installed beside it."""
+    try:
+        from benchmarks.cli import register
+    except ModuleNotFoundError:
+        return []
+    return [register]
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -55,7 +55,9 @@ def load_mesh(source: MeshSource, *, max_faces: int = MAX_FACES, repair: bool = 
     Returns
     -------
     trimesh.Trimesh
-        The mesh; ``mesh.metadata["repairs"]`` lists what was changed (empty when nothing was).
+        The mesh; ``mesh.metadata["repairs"]`` lists what was changed (empty when nothing was)
+        and ``mesh.metadata["face_index"]`` (n_faces,) int gives, for each face, its index in the
+        input (the identity unless faces were dropped).
 
     Raises
     ------
@@ -84,6 +86,7 @@ def load_mesh(source: MeshSource, *, max_faces: int = MAX_FACES, repair: bool = 
             "pass a file path or a trimesh.Trimesh / trimesh.Scene"
         )
     _validate(mesh, name, max_faces)
+    mesh.metadata["face_index"] = np.arange(len(mesh.faces))
     repairs = _repair(mesh) if repair else []
     if len(mesh.faces) == 0:
         raise MeshError(f"{name}: no faces are left after dropping degenerate ones")
@@ -193,6 +196,7 @@ def _repair(mesh: trimesh.Trimesh) -> list[str]:
     if not unique.all():
         repairs.append(f"dropped {int((~unique).sum())} duplicate faces")
     if dropped:
+        mesh.metadata["face_index"] = mesh.metadata["face_index"][keep & unique]
         mesh.update_faces(keep & unique)
         mesh.remove_unreferenced_vertices()
     if len(mesh.faces) == 0:

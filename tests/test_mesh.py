@@ -57,6 +57,7 @@ def test_repairs_degenerate_duplicate_and_inverted_faces() -> None:
     repairs = " ".join(mesh.metadata["repairs"])
     assert "degenerate" in repairs and "duplicate faces" in repairs and "flipped" in repairs
     assert len(mesh.faces) == 12
+    assert np.array_equal(mesh.metadata["face_index"], np.arange(12))
     assert mesh.is_watertight and mesh.volume == pytest.approx(1.0)
 
 

@@ -1,0 +1,134 @@
+"""The value types the pipeline returns: :class:`Part` and :class:`GraspPlan`."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from handlegrasp.errors import InputError
+
+__all__ = ["Part", "GraspPlan"]
+
+
+def _array(value: object, shape: tuple[int | None, ...], name: str, dtype: type = float) -> np.ndarray:
+    arr = np.asarray(value, dtype=dtype)
+    if arr.ndim != len(shape) or any(s is not None and s != a for s, a in zip(shape, arr.shape)):
+        want = "(" + ", ".join("n" if s is None else str(s) for s in shape) + ")"
+        raise InputError(f"{name} must have shape {want}, got {arr.shape}")
+    if arr.dtype.kind == "f" and not np.isfinite(arr).all():
+        raise InputError(f"{name} must be finite")
+    return arr
+
+
+@dataclass(frozen=True)
+class Part:
+    """One segment of the object and its superquadric.
+
+    Attributes
+    ----------
+    faces : (m,) int
+        Indices of the part's faces in the INPUT mesh.
+    superquadric : Superquadric
+        The fitted model, in the input mesh's coordinates.
+    code : (8,) float
+        The paper's part code (scale-normalised over all parts of the object).
+    area : float
+        The part's surface area, in the input's units squared.
+    score : float
+        The handle network's score for this part (higher = more handle-like).
+    """
+
+    faces: np.ndarray
+    superquadric: Any
+    code: np.ndarray
+    area: float
+    score: float = float("nan")
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "faces", _array(self.faces, (None,), "faces", np.int64))
+        object.__setattr__(self, "code", _array(self.code, (8,), "code"))
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "n_faces": int(len(self.faces)),
+            "area": float(self.area),
+            "superquadric": None if self.superquadric is None
+            else np.asarray(self.superquadric.params).tolist(),
+            "shape_class": getattr(self.superquadric, "shape_class", None),
+            "code": self.code.tolist(),
+            "score": None if np.isnan(self.score) else float(self.score),
+        }
+
+
+@dataclass(frozen=True)
+class GraspPlan:
+    """A grasp on an object's handle, in the input mesh's coordinates.
+
+    Attributes
+    ----------
+    contacts : (n, 3) float
+        Contact points on the surface.
+    normals : (n, 3) float
+        Outward unit normals at the contacts (fingers push along -normal).
+    handle : int
+        Index of the handle in :attr:`parts`.
+    parts : list of Part
+        The object's parts.
+    timings : dict
+        Seconds per stage (``load``, ``frame``, ``segment``, ``fit``, ``handle``, ``grasp``,
+        ``total``).
+    force_closure : dict
+        ``sufficient`` (bool), ``hull`` (bool), ``epsilon`` (float) for the final grasp.
+    mu, fingers, seed : the settings the plan was made with.
+    grasp_part : int
+        The part the contacts are on: ``handle`` unless no grasp closed there.
+    notes : list of str
+        What the pipeline had to work around (e.g. a fallback part).
+    """
+
+    contacts: np.ndarray
+    normals: np.ndarray
+    handle: int
+    parts: list[Part]
+    timings: dict[str, float]
+    force_closure: dict[str, Any]
+    mu: float
+    fingers: int
+    seed: int
+    grasp_part: int = -1
+    notes: list[str] = field(default_factory=list)
+    frame: Any = None
+
+    def __post_init__(self) -> None:
+        contacts = _array(self.contacts, (None, 3), "contacts")
+        normals = _array(self.normals, (len(contacts), 3), "normals")
+        object.__setattr__(self, "contacts", contacts)
+        object.__setattr__(self, "normals", normals)
+        if not 0 <= self.handle < len(self.parts):
+            raise InputError(f"handle {self.handle} is not an index into {len(self.parts)} parts")
+        if self.grasp_part < 0:
+            object.__setattr__(self, "grasp_part", self.handle)
+
+    @property
+    def handle_part(self) -> Part:
+        return self.parts[self.handle]
+
+    def to_dict(self) -> dict[str, Any]:
+        """A JSON-ready dict (what ``handlegrasp grasp --json`` prints)."""
+        return {
+            "contacts": self.contacts.tolist(),
+            "normals": self.normals.tolist(),
+            "handle": int(self.handle),
+            "grasp_part": int(self.grasp_part),
+            "parts": [p.to_dict() for p in self.parts],
+            "force_closure": {k: (float(v) if isinstance(v, float | np.floating) else v)
+                              for k, v in self.force_closure.items()},
+            "timings": {k: float(v) for k, v in self.timings.items()},
+            "mu": float(self.mu),
+            "fingers": int(self.fingers),
+            "seed": int(self.seed),
+            "notes": list(self.notes),
+            "frame": None if self.frame is None else self.frame.to_dict(),
+        }
