@@ -1,0 +1,222 @@
+"""Every number of the physics trial in one frozen dataclass (DESIGN §4).
+
+A :class:`TrialConfig` is recorded in every benchmark result (``TrialConfig.to_dict``), so a
+success rate can always be traced to the settings that produced it. Lengths are metres after
+``scale`` is applied (the mesh's own units times ``scale``), times are seconds, forces newtons.
+
+The trial's timeline (all durations below, in this order)::
+
+    close (gravity off) -> squeeze (gravity off) -> settle (gravity on) -> lift -> shake -> hold
+
+The shake's amplitude ramps in over ``shake_ramp`` and out again at its end, so the hand target
+never jumps (a shake that starts at full amplitude measures the jerk, not the grasp).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+from handlegrasp.errors import TrialError
+
+__all__ = ["TrialConfig", "Phases", "GRAVITY"]
+
+GRAVITY = 9.81  # m/s^2
+
+
+@dataclass(frozen=True)
+class Phases:
+    """Start and end times (seconds) of each phase of the trial timeline."""
+
+    close: tuple[float, float]
+    squeeze: tuple[float, float]
+    settle: tuple[float, float]
+    lift: tuple[float, float]
+    shake: tuple[float, float]
+    hold: tuple[float, float]
+
+    @property
+    def gravity_on(self) -> float:
+        """Time at which gravity is switched on."""
+        return self.settle[0]
+
+    @property
+    def end(self) -> float:
+        return self.hold[1]
+
+    def name_at(self, t: float) -> str:
+        """The name of the phase that contains time ``t`` (``"hold"`` past the end)."""
+        for f in dataclasses.fields(self):
+            start, stop = getattr(self, f.name)
+            if t < stop:
+                return f.name
+        return "hold"
+
+
+@dataclass(frozen=True)
+class TrialConfig:
+    """Settings of a lift-and-shake trial. Defaults follow DESIGN §4 and issue 7."""
+
+    # --- simulation -------------------------------------------------------------------------
+    timestep: float = 0.002
+    impratio: float = 10.0
+    control_dt: float = 0.008  # the hand target and finger commands are updated at this period
+    iterations: int = 50
+    # --- object -----------------------------------------------------------------------------
+    scale: float = 1.0  # mesh units -> metres
+    up: tuple[float, float, float] = (0.0, 0.0, 1.0)  # the mesh's up direction (world +z)
+    density: float = 500.0  # kg/m^3, used when mass is None
+    mass: float | None = None  # kg; overrides density
+    torsional_friction: float = 0.002  # m (MuJoCo's torsional coefficient, times normal force)
+    rolling_friction: float = 0.0
+    contact_solref: tuple[float, float] = (0.004, 1.0)
+    # --- decomposition (CoACD) --------------------------------------------------------------
+    coacd_threshold: float = 0.05
+    coacd_max_hulls: int = 32
+    coacd_seed: int = 0
+    coacd_timeout: float = 300.0  # seconds per attempt, in a child process
+    coacd_attempts: int = 2  # each with another seed, before the convex-hull fallback
+    coacd_preprocess_resolution: int = 50
+    coacd_resolution: int = 2000
+    simplify_faces: int = 4000  # meshes with more faces are simplified before decomposition
+    max_hull_vertices: int = 48  # MuJoCo's maxhullvert on each hull
+    allow_fallback: bool = True  # convex hull of the whole mesh when CoACD fails
+    cache_dir: str | None = None  # default: $HANDLEGRASP_CACHE/coacd or ~/.cache/handlegrasp/coacd
+    # --- hand -------------------------------------------------------------------------------
+    fingertip_radius: float | None = None  # None: radius_fraction of the object's extent, clipped
+    radius_fraction: float = 0.08
+    radius_range: tuple[float, float] = (0.004, 0.012)
+    fingertip_mass: float = 0.02
+    base_mass: float = 0.5
+    standoff: float = 0.004  # gap between fingertip surface and object surface at the start
+    overtravel: float = 0.02  # how far past the contact point a finger may close
+    force_min: float = 15.0  # N; the finger force limit is max(force_min, force_weight * m g)
+    force_weight: float = 4.0
+    finger_stiffness_gap: float = 0.004  # m of position error at which the finger saturates
+    squeeze_depth: float = 0.005  # each finger's target lies this far past its contact point
+    finger_damping: float = 2.0  # N s/m on each prismatic joint
+    finger_kv: float = 5.0  # N s/m velocity gain of the position actuator
+    weld_solref: tuple[float, float] = (0.02, 1.0)  # soft weld of the hand to its mocap target
+    # --- input checks -----------------------------------------------------------------------
+    surface_tolerance: float = 0.01  # contacts farther than this from the surface are refused
+    penetration_tolerance: float = 0.0005  # initial penetration allowed, m
+    # --- timeline ---------------------------------------------------------------------------
+    close_time: float = 0.3
+    squeeze_time: float = 0.2
+    settle_time: float = 0.3
+    lift_time: float = 0.7
+    lift_height: float = 0.2
+    shake_time: float = 1.6
+    shake_ramp: float = 0.3
+    shake_frequency: float = 2.0  # Hz (2-3 Hz per issue 7; 2.5 Hz on all axes at once is ~2 g)
+    shake_amplitude: float = 0.05  # m along each axis
+    shake_rotation: float = math.radians(20.0)
+    hold_time: float = 0.4
+    # --- scoring ----------------------------------------------------------------------------
+    max_displacement: float = 0.03  # m, object vs its pose in the hand at the start of the lift
+    max_rotation: float = math.radians(30.0)
+    lost_time: float = 0.1  # no contact for this long while displaced: the trial stops early
+    seed_perturbation: float = 0.0  # m of random contact noise drawn from the trial seed
+    extra: dict[str, Any] = field(default_factory=dict, compare=False, hash=False)
+
+    def __post_init__(self) -> None:
+        positive = (
+            "timestep", "control_dt", "density", "fingertip_mass", "base_mass", "standoff",
+            "overtravel", "force_min", "finger_stiffness_gap", "squeeze_depth", "close_time",
+            "squeeze_time",
+            "lift_time", "shake_frequency", "max_displacement", "max_rotation", "scale",
+            "surface_tolerance", "coacd_threshold", "coacd_timeout",
+        )
+        for name in positive:
+            value = getattr(self, name)
+            if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
+                raise TrialError(f"TrialConfig.{name} must be a finite number > 0, got {value!r}")
+        non_negative = (
+            "settle_time", "shake_time", "shake_ramp", "hold_time", "shake_amplitude",
+            "shake_rotation", "lift_height", "torsional_friction", "rolling_friction",
+            "force_weight", "finger_damping", "finger_kv", "penetration_tolerance",
+            "seed_perturbation", "lost_time",
+        )
+        for name in non_negative:
+            value = getattr(self, name)
+            if not (isinstance(value, int | float) and math.isfinite(value) and value >= 0):
+                raise TrialError(f"TrialConfig.{name} must be a finite number >= 0, got {value!r}")
+        if self.control_dt < self.timestep:
+            raise TrialError(
+                f"TrialConfig.control_dt ({self.control_dt}) must be >= timestep ({self.timestep})"
+            )
+        if self.mass is not None and not (math.isfinite(self.mass) and self.mass > 0):
+            raise TrialError(f"TrialConfig.mass must be None or > 0, got {self.mass!r}")
+        if self.fingertip_radius is not None and not self.fingertip_radius > 0:
+            raise TrialError(
+                f"TrialConfig.fingertip_radius must be None or > 0, got {self.fingertip_radius!r}"
+            )
+        lo, hi = self.radius_range
+        if not 0 < lo <= hi:
+            raise TrialError(
+                f"TrialConfig.radius_range must be 0 < lo <= hi, got {self.radius_range}"
+            )
+        if len(self.up) != 3 or math.hypot(*self.up) == 0:
+            raise TrialError(f"TrialConfig.up must be a non-zero 3-vector, got {self.up!r}")
+        if self.coacd_attempts < 1 or self.coacd_max_hulls < 1 or self.max_hull_vertices < 4:
+            raise TrialError(
+                "TrialConfig needs coacd_attempts >= 1, coacd_max_hulls >= 1 and "
+                f"max_hull_vertices >= 4; got {self.coacd_attempts}, {self.coacd_max_hulls}, "
+                f"{self.max_hull_vertices}"
+            )
+        if 2 * self.shake_ramp > self.shake_time + 1e-12:
+            raise TrialError(
+                f"TrialConfig.shake_ramp ({self.shake_ramp}) must be at most half of "
+                f"shake_time ({self.shake_time})"
+            )
+
+    # ------------------------------------------------------------------------------------------
+    @property
+    def steps_per_control(self) -> int:
+        """MuJoCo steps per control update (at least 1)."""
+        return max(1, round(self.control_dt / self.timestep))
+
+    @property
+    def phases(self) -> Phases:
+        """The trial timeline, derived from the durations."""
+        t = 0.0
+        spans = []
+        for d in (
+            self.close_time, self.squeeze_time, self.settle_time,
+            self.lift_time, self.shake_time, self.hold_time,
+        ):
+            spans.append((t, t + d))
+            t += d
+        return Phases(*spans)
+
+    @property
+    def duration(self) -> float:
+        return self.phases.end
+
+    def force_limit(self, mass: float) -> float:
+        """Finger force limit (N) for an object of ``mass`` kg: max(force_min, force_weight m g)."""
+        return max(self.force_min, self.force_weight * mass * GRAVITY)
+
+    def replace(self, **changes: Any) -> TrialConfig:
+        """A copy with some fields changed (validated again)."""
+        return dataclasses.replace(self, **changes)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict of every field."""
+        out = dataclasses.asdict(self)
+        for k, v in out.items():
+            if isinstance(v, tuple):
+                out[k] = list(v)
+        return out
+
+    def decomposition_params(self) -> dict[str, Any]:
+        """The fields that change a decomposition (they key the on-disk cache)."""
+        return {
+            "threshold": float(self.coacd_threshold),
+            "max_convex_hull": int(self.coacd_max_hulls),
+            "preprocess_resolution": int(self.coacd_preprocess_resolution),
+            "resolution": int(self.coacd_resolution),
+            "simplify_faces": int(self.simplify_faces),
+        }

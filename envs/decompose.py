@@ -1,0 +1,328 @@
+"""Convex decomposition of a mesh with CoACD: in a child process, cached on disk, never silent.
+
+CoACD takes seconds per mesh (minutes on big ones) and can abort the whole process with a C++
+assertion, so :func:`decompose`
+
+1. simplifies a mesh with more than ``simplify_faces`` faces first (CoACD's time grows steeply
+   with the face count; the parts barely change);
+2. looks the result up in an on-disk cache keyed by a hash of the mesh and the parameters;
+3. otherwise runs CoACD in a child process with a time limit, retries with another seed when it
+   crashes or times out, and only then falls back to the convex hull of the whole mesh, recording
+   the fallback and the errors in the :class:`Decomposition` (or raises
+   :class:`~handlegrasp.errors.DecompositionError` when the fallback is not allowed).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import trimesh
+
+from envs.config import TrialConfig
+from handlegrasp.errors import DecompositionError, InputError
+
+__all__ = ["Decomposition", "decompose", "cache_dir", "simplify"]
+
+CACHE_VERSION = 1
+_WORKER = Path(__file__).with_name("_coacd_worker.py")
+METHODS = ("coacd", "convex_hull")
+
+
+@dataclass(frozen=True)
+class Decomposition:
+    """Convex parts of a mesh, in the mesh's own coordinates.
+
+    Attributes
+    ----------
+    vertices : tuple of (k_i, 3) float
+        Vertices of each convex hull.
+    faces : tuple of (m_i, 3) int
+        Triangles of each hull (indices into its own vertices).
+    method : str
+        ``"coacd"`` or ``"convex_hull"`` (the fallback).
+    attempts : int
+        CoACD runs made (0 when read from the cache or when CoACD was not tried).
+    seconds : float
+        Wall time spent decomposing when it was computed (not the cache look-up).
+    cached : bool
+        True when read back from the on-disk cache.
+    errors : tuple of str
+        Why each failed CoACD attempt failed (empty on a clean run).
+    key : str
+        The cache key (hash of the mesh and the parameters).
+    """
+
+    vertices: tuple[np.ndarray, ...]
+    faces: tuple[np.ndarray, ...]
+    method: str
+    attempts: int = 0
+    seconds: float = 0.0
+    cached: bool = False
+    errors: tuple[str, ...] = ()
+    key: str = ""
+
+    def __post_init__(self) -> None:
+        if self.method not in METHODS:
+            raise InputError(f"Decomposition.method must be one of {METHODS}, got {self.method!r}")
+        if len(self.vertices) != len(self.faces) or not self.vertices:
+            raise InputError(
+                f"Decomposition needs >= 1 hull and as many face arrays as vertex arrays, got "
+                f"{len(self.vertices)} and {len(self.faces)}"
+            )
+        for v, f in zip(self.vertices, self.faces, strict=True):
+            if v.ndim != 2 or v.shape[1] != 3 or len(v) < 4 or not np.isfinite(v).all():
+                raise InputError(f"each hull needs (k >= 4, 3) finite vertices, got {v.shape}")
+            if f.ndim != 2 or f.shape[1] != 3:
+                raise InputError(f"each hull needs (m, 3) faces, got {f.shape}")
+
+    @property
+    def n_hulls(self) -> int:
+        return len(self.vertices)
+
+    @property
+    def fallback(self) -> bool:
+        """True when the convex hull of the whole mesh stands in for a failed CoACD run."""
+        return self.method != "coacd"
+
+    def info(self) -> dict[str, object]:
+        """JSON-ready summary (recorded in every TrialResult)."""
+        return {
+            "method": self.method,
+            "n_hulls": self.n_hulls,
+            "fallback": self.fallback,
+            "attempts": self.attempts,
+            "seconds": round(self.seconds, 4),
+            "cached": self.cached,
+            "errors": list(self.errors),
+            "key": self.key,
+        }
+
+
+def cache_dir(config: TrialConfig | None = None) -> Path:
+    """The decomposition cache folder: ``config.cache_dir``, else ``$HANDLEGRASP_CACHE/coacd``,
+    else ``~/.cache/handlegrasp/coacd``."""
+    if config is not None and config.cache_dir:
+        return Path(config.cache_dir).expanduser()
+    root = os.environ.get("HANDLEGRASP_CACHE")
+    if root:
+        return Path(root).expanduser() / "coacd"
+    return Path.home() / ".cache" / "handlegrasp" / "coacd"
+
+
+def decompose(mesh: trimesh.Trimesh, config: TrialConfig | None = None) -> Decomposition:
+    """Decompose ``mesh`` into convex hulls (CoACD, cached; see the module docstring).
+
+    Parameters
+    ----------
+    mesh
+        The object, in its own units (CoACD's threshold is relative to the mesh size).
+    config
+        Decomposition settings (``coacd_*``, ``simplify_faces``, ``allow_fallback``,
+        ``cache_dir``); defaults to ``TrialConfig()``.
+
+    Raises
+    ------
+    DecompositionError
+        When every CoACD attempt failed and ``config.allow_fallback`` is False.
+    """
+    config = config or TrialConfig()
+    if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
+        raise InputError(f"decompose needs a non-empty trimesh.Trimesh, got {type(mesh).__name__}")
+    vertices = np.asarray(mesh.vertices, dtype=np.float64)
+    faces = np.asarray(mesh.faces, dtype=np.int64)
+    params = config.decomposition_params()
+    key = _key(vertices, faces, params)
+    folder = cache_dir(config)
+    path = folder / f"{key}.npz"
+    hit = _read_cache(path, key)
+    if hit is not None:
+        return hit
+
+    start = time.perf_counter()
+    work = simplify(mesh, config.simplify_faces)
+    errors: list[str] = []
+    result = None
+    attempts = 0
+    for attempt in range(config.coacd_attempts):
+        attempts += 1
+        seed = config.coacd_seed + 7919 * attempt
+        try:
+            hulls = _run_child(work, params, seed, config.coacd_timeout)
+        except DecompositionError as exc:
+            errors.append(f"seed {seed}: {exc}")
+            continue
+        if hulls:
+            result = hulls
+            break
+        errors.append(f"seed {seed}: CoACD returned no usable hull")
+    method = "coacd"
+    if result is None:
+        if not config.allow_fallback:
+            raise DecompositionError(
+                f"CoACD failed {attempts} time(s) and allow_fallback is False: " + "; ".join(errors)
+            )
+        method = "convex_hull"
+        hull = mesh.convex_hull
+        result = [(np.asarray(hull.vertices, float), np.asarray(hull.faces, np.int64))]
+    dec = Decomposition(
+        vertices=tuple(v for v, _ in result),
+        faces=tuple(f for _, f in result),
+        method=method,
+        attempts=attempts,
+        seconds=time.perf_counter() - start,
+        cached=False,
+        errors=tuple(errors),
+        key=key,
+    )
+    _write_cache(path, dec)
+    return dec
+
+
+def simplify(mesh: trimesh.Trimesh, max_faces: int) -> trimesh.Trimesh:
+    """A copy of ``mesh`` with at most about ``max_faces`` faces.
+
+    Uses quadric decimation when ``fast_simplification`` is installed, else vertex clustering on
+    a grid (vectorised; coarser but keeps the parts CoACD needs).
+    """
+    if len(mesh.faces) <= max_faces:
+        return mesh
+    try:
+        out = mesh.simplify_quadric_decimation(face_count=max_faces)
+        if len(out.faces) > 0:
+            return out
+    except (ImportError, ModuleNotFoundError, ValueError):
+        pass
+    extent = float(np.max(mesh.extents))
+    cell = extent / np.sqrt(max_faces / 2.0)
+    best = mesh
+    for _ in range(8):
+        out = _cluster(mesh, cell)
+        if len(out.faces) <= max_faces:
+            best = out
+            break
+        cell *= 1.3
+        best = out
+    return best
+
+
+def _cluster(mesh: trimesh.Trimesh, cell: float) -> trimesh.Trimesh:
+    v = np.asarray(mesh.vertices)
+    grid = np.floor((v - v.min(axis=0)) / cell).astype(np.int64)
+    _, inverse, counts = np.unique(grid, axis=0, return_inverse=True, return_counts=True)
+    inverse = inverse.reshape(-1)
+    centres = np.zeros((len(counts), 3))
+    np.add.at(centres, inverse, v)
+    centres /= counts[:, None]
+    f = inverse[np.asarray(mesh.faces)]
+    f = f[(f[:, 0] != f[:, 1]) & (f[:, 1] != f[:, 2]) & (f[:, 0] != f[:, 2])]
+    _, first = np.unique(np.sort(f, axis=1), axis=0, return_index=True)
+    faces = f[np.sort(first)]
+    return trimesh.Trimesh(centres, faces, process=True)
+
+
+def _key(vertices: np.ndarray, faces: np.ndarray, params: dict[str, object]) -> str:
+    h = hashlib.sha256()
+    h.update(f"v{CACHE_VERSION}".encode())
+    h.update(np.ascontiguousarray(np.round(vertices, 9)).tobytes())
+    h.update(np.ascontiguousarray(faces).tobytes())
+    h.update(json.dumps(params, sort_keys=True).encode())
+    return h.hexdigest()[:32]
+
+
+def _run_child(
+    mesh: trimesh.Trimesh, params: dict[str, object], seed: int, timeout: float
+) -> list[tuple[np.ndarray, np.ndarray]]:
+    coacd_params = {k: v for k, v in params.items() if k != "simplify_faces"}
+    coacd_params["seed"] = int(seed)
+    with tempfile.TemporaryDirectory(prefix="handlegrasp-coacd-") as tmp:
+        src, dst = Path(tmp) / "in.npz", Path(tmp) / "out.npz"
+        np.savez(
+            src,
+            vertices=np.asarray(mesh.vertices, np.float64),
+            faces=np.asarray(mesh.faces, np.int64),
+            params=np.array(json.dumps(coacd_params)),
+        )
+        env = dict(os.environ)
+        env.setdefault("OMP_NUM_THREADS", "1")
+        try:
+            proc = subprocess.run(
+                [sys.executable, str(_WORKER), str(src), str(dst)],
+                capture_output=True, text=True, timeout=timeout, env=env, check=False,
+            )
+        except subprocess.TimeoutExpired as exc:
+            raise DecompositionError(f"CoACD timed out after {timeout:.0f} s") from exc
+        if proc.returncode != 0:
+            tail = " | ".join(line for line in proc.stderr.strip().splitlines()[-3:])
+            if proc.returncode < 0:
+                how = f"killed by {signal.Signals(-proc.returncode).name}"
+            else:
+                how = f"exit status {proc.returncode}"
+            raise DecompositionError(f"CoACD child process failed ({how}): {tail or 'no message'}")
+        with np.load(dst) as out:
+            return _split(out)
+
+
+def _split(data: np.lib.npyio.NpzFile) -> list[tuple[np.ndarray, np.ndarray]]:
+    v_split = np.cumsum(data["vertex_counts"])[:-1]
+    f_split = np.cumsum(data["face_counts"])[:-1]
+    vs = np.split(np.asarray(data["vertices"], np.float64), v_split)
+    fs = np.split(np.asarray(data["faces"], np.int64), f_split)
+    return [(v, f) for v, f in zip(vs, fs, strict=True) if _solid(v)]
+
+
+def _solid(v: np.ndarray) -> bool:
+    """At least 4 vertices spanning 3-D (not flat), so MuJoCo can build the hull."""
+    if len(v) < 4 or not np.isfinite(v).all():
+        return False
+    s = np.linalg.svd(v - v.mean(axis=0), compute_uv=False)
+    return bool(s[0] > 0 and s[2] / s[0] > 1e-4)
+
+
+def _read_cache(path: Path, key: str) -> Decomposition | None:
+    if not path.is_file():
+        return None
+    try:
+        with np.load(path) as data:
+            meta = json.loads(str(data["meta"]))
+            hulls = _split(data)
+        return Decomposition(
+            vertices=tuple(v for v, _ in hulls),
+            faces=tuple(f for _, f in hulls),
+            method=meta["method"],
+            attempts=0,
+            seconds=float(meta["seconds"]),
+            cached=True,
+            errors=tuple(meta["errors"]),
+            key=key,
+        )
+    except (OSError, ValueError, KeyError, InputError):
+        return None  # a corrupt or stale entry is recomputed (and overwritten)
+
+
+def _write_cache(path: Path, dec: Decomposition) -> None:
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        meta = {"method": dec.method, "seconds": dec.seconds, "errors": list(dec.errors)}
+        fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp.npz")
+        os.close(fd)
+        np.savez(
+            tmp,
+            vertices=np.concatenate(dec.vertices),
+            faces=np.concatenate(dec.faces),
+            vertex_counts=np.array([len(v) for v in dec.vertices], np.int64),
+            face_counts=np.array([len(f) for f in dec.faces], np.int64),
+            meta=np.array(json.dumps(meta)),
+        )
+        os.replace(tmp, path)  # atomic: a parallel reader never sees half a file
+    except OSError:
+        pass  # a read-only cache only costs time

@@ -1,0 +1,255 @@
+"""GraspEnv: the trial scene as a ``dm_env.Environment`` a policy can drive.
+
+Actions, one vector of ``n + 6`` numbers (see :meth:`GraspEnv.action_spec`):
+
+- ``[0:n]`` finger targets, metres along each closing direction (0 = start, ``travel`` = fully
+  closed; the actuator presses with its force limit when the object stops the finger);
+- ``[n:n+3]`` hand target position offset from its start (world frame, metres);
+- ``[n+3:n+6]`` hand target rotation vector (world frame, radians, about the start position).
+
+Gravity follows the trial's timeline: off until ``config.phases.gravity_on``, then on, so the
+fingers close on a floating object as in DESIGN §4. An episode ends at ``config.duration`` or
+when MuJoCo reports an instability (then with discount 0). The reward is 1 while at least two
+fingertips touch the object, else 0.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import dm_env
+import mujoco
+import numpy as np
+from dm_env import specs
+
+from envs.config import GRAVITY, TrialConfig
+from envs.decompose import Decomposition
+from envs.scene import Scene, build_scene, check_grasp, load_object
+from handlegrasp.errors import TrialError
+
+__all__ = ["GraspEnv", "UNSTABLE_WARNINGS"]
+
+UNSTABLE_WARNINGS = (
+    mujoco.mjtWarning.mjWARN_BADQACC,
+    mujoco.mjtWarning.mjWARN_BADQPOS,
+    mujoco.mjtWarning.mjWARN_BADQVEL,
+)
+
+
+class GraspEnv(dm_env.Environment):
+    """A free-floating n-fingertip hand grasping one object (see the module docstring).
+
+    Parameters
+    ----------
+    mesh, contacts, normals
+        Optional task to load now (else call :meth:`reset` with them).
+    mu
+        Friction of the object and the fingertips.
+    config
+        Every number of the scene and the timeline.
+    """
+
+    def __init__(
+        self,
+        mesh: Any = None,
+        contacts: Any = None,
+        normals: Any = None,
+        *,
+        mu: float = 0.5,
+        config: TrialConfig | None = None,
+    ) -> None:
+        self.config = config or TrialConfig()
+        self._scene: Scene | None = None
+        self._data: mujoco.MjData | None = None
+        self._time = 0.0
+        self._unstable = False
+        if mesh is not None:
+            self.load(mesh, contacts, normals, mu=mu)
+
+    # --- task ---------------------------------------------------------------------------------
+    def load(
+        self, mesh: Any, contacts: Any, normals: Any, *, mu: float = 0.5,
+        decomposition: Decomposition | None = None,
+    ) -> Scene:
+        """Load a task: validate the grasp against the mesh, decompose, build the scene."""
+        if contacts is None or normals is None:
+            raise TrialError("a task needs a mesh, contacts (n, 3) and normals (n, 3)")
+        obj = load_object(mesh)
+        c, n = check_grasp(
+            contacts, normals, obj, tolerance=self.config.surface_tolerance / self.config.scale
+        )
+        self._scene = build_scene(
+            obj, c, n, mu=mu, config=self.config, decomposition=decomposition
+        )
+        self._data = mujoco.MjData(self._scene.model)
+        model = self._scene.model
+        self._tip_of_geom = np.full(model.ngeom, -1, dtype=np.int64)
+        self._tip_of_geom[self._scene.tip_geoms] = np.arange(self._scene.n_fingers)
+        self._is_object = np.zeros(model.ngeom, dtype=bool)
+        self._is_object[self._scene.object_geoms] = True
+        self._force6 = np.zeros(6)
+        return self._scene
+
+    @property
+    def scene(self) -> Scene:
+        if self._scene is None:
+            raise TrialError("GraspEnv has no task: call reset(mesh, contacts, normals) first")
+        return self._scene
+
+    @property
+    def model(self) -> mujoco.MjModel:
+        return self.scene.model
+
+    @property
+    def data(self) -> mujoco.MjData:
+        self.scene  # noqa: B018 (raises without a task)
+        assert self._data is not None
+        return self._data
+
+    @property
+    def time(self) -> float:
+        """Simulated time since reset (kept here: MuJoCo resets data.time on a bad state)."""
+        return self._time
+
+    @property
+    def unstable(self) -> bool:
+        return self._unstable
+
+    # --- dm_env -------------------------------------------------------------------------------
+    def reset(
+        self, mesh: Any = None, contacts: Any = None, normals: Any = None, *, mu: float = 0.5
+    ) -> dm_env.TimeStep:
+        """Start an episode (loading a new task first when one is given)."""
+        if mesh is not None:
+            self.load(mesh, contacts, normals, mu=mu)
+        model, data = self.model, self.data
+        mujoco.mj_resetData(model, data)
+        model.opt.gravity[:] = 0.0
+        data.mocap_pos[self.scene.mocap] = self.scene.hand_start
+        data.mocap_quat[self.scene.mocap] = [1.0, 0.0, 0.0, 0.0]
+        mujoco.mj_forward(model, data)
+        self._time = 0.0
+        self._unstable = False
+        return dm_env.restart(self._observation())
+
+    def step(self, action: Any) -> dm_env.TimeStep:
+        """Apply ``action`` for ``config.control_dt`` seconds of simulation."""
+        scene, model, data = self.scene, self.model, self.data
+        a = np.asarray(action, dtype=float).reshape(-1)
+        n = scene.n_fingers
+        if a.shape != (n + 6,) or not np.isfinite(a).all():
+            raise TrialError(
+                f"action must be {n + 6} finite numbers (n fingers + 6), got shape {a.shape}"
+            )
+        data.ctrl[:n] = np.clip(a[:n], 0.0, scene.hand.travel)
+        data.mocap_pos[scene.mocap] = scene.hand_start + a[n : n + 3]
+        quat = np.empty(4)
+        angle = float(np.linalg.norm(a[n + 3 :]))
+        if angle > 0:
+            mujoco.mju_axisAngle2Quat(quat, a[n + 3 :] / angle, angle)
+        else:
+            quat[:] = (1.0, 0.0, 0.0, 0.0)
+        data.mocap_quat[scene.mocap] = quat
+        if self._time >= self.config.phases.gravity_on - 1e-9:
+            model.opt.gravity[:] = (0.0, 0.0, -GRAVITY)
+        steps = self.config.steps_per_control
+        mujoco.mj_step(model, data, steps)
+        self._time += steps * model.opt.timestep
+        if self._check_unstable():
+            self._unstable = True
+            return dm_env.termination(0.0, self._observation())
+        obs = self._observation()
+        reward = float((obs["fingertip_force"] > 0).sum() >= 2)
+        if self._time >= self.config.duration - 1e-9:
+            return dm_env.truncation(reward, obs)
+        return dm_env.transition(reward, obs)
+
+    def observation_spec(self) -> dict[str, specs.Array]:
+        n = self.scene.n_fingers
+        f = np.float64
+        return {
+            "fingertip_pos": specs.Array((n, 3), f, "fingertip_pos"),
+            "fingertip_force": specs.Array((n,), f, "fingertip_force"),
+            "finger_joint": specs.Array((n,), f, "finger_joint"),
+            "object_pos": specs.Array((3,), f, "object_pos"),
+            "object_quat": specs.Array((4,), f, "object_quat"),
+            "object_com": specs.Array((3,), f, "object_com"),
+            "hand_pos": specs.Array((3,), f, "hand_pos"),
+            "hand_quat": specs.Array((4,), f, "hand_quat"),
+            "gravity": specs.Array((), f, "gravity"),
+        }
+
+    def action_spec(self) -> specs.BoundedArray:
+        n = self.scene.n_fingers
+        lo = np.r_[np.zeros(n), -np.ones(3), -np.full(3, np.pi)]
+        hi = np.r_[self.scene.hand.travel, np.ones(3), np.full(3, np.pi)]
+        return specs.BoundedArray((n + 6,), np.float64, lo, hi, "action")
+
+    # --- state --------------------------------------------------------------------------------
+    def _observation(self) -> dict[str, np.ndarray]:
+        scene, data = self.scene, self.data
+        return {
+            "fingertip_pos": data.geom_xpos[scene.tip_geoms].copy(),
+            "fingertip_force": self.finger_forces(),
+            "finger_joint": data.qpos[scene.joint_qpos].copy(),
+            "object_pos": data.xpos[scene.object_body].copy(),
+            "object_quat": data.xquat[scene.object_body].copy(),
+            "object_com": data.xipos[scene.object_body].copy(),
+            "hand_pos": data.xpos[scene.hand_body].copy(),
+            "hand_quat": data.xquat[scene.hand_body].copy(),
+            "gravity": np.array(float(self.model.opt.gravity[2] != 0.0)),
+        }
+
+    def _tip_object_contacts(self) -> tuple[np.ndarray, np.ndarray]:
+        """Indices of the active fingertip-object contacts and their finger index."""
+        data = self.data
+        if data.ncon == 0:
+            return np.zeros(0, np.int64), np.zeros(0, np.int64)
+        g = data.contact.geom[: data.ncon]
+        tip = np.maximum(self._tip_of_geom[g[:, 0]], self._tip_of_geom[g[:, 1]])
+        obj = self._is_object[g[:, 0]] | self._is_object[g[:, 1]]
+        idx = np.flatnonzero((tip >= 0) & obj)
+        return idx, tip[idx]
+
+    def finger_forces(self) -> np.ndarray:
+        """(n,) float: normal force (N) each fingertip applies to the object."""
+        idx, tip = self._tip_object_contacts()
+        out = np.zeros(self.scene.n_fingers)
+        for i, k in zip(idx.tolist(), tip.tolist(), strict=True):
+            mujoco.mj_contactForce(self.model, self.data, i, self._force6)
+            out[k] += self._force6[0]
+        return out
+
+    def fingers_in_contact(self) -> np.ndarray:
+        """(n,) bool: which fingertips touch the object now (no force computation)."""
+        _, tip = self._tip_object_contacts()
+        out = np.zeros(self.scene.n_fingers, dtype=bool)
+        out[tip] = True
+        return out
+
+    def contact_points(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Fingertip-object contacts: points (k, 3), forces on the object (k, 3), finger (k,)."""
+        idx, tip = self._tip_object_contacts()
+        data = self.data
+        points = data.contact.pos[idx].copy() if len(idx) else np.zeros((0, 3))
+        forces = np.zeros((len(idx), 3))
+        for row, i in enumerate(idx.tolist()):
+            mujoco.mj_contactForce(self.model, data, i, self._force6)
+            frame = data.contact.frame[i].reshape(3, 3)  # rows: normal, tangent 1, tangent 2
+            f = frame.T @ self._force6[:3]  # on geom2, from geom1 along the normal
+            forces[row] = f if self._is_object[data.contact.geom[i][1]] else -f
+        return points, forces, tip
+
+    def penetrations(self) -> np.ndarray:
+        """(n,) float: deepest penetration (m, >= 0) of each fingertip into the object now."""
+        idx, tip = self._tip_object_contacts()
+        out = np.zeros(self.scene.n_fingers)
+        if len(idx):
+            np.maximum.at(out, tip, -self.data.contact.dist[idx])
+        return np.maximum(out, 0.0)
+
+    def _check_unstable(self) -> bool:
+        data = self.data
+        if any(data.warning[w].number > 0 for w in UNSTABLE_WARNINGS):
+            return True
+        return not (np.isfinite(data.qpos).all() and np.isfinite(data.qvel).all())

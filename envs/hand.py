@@ -1,0 +1,139 @@
+"""The n-fingertip hand: a free base carrying spherical fingertips on prismatic joints.
+
+Each fingertip sits on a slide joint whose axis is its closing direction (the contact's inward
+normal, ``-normal``) and is driven by a force-limited position actuator with damping: commanding
+the full travel makes the finger close until it meets the object and then press with the force
+limit. The base is a free body with gravity compensation that the scene welds softly to a mocap
+target (a base that *is* a mocap body has no velocity in the contact solver and lets the object
+slip, DESIGN §4).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from handlegrasp.errors import TrialError
+
+__all__ = ["FingertipHand", "HandSpec"]
+
+# Collision bits: fingertips collide with the object (bit 0) and never with each other.
+TIP_CONTYPE = 2
+TIP_CONAFFINITY = 1
+
+
+@dataclass(frozen=True)
+class HandSpec:
+    """Geometry and drive of the hand, in the base frame (metres, newtons).
+
+    Attributes
+    ----------
+    starts : (n, 3) float
+        Fingertip centres at joint position 0.
+    directions : (n, 3) float
+        Unit closing directions (the contacts' ``-normal``).
+    travel : (n,) float
+        Joint range of each finger along its direction (start gap plus over-travel).
+    radius : float
+        Fingertip sphere radius.
+    force_limit : float
+        Actuator force limit of every finger.
+    """
+
+    starts: np.ndarray
+    directions: np.ndarray
+    travel: np.ndarray
+    radius: float
+    force_limit: float
+    stiffness_gap: float = 0.004
+    kv: float = 5.0
+    damping: float = 2.0
+    tip_mass: float = 0.02
+    base_mass: float = 0.5
+    friction: tuple[float, float, float] = (0.5, 0.002, 0.0)
+    solref: tuple[float, float] = (0.004, 1.0)
+
+    def __post_init__(self) -> None:
+        starts = np.asarray(self.starts, dtype=float)
+        dirs = np.asarray(self.directions, dtype=float)
+        travel = np.asarray(self.travel, dtype=float).reshape(-1)
+        n = len(starts)
+        if starts.shape != (n, 3) or dirs.shape != (n, 3) or travel.shape != (n,) or n == 0:
+            raise TrialError(
+                f"HandSpec needs starts (n, 3), directions (n, 3), travel (n,) with n >= 1; got "
+                f"{starts.shape}, {dirs.shape}, {travel.shape}"
+            )
+        if not (np.isfinite(starts).all() and np.isfinite(dirs).all() and (travel > 0).all()):
+            raise TrialError("HandSpec arrays must be finite, with travel > 0")
+        if not np.allclose(np.linalg.norm(dirs, axis=1), 1.0, atol=1e-6):
+            raise TrialError("HandSpec.directions must be unit vectors")
+        if not (self.radius > 0 and self.force_limit > 0):
+            raise TrialError(
+                f"radius and force_limit must be > 0, got {self.radius}, {self.force_limit}"
+            )
+        object.__setattr__(self, "starts", starts)
+        object.__setattr__(self, "directions", dirs)
+        object.__setattr__(self, "travel", travel)
+
+    @property
+    def n_fingers(self) -> int:
+        return len(self.starts)
+
+    @property
+    def kp(self) -> float:
+        """Position gain: the force limit is reached ``stiffness_gap`` short of the target."""
+        return self.force_limit / self.stiffness_gap
+
+
+class FingertipHand:
+    """PyMJCF entity of the hand (dm_control style: build once, attach to an arena).
+
+    Element names (after attaching as ``hand``): body ``hand/base``, joints ``hand/slide_i``,
+    geoms ``hand/tip_i``, actuators ``hand/finger_i``, sites ``hand/tip_site_i``.
+    """
+
+    def __init__(self, spec: HandSpec, name: str = "hand") -> None:
+        from dm_control import mjcf
+
+        self.spec = spec
+        self._model = mjcf.RootElement(model=name)
+        base = self._model.worldbody.add("body", name="base", gravcomp=1)
+        base.add("inertial", pos=[0, 0, 0], mass=spec.base_mass, diaginertia=[1e-3] * 3)
+        base.add(
+            "geom", name="palm", type="sphere", size=[spec.radius * 0.6], contype=0,
+            conaffinity=0, group=1, rgba=[0.3, 0.3, 0.35, 0.6],
+        )
+        tip_inertia = 0.4 * spec.tip_mass * spec.radius**2
+        self.joints, self.geoms, self.actuators, self.sites = [], [], [], []
+        for i in range(spec.n_fingers):
+            body = base.add("body", name=f"finger_{i}", pos=spec.starts[i], gravcomp=1)
+            body.add(
+                "inertial", pos=[0, 0, 0], mass=spec.tip_mass, diaginertia=[tip_inertia] * 3
+            )
+            joint = body.add(
+                "joint", name=f"slide_{i}", type="slide", axis=spec.directions[i],
+                range=[0.0, float(spec.travel[i])], limited=True, damping=spec.damping,
+                armature=1e-4,
+            )
+            geom = body.add(
+                "geom", name=f"tip_{i}", type="sphere", size=[spec.radius],
+                friction=list(spec.friction), condim=4 if spec.friction[2] == 0 else 6,
+                solref=list(spec.solref), contype=TIP_CONTYPE, conaffinity=TIP_CONAFFINITY,
+                rgba=[0.9, 0.5, 0.1, 1.0],
+            )
+            site = body.add("site", name=f"tip_site_{i}", size=[spec.radius * 0.2])
+            act = self._model.actuator.add(
+                "position", name=f"finger_{i}", joint=joint, kp=spec.kp, kv=spec.kv,
+                ctrlrange=[0.0, float(spec.travel[i])], ctrllimited=True,
+                forcerange=[-spec.force_limit, spec.force_limit], forcelimited=True,
+            )
+            self.joints.append(joint)
+            self.geoms.append(geom)
+            self.actuators.append(act)
+            self.sites.append(site)
+        self.base = base
+
+    @property
+    def mjcf_model(self):  # noqa: ANN201 (dm_control's RootElement)
+        return self._model

@@ -1,0 +1,329 @@
+"""The trial scene: an object made of convex hulls, the fingertip hand, and the hand's target.
+
+:func:`build_scene` turns a mesh, a grasp (contacts and outward normals, in the mesh's own
+coordinates) and a :class:`~envs.config.TrialConfig` into a compiled :class:`Scene`:
+
+- the mesh is scaled by ``config.scale`` and rotated so that ``config.up`` is world +z;
+- the object is one free body whose geoms are the CoACD hulls (``envs.decompose``), with the
+  mass and inertia of the mesh at ``config.density`` (or ``config.mass``);
+- the hand's base sits at the contacts' centroid, welded softly to a mocap target there; each
+  fingertip starts on the line of its contact normal, ``config.standoff`` clear of every hull.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import mujoco
+import numpy as np
+import trimesh
+
+from envs.config import TrialConfig
+from envs.decompose import Decomposition, decompose
+from envs.hand import FingertipHand, HandSpec
+from handlegrasp.errors import TrialError
+
+__all__ = ["Scene", "build_scene", "load_object", "check_grasp", "up_rotation"]
+
+OBJECT_CONTYPE = 1
+OBJECT_CONAFFINITY = 3
+
+
+def load_object(mesh_or_path: Any) -> trimesh.Trimesh:
+    """Load a mesh through ``handlegrasp.load_mesh`` (validated and repaired)."""
+    from handlegrasp.mesh import load_mesh
+
+    return load_mesh(mesh_or_path)
+
+
+def up_rotation(up: np.ndarray) -> np.ndarray:
+    """(3, 3) rotation taking the unit vector ``up`` to +z (identity when already +z)."""
+    u = np.asarray(up, dtype=float)
+    u = u / np.linalg.norm(u)
+    z = np.array([0.0, 0.0, 1.0])
+    c = float(u @ z)
+    if c > 1 - 1e-12:
+        return np.eye(3)
+    if c < -1 + 1e-12:
+        return np.diag([1.0, -1.0, -1.0])
+    v = np.cross(u, z)
+    k = np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
+    return np.eye(3) + k + k @ k / (1 + c)
+
+
+def check_grasp(
+    contacts: Any, normals: Any, mesh: trimesh.Trimesh | None = None, tolerance: float = 0.01
+) -> tuple[np.ndarray, np.ndarray]:
+    """Validate a grasp: (n, 3) finite contacts, (n, 3) finite non-zero normals, on the surface.
+
+    Returns the contacts as floats and the normals made unit. With ``mesh``, every contact must
+    lie within ``tolerance`` (mesh units) of its surface.
+
+    Raises
+    ------
+    TrialError
+        Wrong shapes, NaN/inf, zero normals, or a contact off the surface (the message says which).
+    """
+    try:
+        c = np.asarray(contacts, dtype=float)
+        n = np.asarray(normals, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise TrialError(f"contacts and normals must be numeric arrays: {exc}") from exc
+    if c.ndim != 2 or c.shape[1] != 3 or len(c) == 0:
+        raise TrialError(f"contacts must be an (n, 3) array with n >= 1, got shape {c.shape}")
+    if n.shape != c.shape:
+        raise TrialError(
+            f"normals must have the contacts' shape {c.shape}, got {n.shape} (one outward normal "
+            "per contact)"
+        )
+    if not (np.isfinite(c).all() and np.isfinite(n).all()):
+        bad = np.flatnonzero(~(np.isfinite(c).all(axis=1) & np.isfinite(n).all(axis=1)))
+        raise TrialError(f"contacts/normals contain NaN or inf at rows {bad.tolist()}")
+    length = np.linalg.norm(n, axis=1)
+    if (length < 1e-9).any():
+        raise TrialError(f"normals must be non-zero, rows {np.flatnonzero(length < 1e-9).tolist()}")
+    n = n / length[:, None]
+    if mesh is not None:
+        _, dist, _ = trimesh.proximity.closest_point(mesh, c)
+        far = np.flatnonzero(dist > tolerance)
+        if len(far):
+            raise TrialError(
+                f"contacts {far.tolist()} lie {np.round(dist[far], 4).tolist()} from the surface; "
+                f"they must be within {tolerance} of it"
+            )
+    return c, n
+
+
+@dataclass(frozen=True)
+class Scene:
+    """A compiled trial scene and the indices a trial needs (world frame, metres)."""
+
+    model: mujoco.MjModel
+    hand: HandSpec
+    decomposition: Decomposition
+    hull_vertices: tuple[np.ndarray, ...]  # world frame, each (k, 3)
+    hull_faces: tuple[np.ndarray, ...]
+    contacts: np.ndarray  # (n, 3) world
+    normals: np.ndarray  # (n, 3) world
+    mass: float
+    mu: float
+    extent: float  # largest extent of the object, m
+    object_body: int
+    hand_body: int
+    mocap: int  # index into data.mocap_pos
+    tip_geoms: np.ndarray  # (n,) int
+    object_geoms: np.ndarray  # (h,) int
+    joint_qpos: np.ndarray  # (n,) int, qpos address of each finger's slide
+    joint_dof: np.ndarray  # (n,) int
+    object_qpos: int  # qpos address of the object's free joint
+    hand_start: np.ndarray  # (3,) base position at the start
+    finger_targets: np.ndarray  # (n,) joint targets that squeeze: contact gap + squeeze_depth
+    meta: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def n_fingers(self) -> int:
+        return self.hand.n_fingers
+
+    @property
+    def n_hulls(self) -> int:
+        return len(self.hull_vertices)
+
+
+def build_scene(
+    mesh: trimesh.Trimesh,
+    contacts: np.ndarray,
+    normals: np.ndarray,
+    *,
+    mu: float,
+    config: TrialConfig,
+    decomposition: Decomposition | None = None,
+) -> Scene:
+    """Build and compile the scene (see the module docstring).
+
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh
+        The object in its own units and coordinates.
+    contacts, normals : (n, 3) float
+        The grasp in the mesh's coordinates; normals point out of the object.
+    mu : float
+        Sliding friction of object and fingertips.
+    """
+    from dm_control import mjcf
+
+    if not (np.isfinite(mu) and mu > 0):
+        raise TrialError(f"mu must be a finite number > 0, got {mu!r}")
+    contacts, normals = check_grasp(contacts, normals)
+    dec = decomposition if decomposition is not None else decompose(mesh, config)
+    rot = up_rotation(np.asarray(config.up))
+    s = config.scale
+    to_world = lambda p: (np.asarray(p, float) * s) @ rot.T  # noqa: E731
+    hulls = tuple(to_world(v) for v in dec.vertices)
+    c_w = to_world(contacts)
+    n_w = normals @ rot.T
+    world = mesh.copy()
+    world.apply_transform(_homogeneous(rot * s))
+    mass, com, inertia = _mass_properties(world, hulls, config)
+    extent = float(np.max(world.extents))
+    radius = config.fingertip_radius or float(
+        np.clip(config.radius_fraction * extent, *config.radius_range)
+    )
+
+    centre = c_w.mean(axis=0)
+    gap = _clearances(hulls, c_w, n_w, radius, config.standoff)
+    starts = c_w + (radius + gap)[:, None] * n_w - centre
+    spec = HandSpec(
+        starts=starts, directions=-n_w, travel=gap + config.overtravel, radius=radius,
+        force_limit=config.force_limit(mass), stiffness_gap=config.finger_stiffness_gap,
+        kv=config.finger_kv, damping=config.finger_damping, tip_mass=config.fingertip_mass,
+        base_mass=config.base_mass,
+        friction=(float(mu), config.torsional_friction, config.rolling_friction),
+        solref=tuple(config.contact_solref),
+    )
+
+    root = mjcf.RootElement(model="handlegrasp_trial")
+    root.compiler.inertiafromgeom = "false"
+    opt = root.option
+    opt.timestep = config.timestep
+    opt.cone = "elliptic"
+    opt.impratio = config.impratio
+    opt.iterations = config.iterations
+    opt.gravity = [0.0, 0.0, 0.0]  # the trial switches it on after closing
+    root.visual.headlight.ambient = [0.4, 0.4, 0.4]
+    root.worldbody.add("light", pos=[0, 0, 2], dir=[0, 0, -1], directional=True)
+    target = root.worldbody.add("body", name="target", mocap=True, pos=centre)
+    target.add("site", name="target", size=[radius * 0.3], rgba=[0.2, 0.8, 0.2, 0.5])
+
+    obj = _object_model(hulls, mass, com, inertia, mu, config)
+    obj_frame = root.attach(obj)
+    obj_frame.add("freejoint", name="object_free")
+    hand = FingertipHand(spec)
+    hand_frame = root.attach(hand.mjcf_model)
+    hand_frame.pos = centre
+    hand_frame.add("freejoint", name="hand_free")
+    root.equality.add(
+        "weld", name="hand_weld", body1=hand_frame, body2=target,
+        solref=list(config.weld_solref),
+    )
+    xml = root.to_xml_string()
+    try:
+        model = mujoco.MjModel.from_xml_string(xml, root.get_assets())
+    except ValueError as exc:
+        raise TrialError(f"MuJoCo could not compile the trial scene: {exc}") from exc
+
+    def name(kind: mujoco.mjtObj, n: str) -> int:
+        i = mujoco.mj_name2id(model, kind, n)
+        if i < 0:
+            raise TrialError(f"internal: the compiled scene has no {kind.name} named {n!r}")
+        return int(i)
+
+    geom, body = mujoco.mjtObj.mjOBJ_GEOM, mujoco.mjtObj.mjOBJ_BODY
+    obj_geoms = np.array([name(geom, f"object/hull_{i}") for i in range(len(hulls))])
+    tips = np.array([name(geom, f"hand/tip_{i}") for i in range(spec.n_fingers)])
+    joints = [name(mujoco.mjtObj.mjOBJ_JOINT, f"hand/slide_{i}") for i in range(spec.n_fingers)]
+    obj_body = name(body, "object/")
+    hand_body = name(body, "hand/")
+    target_body = name(body, "target")
+    return Scene(
+        model=model,
+        hand=spec,
+        decomposition=dec,
+        hull_vertices=hulls,
+        hull_faces=dec.faces,
+        contacts=c_w,
+        normals=n_w,
+        mass=mass,
+        mu=float(mu),
+        extent=extent,
+        object_body=obj_body,
+        hand_body=hand_body,
+        mocap=int(model.body_mocapid[target_body]),
+        tip_geoms=tips,
+        object_geoms=obj_geoms,
+        joint_qpos=np.array([model.jnt_qposadr[j] for j in joints]),
+        joint_dof=np.array([model.jnt_dofadr[j] for j in joints]),
+        object_qpos=int(model.jnt_qposadr[model.body_jntadr[obj_body]]),
+        hand_start=centre,
+        finger_targets=gap + config.squeeze_depth,
+        meta={"radius": radius, "force_limit": spec.force_limit, "gap": gap},
+    )
+
+
+def _homogeneous(linear: np.ndarray) -> np.ndarray:
+    t = np.eye(4)
+    t[:3, :3] = linear
+    return t
+
+
+def _object_model(hulls, mass, com, inertia, mu, config):  # noqa: ANN001, ANN202
+    from dm_control import mjcf
+
+    obj = mjcf.RootElement(model="object")
+    body = obj.worldbody.add("body", name="body")
+    body.add(
+        "inertial", pos=com, mass=mass,
+        fullinertia=[inertia[0, 0], inertia[1, 1], inertia[2, 2],
+                     inertia[0, 1], inertia[0, 2], inertia[1, 2]],
+    )
+    condim = 4 if config.rolling_friction == 0 else 6
+    for i, v in enumerate(hulls):
+        obj.asset.add(
+            "mesh", name=f"hull_{i}", vertex=v.ravel(), maxhullvert=config.max_hull_vertices
+        )
+        body.add(
+            "geom", name=f"hull_{i}", type="mesh", mesh=f"hull_{i}",
+            friction=[mu, config.torsional_friction, config.rolling_friction], condim=condim,
+            solref=list(config.contact_solref), contype=OBJECT_CONTYPE,
+            conaffinity=OBJECT_CONAFFINITY, rgba=[0.55, 0.65, 0.85, 1.0],
+        )
+    return obj
+
+
+def _mass_properties(
+    world: trimesh.Trimesh, hulls: tuple[np.ndarray, ...], config: TrialConfig
+) -> tuple[float, np.ndarray, np.ndarray]:
+    """Mass (kg), centre of mass (3,) and inertia about it (3, 3) of the object."""
+    if world.is_watertight and world.volume > 1e-12:
+        m = world
+    else:
+        m = trimesh.util.concatenate([trimesh.convex.convex_hull(v) for v in hulls])
+    volume = abs(float(m.volume))
+    if volume <= 1e-15:
+        raise TrialError("the object has no volume; cannot give it a mass")
+    density = config.density if config.mass is None else config.mass / volume
+    mass = density * volume
+    com = np.asarray(m.center_mass, float)
+    inertia = np.asarray(m.moment_inertia, float) * density  # trimesh: density 1, about the COM
+    if world.volume < 0:
+        inertia = -inertia
+    # keep it a valid inertia for MuJoCo (tiny isotropic floor)
+    inertia = inertia + np.eye(3) * 1e-9 * mass
+    return mass, com, inertia
+
+
+def _clearances(
+    hulls: tuple[np.ndarray, ...], contacts: np.ndarray, normals: np.ndarray, radius: float,
+    standoff: float, search: float = 0.03, samples: int = 61,
+) -> np.ndarray:
+    """Gap (n,) between each fingertip's surface and its contact along the normal.
+
+    The smallest gap >= ``standoff`` for which the fingertip sphere is clear of every hull by
+    ``standoff`` (plane distances, a lower bound on the true distance, so the test is
+    conservative); ``standoff`` itself where no gap in ``search`` clears (the trial's own
+    penetration check then reports it).
+    """
+    from scipy.spatial import ConvexHull
+
+    eqs = [ConvexHull(v).equations for v in hulls]  # a . x + d <= 0 inside, |a| = 1
+    planes = np.concatenate(eqs)
+    starts = np.r_[0, np.cumsum([len(e) for e in eqs])[:-1]]
+    gaps = standoff + np.linspace(0.0, search, samples)  # (S,)
+    # centres (n, S, 3)
+    centres = contacts[:, None, :] + (radius + gaps)[None, :, None] * normals[:, None, :]
+    signed = centres @ planes[:, :3].T + planes[:, 3]  # (n, S, P)
+    per_hull = np.maximum.reduceat(signed, starts, axis=2)  # (n, S, H)
+    clear = (per_hull >= radius + standoff - 1e-9).all(axis=2)  # (n, S)
+    first = np.argmax(clear, axis=1)
+    ok = clear[np.arange(len(contacts)), first]
+    return np.where(ok, gaps[first], standoff)

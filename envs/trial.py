@@ -1,0 +1,276 @@
+"""The lift-and-shake trial: :func:`run_trial`, a scripted policy on :class:`~envs.env.GraspEnv`.
+
+Close (gravity off) -> squeeze -> gravity on -> lift ``lift_height`` -> shake along every axis
+and about a random axis (amplitudes ramped in and out) -> hold. The object's pose is followed in
+the hand's frame from the start of the lift; the trial succeeds when at the end it is still
+within ``max_displacement`` and ``max_rotation`` of that pose and touched by a fingertip.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from os import PathLike
+from typing import Any
+
+import numpy as np
+
+from envs.config import TrialConfig
+from envs.env import GraspEnv
+from envs.scene import check_grasp
+from handlegrasp.errors import TrialError
+
+__all__ = ["run_trial", "TrialResult", "ScriptedPolicy", "REASONS"]
+
+REASONS = (
+    "held", "no_contact", "slipped_on_lift", "dropped_on_shake", "unstable",
+    "penetration_at_start",
+)
+
+
+@dataclass(frozen=True)
+class TrialResult:
+    """Outcome of one trial.
+
+    Attributes
+    ----------
+    success : bool
+        Held through lift and shake (``reason == "held"``).
+    lifted : bool
+        Still held at the end of the lift.
+    reason : str
+        One of :data:`REASONS`.
+    displacement, rotation : float
+        Largest displacement (m) and rotation (rad) of the object in the hand frame, relative to
+        its pose at the start of the lift (0 when the lift was never reached).
+    sim_time, wall_time : float
+        Simulated seconds and wall-clock seconds of the whole trial (scene building included).
+    final_pose : (7,) float
+        Object position and quaternion (w, x, y, z) at the end, world frame.
+    """
+
+    success: bool
+    lifted: bool
+    reason: str
+    displacement: float
+    rotation: float
+    sim_time: float
+    wall_time: float
+    n_hulls: int = 0
+    fallback: bool = False
+    decomposition: dict[str, Any] = field(default_factory=dict)
+    n_fingers: int = 0
+    mass: float = 0.0
+    force_limit: float = 0.0
+    fingers_at_lift: int = 0
+    final_pose: np.ndarray = field(default_factory=lambda: np.zeros(7))
+    mu: float = 0.0
+    seed: int = 0
+    rrd: str | None = None
+
+    def __post_init__(self) -> None:
+        if self.reason not in REASONS:
+            raise TrialError(f"TrialResult.reason must be one of {REASONS}, got {self.reason!r}")
+        if self.success != (self.reason == "held"):
+            raise TrialError(f"success={self.success} contradicts reason {self.reason!r}")
+        pose = np.asarray(self.final_pose, dtype=float).reshape(-1)
+        if pose.shape != (7,):
+            raise TrialError(f"final_pose must be (7,), got {pose.shape}")
+        object.__setattr__(self, "final_pose", pose)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict."""
+        out = {k: getattr(self, k) for k in self.__dataclass_fields__}
+        out["final_pose"] = self.final_pose.tolist()
+        for k in ("displacement", "rotation", "sim_time", "wall_time", "mass", "force_limit"):
+            out[k] = float(out[k])
+        return out
+
+
+class ScriptedPolicy:
+    """The trial's motion as a function of time: closing, lift, shake (ramped), hold.
+
+    The shake's phases and rotation axis are drawn from ``seed``.
+    """
+
+    def __init__(self, targets: np.ndarray, config: TrialConfig, seed: int = 0) -> None:
+        self.targets = np.asarray(targets, dtype=float)
+        self.config = config
+        self.phases = config.phases
+        rng = np.random.default_rng(seed)
+        self.phase = rng.uniform(0.0, 2.0 * np.pi, size=4)
+        axis = rng.normal(size=3)
+        self.axis = axis / np.linalg.norm(axis)
+
+    def __call__(self, t: float) -> np.ndarray:
+        """Action (n + 6,) for GraspEnv at time ``t``."""
+        c, p = self.config, self.phases
+        fingers = self.targets * _smooth(t / c.close_time)
+        offset = np.zeros(3)
+        offset[2] = c.lift_height * _smooth((t - p.lift[0]) / c.lift_time)
+        rotvec = np.zeros(3)
+        s0, s1 = p.shake
+        if s0 <= t <= s1 and c.shake_time > 0:
+            ramp = max(c.shake_ramp, 1e-9)
+            envelope = _smooth((t - s0) / ramp) * _smooth((s1 - t) / ramp)
+            w = 2.0 * np.pi * c.shake_frequency * (t - s0)
+            offset += envelope * c.shake_amplitude * np.sin(w + self.phase[:3])
+            rotvec = envelope * c.shake_rotation * math.sin(w + self.phase[3]) * self.axis
+        return np.concatenate([fingers, offset, rotvec])
+
+
+def _smooth(u: float) -> float:
+    """Minimum-jerk ramp from 0 (u <= 0) to 1 (u >= 1)."""
+    u = min(max(u, 0.0), 1.0)
+    return u * u * u * (10.0 + u * (-15.0 + 6.0 * u))
+
+
+def run_trial(
+    mesh_or_path: Any,
+    contacts: Any,
+    normals: Any,
+    *,
+    mu: float = 0.5,
+    seed: int = 0,
+    config: TrialConfig | None = None,
+    rrd: str | PathLike[str] | None = None,
+) -> TrialResult:
+    """Execute a grasp in MuJoCo: close, lift, shake, hold; score it.
+
+    Parameters
+    ----------
+    mesh_or_path
+        The object (anything ``handlegrasp.load_mesh`` takes), in units of ``config.scale``.
+    contacts, normals : (n, 3) float
+        The grasp in the mesh's coordinates; normals point OUT of the object.
+    mu
+        Friction coefficient of object and fingertips (the planner's mu).
+    seed
+        Draws the shake's phases and axis (and the contact noise ``config.seed_perturbation``).
+    config
+        Every number of the trial (:class:`~envs.config.TrialConfig`).
+    rrd
+        Write a rerun recording of the trial to this path.
+
+    Raises
+    ------
+    TrialError
+        Bad contacts/normals (shape, NaN, farther than ``surface_tolerance`` from the surface),
+        bad mu or an uncompilable scene.
+    """
+    start = time.perf_counter()
+    config = config or TrialConfig()
+    if not isinstance(seed, int | np.integer):
+        raise TrialError(f"seed must be an int, got {seed!r}")
+    rng = np.random.default_rng(int(seed))
+    c = contacts
+    if config.seed_perturbation > 0:
+        c, _ = check_grasp(contacts, normals)
+        c = c + rng.normal(scale=config.seed_perturbation / config.scale, size=c.shape)
+    env = GraspEnv(mesh_or_path, c, normals, mu=mu, config=config)
+    scene = env.scene
+    recorder = None
+    if rrd is not None:
+        from envs.replay import TrialRecorder
+
+        recorder = TrialRecorder(rrd, scene, config)
+    ts = env.reset()
+    base = {
+        "n_hulls": scene.n_hulls, "fallback": scene.decomposition.fallback,
+        "decomposition": scene.decomposition.info(), "n_fingers": scene.n_fingers,
+        "mass": scene.mass, "force_limit": scene.hand.force_limit, "mu": float(mu),
+        "seed": int(seed), "rrd": None if rrd is None else str(rrd),
+    }
+
+    def finish(reason: str, lifted: bool, disp: float, rot: float, fingers: int) -> TrialResult:
+        obs = env._observation()  # noqa: SLF001
+        result = TrialResult(
+            success=reason == "held", lifted=lifted, reason=reason, displacement=disp,
+            rotation=rot, sim_time=env.time, wall_time=time.perf_counter() - start,
+            fingers_at_lift=fingers,
+            final_pose=np.r_[obs["object_pos"], obs["object_quat"]], **base,
+        )
+        if recorder is not None:
+            recorder.finish(result)
+        return result
+
+    if recorder is not None:
+        recorder.log(env)
+    if (env.penetrations() > config.penetration_tolerance).any():
+        return finish("penetration_at_start", False, 0.0, 0.0, 0)
+
+    policy = ScriptedPolicy(scene.finger_targets, config, seed)
+    phases = config.phases
+    thr_d, thr_r = config.max_displacement, config.max_rotation
+    ref0 = ref = None
+    lifted = False
+    max_d = max_r = 0.0
+    fingers_at_lift = 0
+    lost_since: float | None = None
+    dt = config.steps_per_control * config.timestep
+    while not ts.last():
+        ts = env.step(policy(env.time + dt))
+        t = env.time
+        if recorder is not None:
+            recorder.log(env)
+        if env.unstable:
+            return finish("unstable", lifted, max_d, max_r, fingers_at_lift)
+        touching = env.fingers_in_contact()
+        obs = ts.observation
+        pose = _relative_pose(obs)
+        if ref0 is None and t >= phases.gravity_on - 1e-9:
+            if not touching.any():
+                return finish("no_contact", False, 0.0, 0.0, 0)
+            ref0 = pose
+        if ref0 is not None and ref is None and t >= phases.lift[0] - 1e-9:
+            d0, r0 = _pose_error(ref0, pose)
+            fingers_at_lift = int(touching.sum())
+            if d0 > thr_d or r0 > thr_r or not touching.any():
+                return finish("slipped_on_lift", False, d0, r0, fingers_at_lift)
+            ref = pose
+        if ref is None:
+            continue
+        d, r = _pose_error(ref, pose)
+        max_d, max_r = max(max_d, d), max(max_r, r)
+        held = d <= thr_d and r <= thr_r and touching.any()
+        if not lifted and t >= phases.lift[1] - 1e-9:
+            if not held:
+                return finish("slipped_on_lift", False, max_d, max_r, fingers_at_lift)
+            lifted = True
+        # early stop: nothing touches a displaced object; it is falling and cannot come back
+        if touching.any() or d <= thr_d:
+            lost_since = None
+        elif lost_since is None:
+            lost_since = t
+        elif t - lost_since >= config.lost_time:
+            reason = "dropped_on_shake" if lifted else "slipped_on_lift"
+            return finish(reason, lifted, max_d, max_r, fingers_at_lift)
+    d, r = _pose_error(ref, _relative_pose(ts.observation)) if ref is not None else (0.0, 0.0)
+    held = d <= thr_d and r <= thr_r and env.fingers_in_contact().any()
+    return finish("held" if held else "dropped_on_shake", lifted, max_d, max_r, fingers_at_lift)
+
+
+def _quat_to_mat(q: np.ndarray) -> np.ndarray:
+    w, x, y, z = q / np.linalg.norm(q)
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+    ])
+
+
+def _relative_pose(obs: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """Object centre of mass (3,) and rotation (3, 3) in the hand base frame."""
+    rh = _quat_to_mat(obs["hand_quat"])
+    ro = _quat_to_mat(obs["object_quat"])
+    return rh.T @ (obs["object_com"] - obs["hand_pos"]), rh.T @ ro
+
+
+def _pose_error(
+    a: tuple[np.ndarray, np.ndarray], b: tuple[np.ndarray, np.ndarray]
+) -> tuple[float, float]:
+    """Distance (m) and rotation angle (rad) between two relative poses."""
+    d = float(np.linalg.norm(a[0] - b[0]))
+    cos = (np.trace(a[1].T @ b[1]) - 1.0) / 2.0
+    return d, float(np.arccos(np.clip(cos, -1.0, 1.0)))

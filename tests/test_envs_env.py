@@ -1,0 +1,102 @@
+"""GraspEnv is a well-behaved dm_env.Environment (dm_control's suite checks, on our scene)."""
+
+from __future__ import annotations
+
+import dm_env
+import numpy as np
+import pytest
+
+import envs
+from envs import examples
+from handlegrasp.errors import TrialError
+
+# Steps of a short episode: enough to close the fingers and switch gravity on.
+SHORT_STEPS = 80
+# Closing on the box pinch, each finger presses with the force limit (15 N) within a few percent
+# once the squeeze has settled (the actuator saturates; contact softness takes the rest).
+SQUEEZE_FORCE = 15.0  # N
+SQUEEZE_FORCE_TOL = 1.5  # N
+
+
+@pytest.fixture(scope="module")
+def env(tmp_path_factory: pytest.TempPathFactory) -> envs.GraspEnv:
+    config = envs.TrialConfig(cache_dir=str(tmp_path_factory.mktemp("coacd")))
+    contacts, normals = examples.box_pinch()
+    return envs.GraspEnv(examples.box(), contacts, normals, mu=0.8, config=config)
+
+
+def _check_against_spec(obs: dict, spec: dict) -> None:
+    assert set(obs) == set(spec)
+    for k, s in spec.items():
+        s.validate(obs[k])
+        assert np.isfinite(obs[k]).all(), k
+
+
+def test_reset_and_step_follow_the_specs(env: envs.GraspEnv) -> None:
+    ts = env.reset()
+    assert ts.first() and ts.reward is None
+    _check_against_spec(ts.observation, env.observation_spec())
+    spec = env.action_spec()
+    assert spec.shape == (env.scene.n_fingers + 6,)
+    action = np.zeros(spec.shape)
+    for _ in range(SHORT_STEPS):
+        ts = env.step(action)
+        assert ts.mid()
+        _check_against_spec(ts.observation, env.observation_spec())
+        assert ts.reward in (0.0, 1.0) and ts.discount == 1.0
+
+
+def test_closing_fingers_squeeze_with_the_force_limit(env: envs.GraspEnv) -> None:
+    env.reset()
+    action = np.r_[env.scene.finger_targets, np.zeros(6)]
+    for _ in range(SHORT_STEPS):
+        ts = env.step(action)
+    force = ts.observation["fingertip_force"]
+    np.testing.assert_allclose(force, SQUEEZE_FORCE, atol=SQUEEZE_FORCE_TOL)
+    assert ts.reward == 1.0
+    assert ts.observation["gravity"] == 1.0  # past config.phases.gravity_on
+
+
+def test_episode_ends_at_the_trial_duration(env: envs.GraspEnv) -> None:
+    ts = env.reset()
+    policy = envs.ScriptedPolicy(env.scene.finger_targets, env.config, seed=0)
+    steps = 0
+    while not ts.last():
+        ts = env.step(policy(env.time + env.config.control_dt))
+        steps += 1
+    assert ts.discount == 1.0  # a time limit, not a failure
+    assert env.time == pytest.approx(env.config.duration, abs=env.config.control_dt)
+    assert steps == pytest.approx(env.config.duration / env.config.control_dt, abs=1)
+
+
+def test_reset_restores_the_same_start(env: envs.GraspEnv) -> None:
+    first = env.reset().observation
+    for _ in range(10):
+        env.step(np.r_[env.scene.finger_targets, 0.01, 0.0, 0.0, 0.0, 0.0, 0.1])
+    again = env.reset().observation
+    for k in first:
+        np.testing.assert_array_equal(first[k], again[k])
+    assert env.time == 0.0
+
+
+def test_bad_action_raises(env: envs.GraspEnv) -> None:
+    env.reset()
+    with pytest.raises(TrialError, match="action must be"):
+        env.step(np.zeros(3))
+    with pytest.raises(TrialError, match="finite"):
+        env.step(np.full(env.scene.n_fingers + 6, np.nan))
+
+
+def test_env_without_task_says_what_to_do() -> None:
+    with pytest.raises(TrialError, match="reset"):
+        envs.GraspEnv().reset()
+
+
+def test_is_a_dm_env() -> None:
+    assert issubclass(envs.GraspEnv, dm_env.Environment)
+
+
+def test_star_import_is_clean() -> None:
+    namespace: dict = {}
+    exec("from envs import *", namespace)  # noqa: S102
+    assert set(envs.__all__) <= set(namespace)

@@ -1,0 +1,127 @@
+"""Bad input to the harness fails loudly; CoACD runs cached, in a child, with a fallback."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import envs
+from envs import examples
+from envs.decompose import decompose, simplify
+from handlegrasp.errors import DecompositionError, InputError, TrialError
+
+# Contacts farther than this from the surface are refused (issue 7: "more than 1 cm off").
+SURFACE_TOLERANCE = 0.01  # m
+# A CoACD attempt given this little time cannot finish: the child is killed and we fall back.
+IMPOSSIBLE_TIMEOUT = 1e-3  # s
+
+
+@pytest.fixture(scope="module")
+def config(tmp_path_factory: pytest.TempPathFactory) -> envs.TrialConfig:
+    return envs.TrialConfig(cache_dir=str(tmp_path_factory.mktemp("coacd")))
+
+
+def _pinch():
+    return examples.box_pinch()
+
+
+def test_contact_off_the_surface_is_refused(config) -> None:
+    contacts, normals = _pinch()
+    contacts = contacts.copy()
+    contacts[1, 0] += SURFACE_TOLERANCE * 1.5  # 1.5 cm out from the +x face
+    with pytest.raises(TrialError, match=r"contacts \[1\].*within 0.01"):
+        envs.run_trial(examples.box(), contacts, normals, config=config)
+
+
+def test_contact_just_off_the_surface_is_accepted(config) -> None:
+    contacts, normals = _pinch()
+    contacts = contacts + normals * SURFACE_TOLERANCE * 0.5
+    env = envs.GraspEnv(examples.box(), contacts, normals, mu=0.8, config=config)
+    env.reset()
+    assert (env.penetrations() == 0).all()
+
+
+@pytest.mark.parametrize(
+    ("contacts", "normals", "message"),
+    [
+        (np.full((4, 3), np.nan), np.ones((4, 3)), "NaN"),
+        (np.zeros((4, 3)), np.ones((3, 3)), "normals must have the contacts' shape"),
+        (np.zeros((4, 2)), np.ones((4, 2)), r"\(n, 3\)"),
+        (np.zeros((0, 3)), np.zeros((0, 3)), r"n >= 1"),
+        (np.zeros((2, 3)), np.zeros((2, 3)), "non-zero"),
+        ([["a", "b", "c"]], [[1, 0, 0]], "numeric"),
+    ],
+)
+def test_malformed_grasps_raise_trial_error(contacts, normals, message, config) -> None:
+    with pytest.raises(TrialError, match=message):
+        envs.run_trial(examples.box(), contacts, normals, config=config)
+
+
+def test_trial_error_is_a_value_error() -> None:
+    assert issubclass(TrialError, ValueError) and issubclass(TrialError, InputError)
+
+
+@pytest.mark.parametrize("mu", [0.0, -1.0, math.nan])
+def test_bad_mu_raises(mu, config) -> None:
+    contacts, normals = _pinch()
+    with pytest.raises(TrialError, match="mu"):
+        envs.run_trial(examples.box(), contacts, normals, mu=mu, config=config)
+
+
+@pytest.mark.parametrize(
+    "changes",
+    [{"timestep": 0.0}, {"control_dt": 0.001}, {"mass": -1.0}, {"up": (0.0, 0.0, 0.0)},
+     {"shake_ramp": 2.0}, {"density": math.inf}, {"coacd_attempts": 0}],
+)
+def test_bad_config_raises(changes) -> None:
+    with pytest.raises(TrialError, match="TrialConfig"):
+        envs.TrialConfig(**changes)
+
+
+def test_missing_mesh_file_raises_input_error(tmp_path, config) -> None:
+    contacts, normals = _pinch()
+    with pytest.raises(InputError):
+        envs.run_trial(tmp_path / "nope.stl", contacts, normals, config=config)
+
+
+def test_decomposition_is_cached_and_keyed_by_parameters(config) -> None:
+    mesh = examples.mug()
+    first = decompose(mesh, config)
+    again = decompose(mesh, config)
+    assert first.method == "coacd" and not first.fallback and first.n_hulls >= 2
+    assert again.cached and again.key == first.key and again.n_hulls == first.n_hulls
+    for a, b in zip(first.vertices, again.vertices, strict=True):
+        np.testing.assert_array_equal(a, b)
+    other = decompose(mesh, config.replace(coacd_threshold=0.2))
+    assert other.key != first.key and not other.cached
+
+
+def test_failing_coacd_falls_back_to_the_hull_and_says_so(tmp_path) -> None:
+    cfg = envs.TrialConfig(cache_dir=str(tmp_path), coacd_timeout=IMPOSSIBLE_TIMEOUT)
+    dec = decompose(examples.box(), cfg)
+    assert dec.fallback and dec.method == "convex_hull" and dec.n_hulls == 1
+    assert dec.attempts == cfg.coacd_attempts and len(dec.errors) == cfg.coacd_attempts
+    assert all("timed out" in e for e in dec.errors)
+    # the fallback is recorded in the trial result too, never silent
+    contacts, normals = _pinch()
+    r = envs.run_trial(examples.box(), contacts, normals, mu=0.8, config=cfg)
+    assert r.fallback and r.decomposition["method"] == "convex_hull" and r.decomposition["errors"]
+
+
+def test_failing_coacd_without_fallback_raises(tmp_path) -> None:
+    cfg = envs.TrialConfig(
+        cache_dir=str(tmp_path), coacd_timeout=IMPOSSIBLE_TIMEOUT, allow_fallback=False
+    )
+    with pytest.raises(DecompositionError, match="timed out"):
+        decompose(examples.box(), cfg)
+
+
+def test_simplify_caps_the_face_count() -> None:
+    import trimesh
+
+    dense = trimesh.creation.icosphere(subdivisions=5)  # 20480 faces
+    small = simplify(dense, 2000)
+    assert 0 < len(small.faces) <= 2000
+    assert np.allclose(small.extents, dense.extents, rtol=0.1)

@@ -1,0 +1,128 @@
+"""Physical outcomes of the lift-and-shake trial (issue 7) on a box and a mug-like mesh."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import trimesh
+
+import envs
+from envs import examples
+
+# A held object still sits where it sat in the hand: well inside the 3 cm / 30 degree success
+# limits. Measured here: ~1.5 mm and < 1 degree for the box pinch, ~1 cm and ~7 degrees for the
+# mug's handle (the handle is pinched 6 cm from the mug's centre of mass, so it swings a little).
+HELD_BOX_DISPLACEMENT = 0.01  # m
+HELD_BOX_ROTATION = np.radians(5.0)
+HELD_MUG_DISPLACEMENT = 0.02  # m
+HELD_MUG_ROTATION = np.radians(15.0)
+# Determinism: MuJoCo is deterministic on one machine, so the same seed gives the same final pose
+# to rounding (no tolerance for chaos is needed; 1e-9 m only absorbs float printing).
+SAME_SEED_POSE = 1e-9
+# A fingertip starts `standoff` (4 mm) outside the surface; the clearance search may place it a
+# little farther where a hull bulges, never closer. Allow 0.1 mm for the mesh's own facets.
+START_CLEARANCE_SLACK = 1e-4  # m
+# The pinch with mu = 0.02 can carry at most 4 x 15 N x 0.02 = 1.2 N < the box's weight 2.1 N.
+SLIPPERY_MU = 0.02
+GRIPPY_MU = 0.8
+
+
+@pytest.fixture(scope="module")
+def config(tmp_path_factory: pytest.TempPathFactory) -> envs.TrialConfig:
+    return envs.TrialConfig(cache_dir=str(tmp_path_factory.mktemp("coacd")))
+
+
+@pytest.fixture(scope="module")
+def box() -> trimesh.Trimesh:
+    return examples.box()
+
+
+@pytest.fixture(scope="module")
+def pinch_result(box: trimesh.Trimesh, config: envs.TrialConfig) -> envs.TrialResult:
+    contacts, normals = examples.box_pinch()
+    return envs.run_trial(box, contacts, normals, mu=GRIPPY_MU, seed=0, config=config)
+
+
+def test_box_pinch_holds_through_lift_and_shake(pinch_result: envs.TrialResult) -> None:
+    r = pinch_result
+    assert r.success and r.lifted and r.reason == "held"
+    assert r.displacement < HELD_BOX_DISPLACEMENT
+    assert r.rotation < HELD_BOX_ROTATION
+    assert r.sim_time == pytest.approx(envs.TrialConfig().duration, abs=0.01)
+    assert r.fingers_at_lift == 4
+    assert r.n_hulls >= 1 and not r.fallback
+    assert r.force_limit == pytest.approx(15.0)  # max(15 N, 4 m g) with m = 0.216 kg
+    assert r.mass == pytest.approx(0.06 * 0.06 * 0.12 * 500.0, rel=1e-6)
+
+
+def test_box_pinch_follows_the_hand_up(pinch_result: envs.TrialResult) -> None:
+    # the box ends about lift_height above where it started (the hand's target is back at rest)
+    assert pinch_result.final_pose[2] == pytest.approx(envs.TrialConfig().lift_height, abs=0.01)
+
+
+def test_four_fingers_on_one_face_drop_the_box(box, config) -> None:
+    contacts, normals = examples.box_one_face()
+    r = envs.run_trial(box, contacts, normals, mu=GRIPPY_MU, seed=0, config=config)
+    assert not r.success and not r.lifted
+    assert r.reason in ("no_contact", "slipped_on_lift")
+
+
+def test_slippery_pinch_drops_the_box(box, config) -> None:
+    contacts, normals = examples.box_pinch()
+    r = envs.run_trial(box, contacts, normals, mu=SLIPPERY_MU, seed=0, config=config)
+    assert not r.success and not r.lifted
+    assert r.reason == "slipped_on_lift"
+
+
+def test_same_seed_same_outcome_and_pose(box, config, pinch_result) -> None:
+    contacts, normals = examples.box_pinch()
+    again = envs.run_trial(box, contacts, normals, mu=GRIPPY_MU, seed=0, config=config)
+    assert again.reason == pinch_result.reason
+    np.testing.assert_allclose(again.final_pose, pinch_result.final_pose, atol=SAME_SEED_POSE)
+    assert again.displacement == pytest.approx(pinch_result.displacement, abs=SAME_SEED_POSE)
+
+
+def test_other_seed_shakes_differently_but_still_holds(box, config, pinch_result) -> None:
+    contacts, normals = examples.box_pinch()
+    other = envs.run_trial(box, contacts, normals, mu=GRIPPY_MU, seed=1, config=config)
+    assert other.success
+    assert not np.allclose(other.final_pose, pinch_result.final_pose, atol=1e-7)
+
+
+@pytest.mark.parametrize("grasp", ["box", "mug"])
+def test_no_fingertip_starts_in_penetration(grasp: str, config) -> None:
+    if grasp == "box":
+        mesh = examples.box()
+        contacts, normals = examples.box_pinch()
+    else:
+        mesh = examples.mug()
+        contacts, normals = examples.mug_handle_grasp(mesh)
+    env = envs.GraspEnv(mesh, contacts, normals, mu=GRIPPY_MU, config=config)
+    env.reset()
+    assert (env.penetrations() == 0).all()
+    assert not env.fingers_in_contact().any()
+    centres = env.data.geom_xpos[env.scene.tip_geoms]
+    outside = -trimesh.proximity.signed_distance(mesh, centres)  # > 0 outside
+    assert (outside >= env.scene.hand.radius + config.standoff - START_CLEARANCE_SLACK).all()
+
+
+def test_fingertip_that_cannot_start_clear_is_reported(config) -> None:
+    # a contact on the mug's wall inside the handle's loop, pointing at the handle: the 1 cm
+    # fingertip cannot fit between wall and handle
+    mesh = examples.mug()
+    point, _, face = trimesh.proximity.closest_point(mesh, np.array([[examples.MUG_RADIUS, 0, 0]]))
+    r = envs.run_trial(mesh, point, mesh.face_normals[face], mu=GRIPPY_MU, config=config)
+    assert r.reason == "penetration_at_start" and not r.success and r.sim_time == 0.0
+
+
+def test_mug_held_by_its_handle(config) -> None:
+    mesh = examples.mug()
+    contacts, normals = examples.mug_handle_grasp(mesh)
+    # the computed contacts really are on the handle, pinching it from both sides
+    assert (contacts[:, 0] > examples.MUG_RADIUS + 0.01).all()
+    assert np.allclose(np.abs(normals[:, 1]), 1.0, atol=0.1)
+    r = envs.run_trial(mesh, contacts, normals, mu=GRIPPY_MU, seed=0, config=config)
+    assert r.success and r.reason == "held", r
+    assert r.displacement < HELD_MUG_DISPLACEMENT
+    assert r.rotation < HELD_MUG_ROTATION
+    assert r.n_hulls >= 2  # CoACD split body and handle
