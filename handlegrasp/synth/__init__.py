@@ -21,6 +21,15 @@ from handlegrasp.synth.objects import (
     template_spec,
     transformed,
 )
+from handlegrasp.synth.novel import (
+    HOLDOUT,
+    NOVEL,
+    ROOMS,
+    make_novel,
+    novel_dataset,
+    novel_spec,
+    novel_specs,
+)
 from handlegrasp.synth.templates import TEMPLATES
 from handlegrasp.synth.weld import weld
 
@@ -39,4 +48,11 @@ __all__ = [
     "transformed",
     "random_pose",
     "weld",
+    "NOVEL",
+    "HOLDOUT",
+    "ROOMS",
+    "novel_spec",
+    "make_novel",
+    "novel_specs",
+    "novel_dataset",
 ]
