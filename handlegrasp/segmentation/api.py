@@ -1,0 +1,183 @@
+"""``segment(mesh, method=...)``: the segmenter registry and the watershed segmenter.
+
+A segmenter is a class with the options as constructor arguments and ``__call__(mesh)`` that
+returns one label per face. A new method is one class and one ``@register`` line.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from handlegrasp.errors import InputError, SegmentationError, choices
+from handlegrasp.segmentation.adjacency import MeshGraph, face_adjacency
+from handlegrasp.segmentation.curvature import Curvature, HeatSmoother, curvature
+from handlegrasp.segmentation.merge import merge_regions
+from handlegrasp.segmentation.metrics import relabel
+from handlegrasp.segmentation.watershed import vertex_to_face_labels, watershed
+
+__all__ = [
+    "Segmenter",
+    "WatershedSegmenter",
+    "SEGMENTERS",
+    "register",
+    "segmenter",
+    "segment",
+    "boundary_height",
+]
+
+SEGMENTERS: dict[str, type[Segmenter]] = {}
+
+
+def register(name: str) -> Callable[[type[Segmenter]], type[Segmenter]]:
+    """Class decorator adding a :class:`Segmenter` to :data:`SEGMENTERS` under ``name``."""
+
+    def add(cls: type[Segmenter]) -> type[Segmenter]:
+        SEGMENTERS[name] = cls
+        cls.name = name
+        return cls
+
+    return add
+
+
+class Segmenter(ABC):
+    """Cuts a mesh into parts: one label 0..k-1 per face, faces as given."""
+
+    name: str = ""
+
+    def __call__(self, mesh: object) -> NDArray[np.int64]:
+        """Labels (n_faces,) int, 0..k-1, for the faces of ``mesh`` in their given order.
+
+        ``mesh`` is a ``trimesh.Trimesh`` or anything with ``vertices`` (n, 3) and
+        ``faces`` (m, 3).
+        """
+        graph = MeshGraph.from_mesh(mesh)
+        if len(graph.faces) < 4 or float(graph.face_areas.sum()) <= 0.0:
+            return np.zeros(len(graph.faces), dtype=np.int64)
+        labels = np.asarray(self.segment_graph(graph), dtype=np.int64)
+        if labels.shape != (len(graph.faces),):
+            raise SegmentationError(
+                f"{type(self).__name__} returned {labels.shape} labels for {len(graph.faces)} faces"
+            )
+        return relabel(labels)
+
+    @abstractmethod
+    def segment_graph(self, graph: MeshGraph) -> NDArray[np.int64]:
+        """Face labels (m,) for a welded mesh graph (faces in the input order)."""
+
+
+def boundary_height(c: Curvature) -> NDArray[np.float64]:
+    """How strongly each vertex marks a part boundary, dimensionless, (n,).
+
+    ``-k_min * radius`` clipped at 0, where ``k_min = H - sqrt(H^2 - K)`` is the smaller
+    principal curvature: positive exactly where the vertex is concave in some direction, that is
+    hyperbolic (K < 0) or concave (H < 0), the paper's two kinds of boundary vertex (the minima
+    rule of Hoffman and Richards).
+    """
+    h, k = c.mean, c.gaussian
+    kmin = h - np.sqrt(np.maximum(h * h - k, 0.0))
+    return np.maximum(-kmin, 0.0) * c.radius
+
+
+@register("watershed")
+@dataclass(frozen=True)
+class WatershedSegmenter(Segmenter):
+    """Curvature + concaveness watershed with region merging (paper III.B).
+
+    Parameters
+    ----------
+    radius : neighbourhood radius as a fraction of the bounding diagonal
+    threshold : boundary height above which a vertex is a boundary (not inner) vertex
+    slope : how much flooding slows on high ground during plateau erosion
+    min_strength : boundaries weaker than this, on average, are merged away
+    contrast : a boundary counts by how much it rises above its regions' mean height
+    min_area : parts smaller than this fraction of the area join a neighbour
+    max_parts : at most this many parts (None: no limit)
+    """
+
+    radius: float = 0.03
+    threshold: float = 0.1
+    slope: float = 10.0
+    min_strength: float = 0.1
+    contrast: float = 1.0
+    min_area: float = 0.02
+    max_parts: int | None = None
+
+    def __post_init__(self) -> None:
+        for field in ("radius", "threshold", "slope", "min_area", "contrast"):
+            value = getattr(self, field)
+            if not np.isfinite(value) or value < 0:
+                raise InputError(f"{field} must be a finite number >= 0, got {value!r}")
+        if not 0 < self.radius < 1:
+            raise InputError(f"radius is a fraction of the diagonal in (0, 1), got {self.radius}")
+        if not self.min_area < 1:
+            raise InputError(f"min_area is a fraction of the area in [0, 1), got {self.min_area}")
+        if self.max_parts is not None and (
+            int(self.max_parts) != self.max_parts or self.max_parts < 1
+        ):
+            raise InputError(
+                f"max_parts must be a positive integer or None, got {self.max_parts!r}"
+            )
+
+    def segment_graph(self, graph: MeshGraph) -> NDArray[np.int64]:
+        """Face labels (m,) for a welded mesh graph."""
+        smoother = HeatSmoother(graph, self.radius * graph.diagonal)
+        height = boundary_height(curvature(graph, smoother))
+        vertex_labels = watershed(graph, height, self.threshold, self.slope)
+        labels = vertex_to_face_labels(graph.faces, vertex_labels)
+        pairs, edges = face_adjacency(graph.faces)
+        v = graph.vertices
+        length = np.linalg.norm(v[edges[:, 0]] - v[edges[:, 1]], axis=1)
+        strength = 0.5 * (height[edges[:, 0]] + height[edges[:, 1]])
+        return merge_regions(
+            labels,
+            graph.face_areas,
+            pairs,
+            length,
+            strength,
+            min_strength=self.min_strength,
+            min_area=self.min_area,
+            max_parts=self.max_parts,
+            face_level=height[graph.faces].mean(axis=1),
+            contrast=self.contrast,
+        )
+
+
+def segmenter(method: str = "watershed", **opts: object) -> Segmenter:
+    """The registered segmenter ``method`` built with ``opts``; raises InputError if unknown."""
+    _load_builtin()
+    try:
+        cls = SEGMENTERS[method]
+    except (KeyError, TypeError):
+        raise InputError(
+            f"unknown segmentation method {method!r}; valid: {choices(sorted(SEGMENTERS))}"
+        ) from None
+    try:
+        return cls(**opts)
+    except TypeError as exc:
+        raise InputError(f"bad options for segmentation method {method!r}: {exc}") from None
+
+
+def segment(mesh: object, method: str = "watershed", **opts: object) -> NDArray[np.int64]:
+    """Cut a mesh into parts.
+
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh or anything with ``vertices`` (n, 3) and ``faces`` (m, 3)
+    method : a name in :data:`SEGMENTERS` ("watershed", the default, or "coacd")
+    **opts : the segmenter's options (see its class)
+
+    Returns
+    -------
+    (m,) int labels 0..k-1, one per face in the given order.
+    """
+    return segmenter(method, **opts)(mesh)
+
+
+def _load_builtin() -> None:
+    # coacd_parts registers itself; imported here, not at package import, to keep import light.
+    import handlegrasp.segmentation.coacd_parts  # noqa: F401

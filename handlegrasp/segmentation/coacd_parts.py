@@ -1,0 +1,194 @@
+"""CoACD variant: approximate convex parts mapped back to faces and merged into meaningful parts.
+
+CoACD (Wei et al., SIGGRAPH 2022) cuts a solid into nearly convex pieces; a handle usually
+becomes a few pieces, the body one or more. Each input face takes the piece whose hull it lies
+deepest inside; neighbouring pieces are then merged on the same cut-cost and size criteria as
+the watershed (:mod:`handlegrasp.segmentation.merge`), or down to ``max_parts``.
+
+CoACD can abort the whole process with a C++ assertion on some meshes and its time grows
+steeply with face count, so it runs in a child process (``python -m
+handlegrasp.segmentation._coacd_child``) with a time limit, on a copy simplified
+by vertex clustering to about ``max_faces`` faces.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import subprocess
+import sys
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import NDArray
+
+from handlegrasp.errors import DecompositionError, InputError, MissingExtraError
+from handlegrasp.segmentation.adjacency import MeshGraph, face_adjacency
+from handlegrasp.segmentation.api import Segmenter, boundary_height, register
+from handlegrasp.segmentation.curvature import HeatSmoother, curvature
+from handlegrasp.segmentation.merge import merge_regions
+
+__all__ = ["CoacdSegmenter", "cluster_simplify", "run_coacd", "assign_to_hulls"]
+
+
+def cluster_simplify(
+    vertices: NDArray[np.float64], faces: NDArray[np.int64], max_faces: int
+) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+    """Vertex-clustering simplification to roughly ``max_faces`` faces.
+
+    Vertices in one cell of a uniform grid become their mean; faces that collapse are dropped.
+    Returns ``(vertices (n', 3), faces (m', 3))``; the input itself when already small enough.
+    """
+    if len(faces) <= max_faces:
+        return vertices, faces
+    tri = vertices[faces]
+    area = 0.5 * np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1)
+    cell = float(np.sqrt(2.5 * area.sum() / max_faces))
+    out_v, out_f = vertices, faces
+    for _ in range(6):
+        key = np.floor((vertices - vertices.min(axis=0)) / cell).astype(np.int64)
+        _, inv = np.unique(key, axis=0, return_inverse=True)
+        inv = inv.ravel()
+        cnt = np.bincount(inv)
+        v = np.stack([np.bincount(inv, weights=vertices[:, d]) for d in range(3)], axis=1)
+        v /= cnt[:, None]
+        f = inv[faces]
+        ok = (f[:, 0] != f[:, 1]) & (f[:, 1] != f[:, 2]) & (f[:, 2] != f[:, 0])
+        f = np.unique(f[ok], axis=0)
+        out_v, out_f = v, f
+        if len(f) <= max_faces:
+            break
+        cell *= 1.3
+    return out_v, out_f
+
+
+def run_coacd(
+    vertices: NDArray[np.float64],
+    faces: NDArray[np.int64],
+    *,
+    threshold: float = 0.05,
+    max_hulls: int = -1,
+    seed: int = 0,
+    timeout: float = 120.0,
+) -> list[tuple[NDArray[np.float64], NDArray[np.int64]]]:
+    """CoACD's convex hulls of a mesh, computed in a child process with a time limit.
+
+    Returns a list of ``(vertices (k, 3), faces (j, 3))``. Raises DecompositionError when the
+    child crashes, times out or fails; MissingExtraError when coacd is not installed.
+    """
+    if importlib.util.find_spec("coacd") is None:
+        raise MissingExtraError("method='coacd' needs the coacd package: pip install coacd")
+    with tempfile.TemporaryDirectory(prefix="handlegrasp-coacd-") as tmp:
+        src, dst = Path(tmp) / "in.npz", Path(tmp) / "out.npz"
+        np.savez(
+            src,
+            vertices=np.asarray(vertices, dtype=np.float64),
+            faces=np.asarray(faces, dtype=np.int32),
+            threshold=threshold,
+            max_hulls=max_hulls,
+            seed=seed,
+        )
+        cmd = [sys.executable, "-m", "handlegrasp.segmentation._coacd_child", str(src), str(dst)]
+        try:
+            done = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+        except subprocess.TimeoutExpired:
+            raise DecompositionError(
+                f"CoACD took longer than {timeout:g} s on {len(faces)} faces"
+            ) from None
+        if done.returncode != 0 or not dst.exists():
+            tail = (done.stderr or "").strip().splitlines()[-1:] or ["no message"]
+            raise DecompositionError(
+                f"CoACD's process failed (exit code {done.returncode}) on {len(faces)} faces: "
+                f"{tail[0]}"
+            )
+        with np.load(dst) as out:
+            hulls = [(out[f"v{i}"], out[f"f{i}"]) for i in range(len(out.files) // 2)]
+    if not hulls:
+        raise DecompositionError("CoACD returned no convex parts")
+    return hulls
+
+
+def assign_to_hulls(
+    points: NDArray[np.float64], hulls: list[tuple[NDArray[np.float64], NDArray[np.int64]]]
+) -> NDArray[np.int64]:
+    """Index of the hull each point lies deepest inside (least outside), (n,) int."""
+    from scipy.spatial import ConvexHull, QhullError
+
+    best = np.full(len(points), np.inf)
+    owner = np.zeros(len(points), dtype=np.int64)
+    for index, (hv, _) in enumerate(hulls):
+        try:
+            eq = ConvexHull(hv).equations  # (planes, 4): n . x + d <= 0 inside
+        except (QhullError, ValueError):
+            continue
+        for start in range(0, len(points), 20000):
+            p = points[start : start + 20000]
+            depth = (p @ eq[:, :3].T + eq[:, 3]).max(axis=1)
+            sl = slice(start, start + len(p))
+            better = depth < best[sl]
+            best[sl] = np.where(better, depth, best[sl])
+            owner[sl] = np.where(better, index, owner[sl])
+    return owner
+
+
+@register("coacd")
+@dataclass(frozen=True)
+class CoacdSegmenter(Segmenter):
+    """CoACD convex parts, merged into meaningful parts.
+
+    Parameters
+    ----------
+    threshold : CoACD concavity threshold (smaller: more pieces)
+    max_faces : the mesh is simplified to about this many faces before CoACD
+    timeout : seconds allowed for CoACD's child process
+    seed : CoACD's seed (one retry with seed + 1 on failure)
+    radius, min_strength, contrast, min_area, max_parts : merging, as in the watershed
+    """
+
+    threshold: float = 0.05
+    max_faces: int = 3000
+    timeout: float = 120.0
+    seed: int = 0
+    radius: float = 0.03
+    min_strength: float = 0.1
+    contrast: float = 1.0
+    min_area: float = 0.02
+    max_parts: int | None = None
+
+    def __post_init__(self) -> None:
+        if not 0 < self.threshold <= 1:
+            raise InputError(f"threshold must be in (0, 1], got {self.threshold}")
+        if self.max_faces < 100 or self.timeout <= 0:
+            raise InputError("max_faces must be >= 100 and timeout > 0")
+        if self.max_parts is not None and self.max_parts < 1:
+            raise InputError(f"max_parts must be a positive integer or None, got {self.max_parts}")
+
+    def segment_graph(self, graph: MeshGraph) -> NDArray[np.int64]:
+        """Face labels (m,) for a welded mesh graph."""
+        v, f = cluster_simplify(graph.vertices, graph.faces, self.max_faces)
+        try:
+            hulls = run_coacd(v, f, threshold=self.threshold, seed=self.seed, timeout=self.timeout)
+        except DecompositionError:
+            hulls = run_coacd(
+                v, f, threshold=self.threshold, seed=self.seed + 1, timeout=self.timeout
+            )
+        centroids = graph.vertices[graph.faces].mean(axis=1)
+        labels = assign_to_hulls(centroids, hulls)
+        smoother = HeatSmoother(graph, self.radius * graph.diagonal)
+        height = boundary_height(curvature(graph, smoother))
+        pairs, edges = face_adjacency(graph.faces)
+        gv = graph.vertices
+        length = np.linalg.norm(gv[edges[:, 0]] - gv[edges[:, 1]], axis=1)
+        return merge_regions(
+            labels,
+            graph.face_areas,
+            pairs,
+            length,
+            0.5 * (height[edges[:, 0]] + height[edges[:, 1]]),
+            min_strength=self.min_strength,
+            min_area=self.min_area,
+            max_parts=self.max_parts,
+            face_level=height[graph.faces].mean(axis=1),
+            contrast=self.contrast,
+        )
