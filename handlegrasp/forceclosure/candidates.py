@@ -38,7 +38,7 @@ from .cones import check_contacts, check_edges, check_mu
 from .sufficient import FARKAS_TOL, certify, gamma_weights, target_basis
 from .wrenches import edge_wrench_columns, reference
 
-__all__ = ["closing_candidates", "MAX_PIVOTS", "SEEDS"]
+__all__ = ["closing_candidates", "MAX_PIVOTS", "SEEDS", "SHARE"]
 
 #: pivots per candidate before its walk gives up (measured: walks of the benchmark's grasps
 #: end in a median of a few pivots; the cap only bounds degenerate cycling).
@@ -46,6 +46,10 @@ MAX_PIVOTS = 40
 
 #: candidates sampled for seed bases.
 SEEDS = 8
+
+#: new facets of ``pos(W')`` shared with every walker per pivot step (each blocked walker
+#: always uses its own; sharing only prunes hopeless trials earlier).
+SHARE = 0
 
 #: a coefficient counts as non-negative (target reached) above ``-_REACH_TOL * max|beta|``.
 _REACH_TOL = 1e-12
@@ -123,13 +127,17 @@ def closing_candidates(points: object, normals: object, cand_points: object,
         side = (rows @ np.asarray(farkas).T).reshape(k, edges, -1)  # (k, e, q)
         alive &= ~np.any(np.max(side, axis=1) <= FARKAS_TOL, axis=1)
     idx = np.flatnonzero(alive)
+    if idx.size == 0:
+        return result  # every candidate refuted exactly
     seed_idx = np.asarray(bases)  # (S, 6)
     seed_inv = np.linalg.inv(wp.T[seed_idx].transpose(0, 2, 1))  # (S, 6, 6)
     beta = (seed_inv.reshape(-1, 6) @ target[idx].T).reshape(len(seed_idx), 6, -1)  # (S, 6, a)
     worst = (np.min(beta, axis=1) / np.max(np.abs(beta), axis=1)).T  # (a, S)
     start = np.argmax(worst, axis=1)
     weights = gamma_weights(edges)
-    gam = np.ascontiguousarray(np.matmul(cw[idx], weights).transpose(0, 2, 1))  # (a, g, 6)
+    # (a, g, 6): every trial wrench of every live candidate, in one matrix product
+    gam = (cw[idx].reshape(-1, edges) @ weights).reshape(len(idx), 6, -1)
+    gam = np.ascontiguousarray(gam.transpose(0, 2, 1))
     reached_id, reached_basis = _walk(wp, gam, seed_idx[start], seed_inv[start],
                                       np.asarray(farkas).reshape(-1, 6), max_pivots)
 
@@ -183,8 +191,8 @@ def _walk(wp: np.ndarray, gam: np.ndarray, bidx: np.ndarray, binv: np.ndarray,
                        axis=2)
     cur = np.argmax(score, axis=1)
     alive = score[np.arange(a), cur] >= -_SCORE_TOL
-    cid, lam, bidx, binv, gam, score, cur = (x[alive] for x in (cid, lam, bidx, binv, gam,
-                                                                  score, cur))
+    # gam and score stay whole (indexed by cid); only the small per-walk state is compacted
+    cid, lam, bidx, binv, cur = (x[alive] for x in (cid, lam, bidx, binv, cur))
     colnorm = np.linalg.norm(wp, axis=0)
     hash_dir = np.random.default_rng(1).normal(size=6)  # fingerprints facets for dedup
     seen = set(np.round(pool @ hash_dir, 9).tolist())
@@ -193,7 +201,7 @@ def _walk(wp: np.ndarray, gam: np.ndarray, bidx: np.ndarray, binv: np.ndarray,
         if cid.size == 0:
             break
         rows = np.arange(cid.size)
-        d = -gam[rows, cur]
+        d = -gam[cid, cur]
         bt = np.einsum("rij,rj->ri", binv, d)  # (r, 6): the target in basis coordinates
         inside = np.min(bt, axis=1) >= -_REACH_TOL * np.max(np.abs(bt), axis=1)
         done_id.append(cid[inside])
@@ -218,20 +226,26 @@ def _walk(wp: np.ndarray, gam: np.ndarray, bidx: np.ndarray, binv: np.ndarray,
             # rescore every walker; blocked walkers retarget to their best-scored trial.
             y = -row[blocked]
             y /= np.linalg.norm(y, axis=1, keepdims=True)
-            key = np.round(y @ hash_dir, 9)
+            proven = np.max(y @ wp, axis=1) <= FARKAS_TOL  # a facet of pos(W'), certainly
+            # each blocked walker scores its own trials against its own facet ...
+            who = cid[blocked][proven]
+            own = np.einsum("bgj,bj->bg", gam[who], y[proven])
+            score[who] = np.minimum(score[who], own)
+            # ... and a few facets not seen before are shared with every walker
+            key = np.round(y[proven] @ hash_dir, 9)
             _, first = np.unique(key, return_index=True)
-            fresh = np.asarray([i for i in first if key[i] not in seen], dtype=int)
+            fresh = np.asarray([i for i in first if key[i] not in seen], dtype=int)[:SHARE]
             seen.update(key[fresh].tolist())
-            y_new = y[fresh]
-            y_new = y_new[np.max(y_new @ wp, axis=1) <= FARKAS_TOL]
+            y_new = y[proven][fresh]
             if len(y_new):
-                side = (gam.reshape(-1, 6) @ np.ascontiguousarray(y_new.T)).reshape(cid.size, g, -1)
-                score = np.minimum(score, np.min(side, axis=2))
+                side = (gam[cid].reshape(-1, 6) @ np.ascontiguousarray(y_new.T))
+                score[cid] = np.minimum(score[cid], np.min(side.reshape(cid.size, g, -1), axis=2))
+            sc = score[cid]
             # a blocked walker's own facet, if it was not new (seen before), is in its score
             # already; if it failed the FARKAS_TOL check it is ignored (not a proven facet)
-            best = np.argmax(score, axis=1)
-            best_score = score[rows, best]
-            stale = keep & (blocked | (score[rows, cur] < -_SCORE_TOL))
+            best = np.argmax(sc, axis=1)
+            best_score = sc[rows, best]
+            stale = keep & (blocked | (sc[rows, cur] < -_SCORE_TOL))
             keep &= ~(stale & (best_score < -_SCORE_TOL))
             move = stale & keep
             same = move & (best == cur)  # blocked but its target still unrefuted: give up
@@ -245,8 +259,7 @@ def _walk(wp: np.ndarray, gam: np.ndarray, bidx: np.ndarray, binv: np.ndarray,
             binv[piv] -= alpha[:, :, None] * new_row[:, None, :]
             binv[piv, lp] = new_row
             bidx[piv, lp] = ep
-        cid, lam, bidx, binv, gam, score, cur = (x[keep] for x in (cid, lam, bidx, binv, gam,
-                                                                     score, cur))
+        cid, lam, bidx, binv, cur = (x[keep] for x in (cid, lam, bidx, binv, cur))
     if not done_id:
         return np.zeros(0, dtype=int), np.zeros((0, 6), dtype=int)
     return np.concatenate(done_id), np.concatenate(done_basis)

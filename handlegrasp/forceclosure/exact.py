@@ -15,7 +15,7 @@ import numpy as np
 from handlegrasp.errors import HandleGraspError
 
 __all__ = ["HULL_TOL", "LP_TOL", "wrench_rank", "hull_equations", "hull_test", "hull_epsilon",
-           "lp_margin", "lp_test", "SolverError"]
+           "lp_margin", "lp_test", "ray_exits", "SolverError"]
 
 #: the origin counts as strictly inside when every facet is at least this far from it (the
 #: wrenches are unit-free and of norm ~1, so this is a relative tolerance, far above qhull's
@@ -165,3 +165,25 @@ def hull_epsilon(wrenches: np.ndarray) -> float:
         return 0.0
     margin = float(-np.max(eq[:, 6]))
     return margin if margin > HULL_TOL else 0.0
+
+
+def ray_exits(equations: np.ndarray, directions: np.ndarray) -> np.ndarray:
+    """How far the hull reaches from the origin along each direction.
+
+    Parameters
+    ----------
+    equations : (F, 7) float
+        :func:`hull_equations` of a hull that holds the origin strictly inside.
+    directions : (d, 6) float
+
+    Returns
+    -------
+    (d,) float
+        ``max {s : s * direction in hull}``: with unit edge forces, the largest multiple of the
+        direction the grasp produces with a total contact force of one.
+    """
+    a, b = equations[:, :6], equations[:, 6]
+    along = a @ np.asarray(directions, dtype=float).T  # (F, d)
+    with np.errstate(divide="ignore"):
+        reach = np.where(along > 0.0, -b[:, None] / along, np.inf)
+    return np.min(reach, axis=0)

@@ -1,0 +1,307 @@
+"""n-finger force-closure grasp synthesis on a part of a mesh (paper section V.B).
+
+Each try samples ``POOL`` contacts on the part (area-weighted, outward face normals), drops
+those a fingertip cannot reach, picks ``n - 1`` well-spread seeds (an antipodal pair, then
+farthest points: :func:`.surface.spread_seeds`) and asks :func:`.candidates.closing_candidates`
+which of the other samples close the grasp as the n-th finger: one batched call per try, every
+True carrying a Proposition 3 certificate. The closing grasps are ranked by a cheap balance
+proxy, and the best ``EVALUATE`` are scored by one small convex hull each (``SCORE_EDGES``
+edges per pyramid: a lower bound of the full score, several times cheaper in 6-D).
+
+The rule that picks the grasp (documented, deterministic for a given ``rng`` state):
+
+* without gravity: the largest Ferrari-Canny L1 epsilon (its lower bound, as above; moments
+  about ``center``, divided by the part's radius about ``center``);
+* with ``gravity``: every force-closure grasp resists the weight *if squeezed hard enough*, so
+  what matters physically is how hard: the score is the largest weight (plus a shake of
+  ``SHAKE`` g along each axis) that a total contact force of one holds, the weight acting at
+  ``center`` (the object's centroid). It is the hull's reach along the task wrenches
+  ``(-g_hat + SHAKE u, 0)`` and does not depend on the length scale. Half of the tries start
+  their antipodal pair at a contact whose force pushes up (a finger under the part), so
+  pinches across gravity are among the candidates.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from handlegrasp.errors import GraspError, InputError
+
+from .candidates import closing_candidates
+from .cones import check_edges, check_mu, cross
+from .exact import HULL_TOL, hull_epsilon, hull_equations, ray_exits
+from .surface import ReachFilter, sample_contacts, spread_seeds
+from .wrenches import edge_wrenches
+
+if TYPE_CHECKING:
+    import trimesh
+
+__all__ = ["Grasp", "synthesize", "task_directions", "BUDGET", "POOL", "EVALUATE", "SHAKE",
+           "MIN_SPACING"]
+
+#: default number of tries (seed sets), each with a fresh pool of samples.
+BUDGET = 24
+#: contact samples per try.
+POOL = 400
+#: stop once this many tries found closing grasps (more only polish the score).
+ENOUGH = 3
+#: closing grasps kept per try for the exact score, and scored exactly in total.
+PER_TRY = 3
+EVALUATE = 6
+#: pyramid edges per contact in the ranking hull (a subset of the cone's edges).
+SCORE_EDGES = 4
+#: shake acceleration (in g) added to the weight along each axis in the gravity score.
+SHAKE = 0.5
+#: least distance between contacts without a fingertip radius, as a fraction of the part's
+#: bounding-box diagonal (two fingers never share a spot).
+MIN_SPACING = 0.05
+#: a finger counts as "under the part" when its force points within 45 degrees of up.
+_UNDER_COS = np.cos(np.pi / 4)
+
+
+@dataclass(frozen=True, eq=False)
+class Grasp:
+    """A certified force-closure grasp; unpacks as ``contacts, normals = grasp``.
+
+    Attributes
+    ----------
+    contacts : (n, 3) float
+        Contact points, in the mesh's coordinates.
+    normals : (n, 3) float
+        Outward unit normals there.
+    faces : (n,) int
+        Mesh face of each contact.
+    quality : float
+        The score the grasp was chosen by (module docstring), a lower bound computed with
+        ``SCORE_EDGES`` edges per pyramid: of ``epsilon`` without gravity, else of the task
+        reach (the largest weight plus shake held per unit total contact force).
+    gravity : bool
+        Whether ``quality`` is the gravity score.
+    tries : int
+        Tries (seed sets) used.
+    closing : int
+        Closing n-th contacts found over all tries.
+    mu, edges, center, scale
+        The friction model and the moment reference and length the qualities use.
+    """
+
+    contacts: np.ndarray
+    normals: np.ndarray
+    faces: np.ndarray
+    quality: float
+    gravity: bool
+    tries: int
+    closing: int
+    mu: float
+    edges: int
+    center: np.ndarray
+    scale: float
+
+    @cached_property
+    def epsilon(self) -> float:
+        """Ferrari-Canny L1 epsilon with the full pyramids (one convex hull, on first use)."""
+        return hull_epsilon(edge_wrenches(self.contacts, self.normals, self.mu, self.edges,
+                                          self.center, self.scale))
+
+    def __iter__(self):  # type: ignore[no-untyped-def]
+        yield self.contacts
+        yield self.normals
+
+    def __len__(self) -> int:
+        return 2
+
+    def __getitem__(self, index: int) -> np.ndarray:
+        return (self.contacts, self.normals)[index]
+
+
+def synthesize(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: float,
+               rng: np.random.Generator, *, gravity: object = None, center: object = None,
+               edges: int = 8, fingertip_radius: float | None = None,
+               budget: int = BUDGET) -> Grasp:
+    """A force-closure grasp of ``fingers`` contacts on the given faces of ``mesh``.
+
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh
+        The whole object (outward normals); other parts matter for fingertip reach.
+    faces : (m,) int
+        The part's faces.
+    fingers : int, >= 4
+    mu : float, > 0
+    rng : np.random.Generator
+        All randomness; the same state gives the same grasp.
+    gravity : (3,) float or None
+        Direction of gravity in the mesh's coordinates; switches to the gravity score.
+    center : (3,) float or None
+        The object's centroid (moment reference; where the weight acts); None: ``mesh.centroid``.
+    edges : int
+        Friction pyramid sides.
+    fingertip_radius : float or None
+        Fingertips are kept ``2 r`` apart and only touch where a ball of radius ``r`` fits.
+    budget : int
+        Most tries.
+
+    Returns
+    -------
+    Grasp
+
+    Raises
+    ------
+    InputError
+        Bad arguments (fingers < 4, mu <= 0, faces out of range, zero gravity...).
+    GraspError
+        Nothing closed within the budget; the message says what was tried.
+    """
+    tri, fn, face_ids, c, g_hat, radius, budget = _check(mesh, faces, fingers, mu, rng, gravity,
+                                                         center, fingertip_radius, budget)
+    mu, edges = check_mu(mu), check_edges(edges)
+    part_vertices = tri.reshape(-1, 3)
+    scale = float(np.max(np.linalg.norm(part_vertices - c, axis=1))) or 1.0
+    diagonal = float(np.linalg.norm(np.ptp(part_vertices, axis=0)))
+    spacing = 2.0 * radius if radius is not None else MIN_SPACING * diagonal
+    reach = ReachFilter(mesh, radius, rng) if radius is not None else None
+    found: list[tuple[float, int, np.ndarray]] = []  # (proxy, pool, (n,) rows in that pool)
+    pools: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
+    closing = unreachable = unspread = tries = hits = 0
+    for tries in range(1, budget + 1):
+        pts, nrm, rows = sample_contacts(tri, fn, POOL, rng)
+        if reach is not None:
+            ok = reach(pts, nrm)
+            unreachable += int(np.count_nonzero(~ok))
+            pts, nrm, rows = pts[ok], nrm[ok], rows[ok]
+        first = None
+        if g_hat is not None and tries % 2 == 1:  # start under the part on odd tries
+            under = np.flatnonzero(nrm @ g_hat >= _UNDER_COS)
+            if under.size:
+                first = int(under[rng.integers(under.size)])
+        seeds = spread_seeds(pts, nrm, fingers - 1, spacing, rng, first=first)
+        if seeds is None:
+            unspread += 1
+            continue
+        gap = np.min(np.linalg.norm(pts[:, None] - pts[seeds][None], axis=2), axis=1)
+        rest = np.flatnonzero(gap >= spacing)
+        ok = closing_candidates(pts[seeds], nrm[seeds], pts[rest], nrm[rest], mu, edges=edges,
+                                center=c, scale=scale)
+        closers = rest[ok]
+        if closers.size == 0:
+            continue
+        closing += closers.size
+        hits += 1
+        pools.append((pts, nrm, rows))
+        proxy = _balance(pts[seeds], nrm[seeds], pts[closers], nrm[closers], c, scale)
+        for j in np.argsort(proxy)[:PER_TRY]:
+            found.append((float(proxy[j]), len(pools) - 1,
+                          np.concatenate([seeds, [closers[j]]])))
+        if hits >= ENOUGH:
+            break
+    if not found:
+        raise GraspError(
+            f"no force-closure grasp of {fingers} fingers (mu={mu}, {edges} cone edges) on "
+            f"{len(face_ids)} faces in {tries} tries of {POOL} samples: "
+            f"{tries - unspread} seed sets tested, none closed; {unspread} tries could not "
+            f"spread {fingers - 1} seeds {spacing:.3g} apart; {unreachable} samples "
+            f"unreachable by the fingertip; best epsilon seen 0 (no certificate)")
+    best = None
+    for _, pool, idx in sorted(found, key=lambda f: f[0])[:EVALUATE]:
+        pts, nrm, rows = pools[pool]
+        quality = _score(pts[idx], nrm[idx], mu, edges, c, scale, g_hat)
+        if best is None or quality > best[0]:
+            best = (quality, pts[idx], nrm[idx], face_ids[rows[idx]])
+    quality, contacts, normals, hit_faces = best
+    return Grasp(contacts, normals, hit_faces, float(quality), g_hat is not None, tries, closing,
+                 mu, edges, c, scale)
+
+
+def _check(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: float,
+           rng: np.random.Generator, gravity: object, center: object,
+           fingertip_radius: float | None, budget: int) -> tuple:
+    """Validate :func:`synthesize`'s arguments; return the part's triangles, normals etc."""
+    import trimesh
+
+    if not isinstance(mesh, trimesh.Trimesh):
+        raise InputError(f"mesh must be a trimesh.Trimesh, got {type(mesh).__name__}")
+    if isinstance(fingers, bool) or int(fingers) != fingers or fingers < 4:
+        raise InputError(f"fingers must be an integer >= 4 (Proposition 3 needs three "
+                         f"contacts besides the n-th), got {fingers!r}")
+    check_mu(mu)
+    if not isinstance(rng, np.random.Generator):
+        raise InputError(f"rng must be a numpy.random.Generator, got {type(rng).__name__}")
+    face_ids = np.asarray(faces)
+    if face_ids.ndim != 1 or face_ids.size == 0 or not np.issubdtype(face_ids.dtype, np.integer):
+        raise InputError(f"faces must be a non-empty (m,) integer array, got shape "
+                         f"{face_ids.shape} of {face_ids.dtype}")
+    if face_ids.min() < 0 or face_ids.max() >= len(mesh.faces):
+        raise InputError(f"faces must index the mesh's {len(mesh.faces)} faces, got values in "
+                         f"[{face_ids.min()}, {face_ids.max()}]")
+    tri = np.asarray(mesh.triangles, dtype=float)[face_ids]
+    fn = np.asarray(mesh.face_normals, dtype=float)[face_ids]
+    if not np.asarray(mesh.area_faces, dtype=float)[face_ids].sum() > 0:
+        raise InputError(f"the {face_ids.size} faces have no area to place contacts on")
+    g_hat = None
+    if gravity is not None:
+        g = np.asarray(gravity, dtype=float)
+        if g.shape != (3,) or not np.all(np.isfinite(g)) or not np.linalg.norm(g) > 0:
+            raise InputError(f"gravity must be a finite non-zero (3,) direction, got {gravity!r}")
+        g_hat = g / np.linalg.norm(g)
+    if center is None:
+        c = np.asarray(mesh.centroid, dtype=float)
+    else:
+        c = np.asarray(center, dtype=float)
+        if c.shape != (3,) or not np.all(np.isfinite(c)):
+            raise InputError(f"center must be a finite (3,) point, got {center!r}")
+    radius = None
+    if fingertip_radius is not None:
+        radius = float(fingertip_radius)
+        if not np.isfinite(radius) or radius <= 0:
+            raise InputError(f"fingertip_radius must be a length > 0 or None, got "
+                             f"{fingertip_radius!r}")
+    if isinstance(budget, bool) or int(budget) != budget or budget < 1:
+        raise InputError(f"budget must be an integer >= 1 (tries), got {budget!r}")
+    return tri, fn, face_ids, c, g_hat, radius, int(budget)
+
+
+def _balance(points: np.ndarray, normals: np.ndarray, cand_points: np.ndarray,
+             cand_normals: np.ndarray, center: np.ndarray, scale: float) -> np.ndarray:
+    """(k,) float: norm of the net wrench of unit normal forces, seeds plus each candidate.
+
+    A cheap quality proxy (smaller is better): equal forces along the normals that nearly
+    balance mean the grasp squeezes the part instead of pushing it away.
+    """
+    f = -normals
+    net = np.concatenate([f.sum(axis=0), cross((points - center) / scale, f).sum(axis=0)])
+    fk = -cand_normals
+    extra = np.hstack([fk, cross((cand_points - center) / scale, fk)])
+    return np.linalg.norm(net[None] + extra, axis=1)
+
+
+def _score(points: np.ndarray, normals: np.ndarray, mu: float, edges: int, center: np.ndarray,
+           scale: float, g_hat: np.ndarray | None) -> float:
+    """Lower bound of a grasp's epsilon (or, with gravity, of its task reach) from one hull.
+
+    The hull is that of a ``SCORE_EDGES``-edge subset of each pyramid: it lies inside the full
+    hull, so its facet distances and reaches bound the full ones from below, at a fraction of
+    qhull's cost in 6-D (the facet count grows fast with the number of wrenches).
+    """
+    sub = np.unique(np.arange(SCORE_EDGES) * edges // SCORE_EDGES)
+    eq = hull_equations(edge_wrenches(points, normals, mu, edges, center, scale)[:, sub])
+    if eq is None or not -np.max(eq[:, 6]) > HULL_TOL:
+        return 0.0
+    if g_hat is None:
+        return float(-np.max(eq[:, 6]))
+    return float(np.min(ray_exits(eq, task_directions(g_hat))))
+
+
+def task_directions(g_hat: np.ndarray) -> np.ndarray:
+    """(7, 6) float: the wrenches the contacts must produce against the weight at the centre.
+
+    ``(-g_hat, 0)`` (hold the weight), then ``(-g_hat + SHAKE u, 0)`` for ``u`` = +-x, +-y, +-z
+    (the weight plus a shake of ``SHAKE`` g along each axis).
+    """
+    dirs = np.zeros((7, 6))
+    dirs[:, :3] = -g_hat
+    dirs[1:, :3] += SHAKE * np.vstack([np.eye(3), -np.eye(3)])
+    return dirs

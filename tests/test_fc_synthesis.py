@@ -1,0 +1,140 @@
+"""Grasp synthesis on a part: certified, spaced, on the part, reproducible, honest failures."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import trimesh
+
+from handlegrasp import forceclosure as fc
+from handlegrasp.errors import GraspError, InputError
+from handlegrasp.forceclosure.surface import ReachFilter
+from handlegrasp.forceclosure.synthesis import SCORE_EDGES, task_directions
+from handlegrasp.forceclosure.wrenches import edge_wrenches
+
+#: a contact lies on its face's plane to this distance (mesh units, parts ~0.1 long).
+PLANE_TOL = 1e-9
+#: the reported gravity score equals an LP recomputation to this relative tolerance.
+SCORE_RTOL = 1e-5
+MU = 0.5
+RADIUS = 0.008  # fingertip radius for 3 cm thick handles
+
+HANDLES = {
+    "box": lambda: trimesh.creation.box((0.2, 0.03, 0.03)),
+    "cylinder": lambda: trimesh.creation.cylinder(0.015, 0.15, sections=48),
+}
+
+
+def _all(mesh: trimesh.Trimesh) -> np.ndarray:
+    return np.arange(len(mesh.faces))
+
+
+@pytest.mark.parametrize("fingers", [4, 5])
+@pytest.mark.parametrize("shape", sorted(HANDLES))
+def test_grasp_is_certified_spaced_and_on_the_surface(shape: str, fingers: int) -> None:
+    mesh = HANDLES[shape]()
+    grasp = fc.synthesize(mesh, _all(mesh), fingers, MU, np.random.default_rng(1),
+                          center=np.zeros(3), fingertip_radius=RADIUS)
+    contacts, normals = grasp
+    assert contacts.shape == normals.shape == (fingers, 3)
+    assert fc.is_force_closure(contacts, normals, MU, method="lp")
+    gaps = np.linalg.norm(contacts[:, None] - contacts[None], axis=2)
+    assert gaps[~np.eye(fingers, dtype=bool)].min() >= 2 * RADIUS
+    # each contact on its face's plane, with that face's outward normal
+    fn = mesh.face_normals[grasp.faces]
+    assert np.allclose(normals, fn)
+    offset = np.einsum("ij,ij->i", contacts - mesh.triangles[grasp.faces][:, 0], fn)
+    assert np.abs(offset).max() < PLANE_TOL
+    assert grasp.quality > 0 and grasp.epsilon >= grasp.quality  # the 4-edge bound is below
+    assert grasp[0] is contacts and len(grasp) == 2
+
+
+def test_same_seed_same_grasp_other_seed_other_grasp() -> None:
+    mesh = HANDLES["cylinder"]()
+    runs = [fc.synthesize(mesh, _all(mesh), 4, MU, np.random.default_rng(s)) for s in (3, 3, 4)]
+    assert np.array_equal(runs[0].contacts, runs[1].contacts)
+    assert np.array_equal(runs[0].faces, runs[1].faces)
+    assert not np.array_equal(runs[0].contacts, runs[2].contacts)
+
+
+def test_contacts_stay_on_the_given_part() -> None:
+    bar = trimesh.creation.box((0.2, 0.03, 0.03))
+    ball = trimesh.creation.icosphere(2, 0.05)
+    ball.apply_translation([0.0, 0.0, 0.2])
+    mesh = trimesh.util.concatenate([bar, ball])
+    part = np.arange(len(bar.faces))
+    grasp = fc.synthesize(mesh, part, 4, MU, np.random.default_rng(0))
+    assert np.isin(grasp.faces, part).all()
+    assert np.abs(grasp.contacts[:, 2]).max() <= 0.015 + PLANE_TOL
+
+
+def _lp_reach(wrenches: np.ndarray, direction: np.ndarray) -> float:
+    """max s with s * direction in the convex hull of the wrenches, by linear programming."""
+    from scipy.optimize import linprog
+
+    w = wrenches.reshape(-1, 6)
+    m = len(w)
+    a_eq = np.zeros((7, m + 1))
+    a_eq[:6, :m], a_eq[:6, m], a_eq[6, :m] = w.T, -direction, 1.0
+    res = linprog(np.r_[np.zeros(m), -1.0], A_eq=a_eq, b_eq=np.r_[np.zeros(6), 1.0],
+                  bounds=[(0, None)] * m + [(None, None)], method="highs")
+    assert res.status == 0
+    return float(res.x[-1])
+
+
+def test_gravity_score_is_the_weight_held_per_unit_force() -> None:
+    mesh = HANDLES["box"]()
+    down = np.array([0.0, 0.0, -1.0])
+    grasp = fc.synthesize(mesh, _all(mesh), 4, MU, np.random.default_rng(2), gravity=down,
+                          center=np.zeros(3))
+    assert grasp.gravity and fc.is_force_closure(*grasp, MU, method="lp")
+    sub = np.arange(SCORE_EDGES) * grasp.edges // SCORE_EDGES
+    w = edge_wrenches(grasp.contacts, grasp.normals, MU, grasp.edges, grasp.center,
+                      grasp.scale)[:, sub]
+    reach = min(_lp_reach(w, d) for d in task_directions(down))
+    assert grasp.quality == pytest.approx(reach, rel=SCORE_RTOL)
+
+
+def test_reach_filter_rejects_a_crease_narrower_than_the_fingertip() -> None:
+    # two blocks 4 mm apart: a 5 mm fingertip cannot touch the faces inside the gap
+    left = trimesh.creation.box((0.05, 0.05, 0.05))
+    right = left.copy()
+    left.apply_translation([-0.027, 0, 0])
+    right.apply_translation([0.027, 0, 0])
+    mesh = trimesh.util.concatenate([left, right])
+    reach = ReachFilter(mesh, 0.005, np.random.default_rng(0))
+    inner = np.array([[-0.002, 0.0, 0.0], [0.002, 0.0, 0.0]])
+    inner_n = np.array([[1.0, 0, 0], [-1.0, 0, 0]])
+    outer = np.array([[-0.052, 0.0, 0.0], [0.0, 0.0, 0.025]])
+    outer_n = np.array([[-1.0, 0, 0], [0, 0, 1.0]])
+    assert not reach(inner, inner_n).any()
+    assert reach(outer, outer_n).all()
+    # a 1 mm fingertip fits in the gap
+    assert ReachFilter(mesh, 0.001, np.random.default_rng(0))(inner, inner_n).all()
+
+
+def test_a_flat_part_raises_grasp_error_saying_what_was_tried() -> None:
+    mesh = HANDLES["box"]()
+    top = np.flatnonzero(mesh.face_normals[:, 2] > 0.9)  # one flat side: never force-closure
+    with pytest.raises(GraspError, match=r"none closed.*best epsilon") as info:
+        fc.synthesize(mesh, top, 4, MU, np.random.default_rng(0), budget=3)
+    assert "3 tries" in str(info.value)
+
+
+@pytest.mark.parametrize("kwargs,needle", [
+    ({"fingers": 3}, "fingers"),
+    ({"mu": 0.0}, "mu"),
+    ({"faces": np.array([10_000])}, "faces"),
+    ({"faces": np.array([], dtype=int)}, "faces"),
+    ({"gravity": np.zeros(3)}, "gravity"),
+    ({"fingertip_radius": -1.0}, "fingertip_radius"),
+    ({"budget": 0}, "budget"),
+    ({"rng": 0}, "Generator"),
+])
+def test_synthesize_bad_input(kwargs: dict, needle: str) -> None:
+    mesh = HANDLES["box"]()
+    args = {"mesh": mesh, "faces": _all(mesh), "fingers": 4, "mu": MU,
+            "rng": np.random.default_rng(0)} | kwargs
+    with pytest.raises(InputError) as info:
+        fc.synthesize(**args)
+    assert needle in str(info.value)
