@@ -14,7 +14,11 @@ __version__ = "0.1.0"
 # public name -> module that defines it
 _EXPORTS: dict[str, str] = {
     "load_mesh": "handlegrasp.mesh",
+    "plan_grasp": "handlegrasp.pipeline",
+    "GraspPlan": "handlegrasp.plan",
+    "Part": "handlegrasp.plan",
     "ObjectFrame": "handlegrasp.frame",
+    "segment": "handlegrasp.segmentation",
     "bundled_path": "handlegrasp.assets",
     "HandleGraspError": "handlegrasp.errors",
     "InputError": "handlegrasp.errors",

@@ -12,9 +12,12 @@ from handlegrasp.errors import InputError
 __all__ = ["Part", "GraspPlan"]
 
 
-def _array(value: object, shape: tuple[int | None, ...], name: str, dtype: type = float) -> np.ndarray:
+def _array(value: object, shape: tuple[int | None, ...], name: str,
+           dtype: type = float) -> np.ndarray:
     arr = np.asarray(value, dtype=dtype)
-    if arr.ndim != len(shape) or any(s is not None and s != a for s, a in zip(shape, arr.shape)):
+    if arr.ndim != len(shape) or any(
+        s is not None and s != a for s, a in zip(shape, arr.shape, strict=True)
+    ):
         want = "(" + ", ".join("n" if s is None else str(s) for s in shape) + ")"
         raise InputError(f"{name} must have shape {want}, got {arr.shape}")
     if arr.dtype.kind == "f" and not np.isfinite(arr).all():

@@ -35,7 +35,9 @@ def _rerun():  # type: ignore[no-untyped-def]
     try:
         import rerun as rr
     except ImportError as exc:  # pragma: no cover - rerun-sdk is a dependency
-        raise MissingExtraError("rerun-sdk is needed for recordings: pip install rerun-sdk") from exc
+        raise MissingExtraError(
+            "rerun-sdk is needed for recordings: pip install rerun-sdk"
+        ) from exc
     return rr
 
 
@@ -54,7 +56,8 @@ def log_plan(mesh_or_path: MeshSource, plan: GraspPlan, path: str | Path, *,
     rec.log("/", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
     colors = part_colors(len(plan.parts))
     face_colors = np.tile(np.array([128, 128, 128, 255], np.uint8), (len(mesh.faces), 1))
-    index = {int(f): i for i, f in enumerate(mesh.metadata.get("face_index", range(len(mesh.faces))))}
+    given = mesh.metadata.get("face_index", range(len(mesh.faces)))
+    index = {int(f): i for i, f in enumerate(given)}
     for i, part in enumerate(plan.parts):
         rows = [index[int(f)] for f in part.faces if int(f) in index]
         face_colors[rows] = HANDLE_COLOR if i == plan.handle else colors[i]

@@ -1,0 +1,100 @@
+"""Choosing the handle among an object's parts: order-symmetric pair scores, a tournament.
+
+For two parts a, b the network gives p(a, b), the probability that the first is the handle.
+The pair score ``s(a, b) = (p(a, b) + 1 - p(b, a)) / 2`` uses both orders, so
+``s(b, a) = 1 - s(a, b)`` exactly and the answer never depends on the order the parts come in.
+With more than two parts every pair is played (a round-robin tournament) and the part with the
+largest mean score wins: unlike the paper's sequential knockout (IV.B), whose winner can depend
+on the order of a non-transitive comparison, the winner here depends only on the set of parts.
+One part is its own handle.
+
+With ``geometry=True`` (the default) the pairs that :func:`~handlegrasp.handle.geometry.
+thin_part_veto` settles (a thin blade or shaft beside a grip) are decided by that rule; every
+other pair, and so every object the rule does not fire on, is decided by the network alone.
+"""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+
+from handlegrasp.errors import InputError
+from handlegrasp.handle.geometry import thin_part_veto
+from handlegrasp.handle.net import CODE_SIZE, HandleNet
+from handlegrasp.handle.weights import load_weights
+
+__all__ = ["pair_scores", "choose_handle"]
+
+WeightsSource = str | os.PathLike | HandleNet | None
+
+
+def _check_codes(codes: np.ndarray) -> np.ndarray:
+    c = np.asarray(codes, dtype=np.float64)
+    if c.ndim != 2 or c.shape[1] != CODE_SIZE or len(c) == 0 or not np.isfinite(c).all():
+        raise InputError(
+            f"codes must be a finite (S, {CODE_SIZE}) array with S >= 1 parts, got shape {c.shape}"
+        )
+    return c
+
+
+def pair_scores(
+    codes: np.ndarray, weights: WeightsSource = None, *, geometry: bool = True
+) -> np.ndarray:
+    """Order-symmetric pair scores between every two parts.
+
+    Parameters
+    ----------
+    codes : (S, 8) float
+        Part codes (:func:`handlegrasp.coding.part_codes`).
+    weights
+        A weights file, a :class:`HandleNet`, or None for the shipped weights.
+    geometry
+        Let the thin-part rule settle the pairs it fires on (score 1 for the grip).
+
+    Returns
+    -------
+    (S, S) float
+        ``P[i, j]`` = score that part i rather than part j is the handle;
+        ``P + P.T == 1`` off the diagonal, and the diagonal is 0.5.
+    """
+    c = _check_codes(codes)
+    net = load_weights(weights)
+    s = len(c)
+    i, j = np.meshgrid(np.arange(s), np.arange(s), indexing="ij")
+    p = net.prob_first(np.concatenate([c[i.ravel()], c[j.ravel()]], axis=1)).reshape(s, s)
+    scores = 0.5 * (p + 1.0 - p.T)
+    if geometry:
+        veto = thin_part_veto(c)
+        scores = np.where(veto, 0.0, np.where(veto.T, 1.0, scores))
+    np.fill_diagonal(scores, 0.5)
+    return scores
+
+
+def choose_handle(
+    codes: np.ndarray, weights: WeightsSource = None, *, geometry: bool = True
+) -> tuple[int, np.ndarray]:
+    """The part people would grasp.
+
+    Parameters
+    ----------
+    codes : (S, 8) float
+    weights
+        A weights file, a :class:`HandleNet`, or None for the shipped weights.
+    geometry
+        Let the thin-part rule settle the pairs it fires on; False = the network alone.
+
+    Returns
+    -------
+    index : int
+        The chosen part.
+    scores : (S,) float
+        Each part's mean pair score against the others (1.0 for a single part); the chosen
+        part has the largest.
+    """
+    c = _check_codes(codes)
+    if len(c) == 1:
+        return 0, np.ones(1)
+    p = pair_scores(c, weights, geometry=geometry)
+    scores = (p.sum(axis=1) - 0.5) / (len(c) - 1)
+    return int(np.argmax(scores)), scores

@@ -1,0 +1,77 @@
+"""A geometric second opinion on the network: a thin blade or shaft is not the grip.
+
+The 16-5-1 network sees only two 8-number codes and learns from 12 templates; among them only
+the knife shows a thick grip beside a much thinner working part. On novel tools of that kind
+(a screwdriver's shaft, a file's blade, a trowel's blade) the network follows its stronger
+lesson, "the longer part is the handle", and picks the thin part. This rule states the human
+criterion directly, from the same codes and so just as invariant to pose and scale:
+
+    a straight part whose thickness is under ``THIN_RATIO`` of another part's, when
+    that other part is itself elongated and round enough in section to close a hand around,
+    is a blade, shaft or tang: the other part wins the pair.
+
+Curved parts are never vetoed (a mug's handle is thin beside its body and is still the handle),
+and the grip must be elongated (a spoon's bowl or a pan's body is thick but no grip). On the 12
+training templates the rule agrees with every human label it fires on.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = [
+    "THIN_RATIO",
+    "GRIP_ELONGATION",
+    "GRIP_ROUNDNESS",
+    "STRAIGHT_BEND",
+    "part_dimensions",
+    "thin_part_veto",
+]
+
+THIN_RATIO = 0.25  # a blade or shaft: under a quarter of the grip (a few mm beside 3 cm)
+GRIP_ELONGATION = 2.0  # a grip is at least twice as long as it is wide
+GRIP_ROUNDNESS = 0.6  # ... and at least 0.6 as thick as it is wide (a hand closes around it)
+STRAIGHT_BEND = 0.5  # |bend| (radians, the code's dimensionless bending) below this is straight
+
+_SIZES = slice(2, 5)  # a1/s, a2/s, a3/s in the part code
+_BEND = 7
+
+
+def part_dimensions(codes: np.ndarray) -> np.ndarray:
+    """Sizes of each part sorted ascending: thickness, width, length.
+
+    Parameters
+    ----------
+    codes : (S, 8) float
+
+    Returns
+    -------
+    (S, 3) float
+    """
+    return np.sort(np.abs(np.asarray(codes, dtype=float)[:, _SIZES]), axis=1)
+
+
+def thin_part_veto(codes: np.ndarray) -> np.ndarray:
+    """Which pairs the rule settles.
+
+    Parameters
+    ----------
+    codes : (S, 8) float
+
+    Returns
+    -------
+    (S, S) bool
+        ``V[a, b]`` is True where part a is a blade or shaft beside grip b, so b wins the
+        pair. Never True for both orders of a pair; the diagonal is False.
+    """
+    c = np.asarray(codes, dtype=float)
+    dims = part_dimensions(c)
+    thickness, width, length = dims[:, 0], dims[:, 1], dims[:, 2]
+    elongation = length / np.maximum(width, 1e-12)
+    roundness = thickness / np.maximum(width, 1e-12)
+    straight = np.abs(c[:, _BEND]) < STRAIGHT_BEND
+    grip = (elongation >= GRIP_ELONGATION) & (roundness >= GRIP_ROUNDNESS)
+    thinner = thickness[:, None] < THIN_RATIO * thickness[None, :]
+    veto = straight[:, None] & grip[None, :] & thinner
+    np.fill_diagonal(veto, False)
+    return veto

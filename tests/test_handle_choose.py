@@ -1,0 +1,96 @@
+"""Choosing the handle: order symmetry, the tournament, the thin-part rule, bad input."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from handlegrasp.errors import InputError
+from handlegrasp.handle import HandleNet, choose_handle, pair_scores
+from handlegrasp.handle.geometry import thin_part_veto
+
+# Pair scores are averages of two float64 sigmoids: symmetry holds to rounding.
+SYMMETRY_ATOL = 1e-12
+
+
+def random_net(seed: int) -> HandleNet:
+    rng = np.random.default_rng(seed)
+    return HandleNet(
+        w1=rng.normal(size=(5, 16)), b1=rng.normal(size=5), w2=rng.normal(size=(1, 5)),
+        b2=rng.normal(size=1), mean=rng.normal(size=16), scale=rng.uniform(0.5, 2.0, 16),
+    )
+
+
+def random_codes(rng: np.random.Generator, parts: int) -> np.ndarray:
+    codes = np.column_stack([
+        rng.uniform(0.1, 1.0, (parts, 2)), rng.uniform(0.01, 1.0, (parts, 3)),
+        rng.uniform(-0.5, 0.5, (parts, 2)), rng.uniform(-2.0, 2.0, parts),
+    ])
+    return codes
+
+
+@settings(max_examples=25, deadline=None)
+@given(seed=st.integers(0, 2**16), parts=st.integers(2, 6), geometry=st.booleans())
+def test_pair_scores_are_order_symmetric(seed: int, parts: int, geometry: bool) -> None:
+    rng = np.random.default_rng(seed)
+    p = pair_scores(random_codes(rng, parts), random_net(seed), geometry=geometry)
+    np.testing.assert_allclose(p + p.T, np.ones((parts, parts)), atol=SYMMETRY_ATOL)
+    np.testing.assert_allclose(np.diag(p), 0.5)
+
+
+@settings(max_examples=25, deadline=None)
+@given(seed=st.integers(0, 2**16), parts=st.integers(2, 6))
+def test_tournament_does_not_depend_on_part_order(seed: int, parts: int) -> None:
+    rng = np.random.default_rng(seed)
+    codes, net = random_codes(rng, parts), random_net(seed)
+    index, scores = choose_handle(codes, net)
+    order = rng.permutation(parts)
+    index2, scores2 = choose_handle(codes[order], net)
+    assert order[index2] == index
+    np.testing.assert_allclose(scores2, scores[order], atol=SYMMETRY_ATOL)
+    assert scores[index] == scores.max()
+
+
+def test_two_parts_follow_the_symmetric_pair_score() -> None:
+    codes, net = random_codes(np.random.default_rng(1), 2), random_net(1)
+    p = pair_scores(codes, net, geometry=False)
+    index, scores = choose_handle(codes, net, geometry=False)
+    assert index == int(p[1, 0] > p[0, 1])
+    np.testing.assert_allclose(scores, [p[0, 1], p[1, 0]])
+
+
+def test_one_part_is_its_own_handle() -> None:
+    index, scores = choose_handle(np.array([[1.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0, 0.0]]))
+    assert index == 0 and scores.tolist() == [1.0]
+
+
+@pytest.mark.parametrize(
+    "codes", [np.zeros((2, 7)), np.zeros((0, 8)), np.full((2, 8), np.nan), np.zeros(8)]
+)
+def test_bad_codes_raise_input_error(codes: np.ndarray) -> None:
+    with pytest.raises(InputError, match="codes must be"):
+        choose_handle(codes, random_net(0))
+
+
+def code(sizes, shape=(0.1, 1.0), bend=0.0) -> np.ndarray:
+    return np.array([*shape, *sizes, 0.0, 0.0, bend])
+
+
+def test_thin_blade_beside_a_grip_loses() -> None:
+    grip = code((0.3, 0.3, 0.9))  # screwdriver handle
+    shaft = code((0.05, 0.05, 1.0))
+    veto = thin_part_veto(np.stack([grip, shaft]))
+    assert veto.tolist() == [[False, False], [True, False]]
+    index, scores = choose_handle(np.stack([shaft, grip]), random_net(3))
+    assert index == 1 and scores.tolist() == [0.0, 1.0]
+
+
+def test_curved_handles_and_non_grips_are_never_vetoed() -> None:
+    body = code((0.8, 0.8, 1.0))  # a mug: its thin curved handle must not lose by the rule
+    loop = code((0.15, 0.15, 0.9), bend=1.8)
+    bowl = code((0.12, 0.22, 0.45), shape=(1.0, 1.0))  # a spoon: the bowl is flat, no grip
+    stem = code((0.03, 0.09, 1.0), shape=(0.3, 0.3))
+    assert not thin_part_veto(np.stack([body, loop])).any()
+    assert not thin_part_veto(np.stack([bowl, stem])).any()
