@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from handlegrasp.superquadric.distance import bbox_diagonal, chamfer_distance, surface_normals
+from handlegrasp.superquadric.fit import MIN_POINTS, FitConfig, FitResult, fit, fit_with_info
 from handlegrasp.superquadric.model import (
     E_MAX,
     E_MIN,
@@ -28,4 +30,12 @@ __all__ = [
     "SHAPE_NAMES",
     "representative_shapes",
     "shape_class",
+    "fit",
+    "fit_with_info",
+    "FitConfig",
+    "FitResult",
+    "MIN_POINTS",
+    "chamfer_distance",
+    "bbox_diagonal",
+    "surface_normals",
 ]

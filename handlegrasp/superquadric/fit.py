@@ -1,0 +1,257 @@
+"""Recovery of a deformable superquadric from surface points (paper III.C.2).
+
+Least squares over all 15 parameters by Levenberg-Marquardt (Solina & Bajcsy 1990) with an
+analytic, vectorised Jacobian (:mod:`residual`) and a batched, bounded LM (:mod:`lm`):
+
+1. Normalise: centre on the centroid, scale by the RMS radius; principal axes of the points
+   (signs fixed by the third moment, so the fit moves with the points).
+2. Multi-start: every principal axis as the local z axis (tapering and bending act along z)
+   times a few (e1, e2) seeds; sizes from the spread of the points about a parabola fitted to
+   their mid-line, whose curvature seeds the bend. All starts iterate together on a small
+   subsample for a few steps; the best ones survive each stage (``FitConfig.stages``).
+3. Refine the winner on a larger subsample (``FitConfig.refine_points``).
+
+Accuracy is measured on all points and on the true surface by ``benchmarks/superquadric.py``.
+The default residual is the radial distance with a soft-L1 loss (:mod:`residual`). The
+paper's Solina cost was measured against it on the same shapes: it is as exact on clean
+points but worse with noise (its residual weights points by ``F**e1``, i.e. by how far along
+the ray they sit, not by their distance) and much worse with outliers even with the same
+robust loss; the numbers are in the module docstring of ``benchmarks/superquadric.py``.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from handlegrasp.errors import FitError, choices
+from handlegrasp.superquadric.lm import Candidates, levenberg_marquardt, project
+from handlegrasp.superquadric.model import Superquadric
+from handlegrasp.superquadric.residual import COSTS, residuals
+from handlegrasp.superquadric.rotation import matrix_to_euler_zyz
+
+__all__ = ["FitConfig", "FitResult", "fit", "fit_with_info", "MIN_POINTS", "BEND_SEEDS"]
+
+MIN_POINTS = 20
+_FLAT_RATIO = 1e-6  # smallest/largest principal std below this: coplanar (or collinear) points
+_SIZE_BOUNDS = (1e-3, 20.0)  # sizes in units of the points' RMS radius
+_START_POINTS = 500  # points used for the moment and mid-line estimates of the starts
+BEND_SEEDS = ("parabola", "straight", "flip")
+
+
+@dataclass(frozen=True)
+class FitConfig:
+    """Settings of :func:`fit` (the benchmark records them next to its numbers).
+
+    Attributes
+    ----------
+    cost : ``"radial"`` (default) or ``"solina"`` (the paper's)
+    robust : soft-L1 scale as a fraction of the points' RMS radius; None for plain L2
+    e_seeds : (e1, e2) starting exponents, each tried with every axis choice
+    axis_choices : which principal axes (0 = largest variance) to try as the local z axis
+    bend_seeds : per start, ``"parabola"`` (mid-line curvature), ``"straight"``, ``"flip"``
+    stages : (points, LM iterations, starts kept) of each multi-start stage
+    refine_points : points of the final refinement of the winner (None: all)
+    refine_iter : LM iterations of the refinement
+    ftol : a start stops when an accepted step lowers its cost by less than this fraction
+    """
+
+    cost: str = "radial"
+    robust: float | None = 0.02
+    e_seeds: tuple[tuple[float, float], ...] = ((0.5, 0.5), (1.0, 1.0), (0.2, 0.2))
+    axis_choices: tuple[int, ...] = (0, 1, 2)
+    bend_seeds: tuple[str, ...] = ("parabola",)
+    stages: tuple[tuple[int, int, int], ...] = ((128, 6, 2),)
+    refine_points: int | None = 600
+    refine_iter: int = 15
+    ftol: float = 1e-4
+
+    def __post_init__(self) -> None:
+        if self.cost not in COSTS:
+            raise FitError(f"cost must be {choices(COSTS)}, got {self.cost!r}")
+        unknown = sorted(set(self.bend_seeds) - set(BEND_SEEDS))
+        if unknown or not self.bend_seeds:
+            raise FitError(f"bend_seeds must be some of {choices(BEND_SEEDS)}, got {unknown}")
+        if not self.e_seeds or not self.axis_choices or not set(self.axis_choices) <= {0, 1, 2}:
+            raise FitError("e_seeds must be non-empty and axis_choices some of 0, 1, 2")
+
+
+@dataclass(frozen=True)
+class FitResult:
+    """A fitted superquadric with diagnostics."""
+
+    superquadric: Superquadric
+    rms: float  # RMS residual on all points: the points' units (radial cost) or Solina's
+    start: int  # index of the winning start (axis choice major, then e seed, then bend seed)
+    iterations: int  # LM iterations of the refinement
+    seconds: float  # wall time of the whole fit
+    config: FitConfig = field(repr=False)
+
+
+def _check_points(points: object) -> np.ndarray:
+    try:
+        p = np.asarray(points, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise FitError(f"points must be an (n, 3) array of numbers: {exc}") from None
+    if p.ndim != 2 or p.shape[1] != 3:
+        raise FitError(f"points must have shape (n, 3), got {p.shape}")
+    if len(p) < MIN_POINTS:
+        raise FitError(f"need at least {MIN_POINTS} points to fit a superquadric, got {len(p)}")
+    if not np.all(np.isfinite(p)):
+        raise FitError(f"points must be finite; {int(np.sum(~np.isfinite(p).all(1)))} are not")
+    return p
+
+
+def _subsample(p: np.ndarray, n: int | None, gen: np.random.Generator) -> np.ndarray:
+    """At most ``n`` of the (m, 3) points, drawn without replacement (all if n is None)."""
+    if n is None or len(p) <= n:
+        return p
+    return p[gen.choice(len(p), n, replace=False)]
+
+
+def _principal(p: np.ndarray) -> tuple[np.ndarray, float, np.ndarray]:
+    """Centroid (3,), RMS radius, axes (3, 3) columns by decreasing variance; checks flatness."""
+    c = p.mean(axis=0)
+    d = p - c
+    cov = d.T @ d / len(p)
+    evals, evecs = np.linalg.eigh(cov)
+    evals, evecs = evals[::-1], evecs[:, ::-1]
+    skew = np.sum((d @ evecs) ** 3, axis=0)
+    evecs = evecs * np.where(skew < 0.0, -1.0, 1.0)  # covariant signs: the fit moves along
+    std = np.sqrt(np.maximum(evals, 0.0))
+    if std[0] <= 0.0:
+        raise FitError("points are all the same point: nothing to fit")
+    if std[1] < _FLAT_RATIO * std[0]:
+        raise FitError("points are collinear: a superquadric needs a 3-D spread of points")
+    if std[2] < _FLAT_RATIO * std[0]:
+        raise FitError("points are coplanar: a superquadric needs a 3-D spread of points")
+    return c, float(np.sqrt(np.sum(evals))), evecs
+
+
+def _starts(p: np.ndarray, axes: np.ndarray, config: FitConfig) -> Candidates:
+    """Initial candidates: axis choice x e seed, sizes and bend from the points' spread."""
+    shapes, rots, trans = [], [], []
+    for zi in config.axis_choices:
+        others = [i for i in range(3) if i != zi]
+        rot = axes[:, [others[0], others[1], zi]].copy()
+        if np.linalg.det(rot) < 0:
+            rot[:, 0] *= -1.0
+        q = p @ rot
+        z = q[:, 2]
+        # mid-line x(z), y(z) ~ c0 + c1 z + c2 z^2; bending k ~ 2 c2 (X = k z^2 / 2 + ...)
+        basis = np.stack([np.ones_like(z), z, z * z], axis=1)
+        coef, *_ = np.linalg.lstsq(basis, q[:, :2], rcond=None)
+        straight = q.copy()
+        straight[:, :2] -= np.outer(z * z, coef[2]) + coef[0]
+        lo, hi = np.percentile(straight, [1.0, 99.0], axis=0)
+        centre = np.array([coef[0, 0], coef[0, 1], 0.5 * (lo[2] + hi[2])])
+        size = np.maximum(0.5 * (hi - lo), 1e-3)
+        size[:2] = np.maximum(size[:2], 1e-3)
+        bu, bv = 2.0 * coef[2, 0], 2.0 * coef[2, 1]
+        seeds = {"parabola": (bu, bv), "straight": (0.0, 0.0), "flip": (-bu, -bv)}
+        for e1, e2 in config.e_seeds:
+            for b in config.bend_seeds:
+                shapes.append([*size, e1, e2, 0.0, 0.0, *seeds[b]])
+                rots.append(rot)
+                trans.append(rot @ centre)
+    shape = project(np.array(shapes), _SIZE_BOUNDS)
+    return Candidates(shape, np.array(rots), np.array(trans))
+
+
+def _to_superquadric(c: Candidates, i: int, centre: np.ndarray, scale: float) -> Superquadric:
+    a1, a2, a3, e1, e2, kx, ky, u, v = c.shape[i]
+    rot = c.rot[i]
+    u_, s_, vt = np.linalg.svd(rot)  # re-orthonormalise after many small updates
+    rot = u_ @ vt
+    return Superquadric.from_parts(
+        size=(a1 * scale, a2 * scale, a3 * scale),
+        shape=(e1, e2),
+        taper=(kx, ky),
+        bend=(np.hypot(u, v) / scale, float(np.arctan2(v, u))),
+        rotation=np.array(matrix_to_euler_zyz(rot)),
+        position=centre + scale * c.trans[i],
+    )
+
+
+def fit_with_info(
+    points: np.ndarray,
+    *,
+    rng: np.random.Generator | int | None = None,
+    config: FitConfig | None = None,
+) -> FitResult:
+    """Fit a superquadric to surface points and report how it went.
+
+    Parameters
+    ----------
+    points : (n, 3) float
+        n >= MIN_POINTS, spread in 3-D (not coplanar, not collinear).
+    rng : generator or seed for the subsamples; None means seed 0. The fit is deterministic
+        given it and moves with the points under a rigid motion.
+    config : FitConfig or None for the defaults
+
+    Returns
+    -------
+    FitResult
+
+    Raises
+    ------
+    FitError
+        Too few points, non-finite values, coplanar or collinear points.
+    """
+    t0 = time.perf_counter()
+    cfg = config or FitConfig()
+    p = _check_points(points)
+    gen = np.random.default_rng(0 if rng is None else rng)
+    centre, scale, axes = _principal(p)
+    pn = (p - centre) / scale
+    lm_opts = {"cost": cfg.cost, "f_scale": cfg.robust, "size_bounds": _SIZE_BOUNDS,
+               "ftol": cfg.ftol}  # fmt: skip
+
+    cands = _starts(_subsample(pn, _START_POINTS, gen), axes, cfg)
+    start_ids = np.arange(len(cands.shape))
+    for n_pts, n_iter, keep in cfg.stages:
+        cands, costs, _ = levenberg_marquardt(
+            cands, _subsample(pn, n_pts, gen), max_iter=n_iter, **lm_opts
+        )
+        order = np.argsort(np.where(np.isfinite(costs), costs, np.inf), kind="stable")
+        order = order[: max(int(keep), 1)]
+        cands, start_ids = cands.take(order), start_ids[order]
+    top, _, iters = levenberg_marquardt(
+        cands.take(np.array([0])), _subsample(pn, cfg.refine_points, gen),
+        max_iter=cfg.refine_iter, **lm_opts,
+    )  # fmt: skip
+    r, _ = residuals(top.shape, top.rot, top.trans, pn, cost=cfg.cost, jacobian=False)
+    if not (np.all(np.isfinite(top.shape)) and np.all(np.isfinite(top.trans))):
+        raise FitError("the fit did not converge to finite parameters (points too degenerate?)")
+    rms = float(np.sqrt(np.mean(r * r))) * (scale if cfg.cost == "radial" else 1.0)
+    sq = _to_superquadric(top, 0, centre, scale)
+    return FitResult(sq, rms, int(start_ids[0]), int(iters[0]), time.perf_counter() - t0, cfg)
+
+
+def fit(
+    points: np.ndarray,
+    *,
+    rng: np.random.Generator | int | None = None,
+    config: FitConfig | None = None,
+) -> Superquadric:
+    """Fit a deformable superquadric (15 parameters) to surface points.
+
+    Parameters
+    ----------
+    points : (n, 3) float
+        Points on (or near) the part's surface, n >= 20, spread in 3-D.
+    rng : generator or seed used for the multi-start subsample
+    config : FitConfig, optional
+
+    Returns
+    -------
+    Superquadric
+
+    Raises
+    ------
+    FitError
+        With the reason: too few points, non-finite input, coplanar or collinear points.
+    """
+    return fit_with_info(points, rng=rng, config=config).superquadric
