@@ -134,6 +134,19 @@ class GraspEnv(dm_env.Environment):
 
     def step(self, action: Any) -> dm_env.TimeStep:
         """Apply ``action`` for ``config.control_dt`` seconds of simulation."""
+        if not self.advance(action):
+            return dm_env.termination(0.0, self._observation())
+        obs = self._observation()
+        reward = float(self.fingers_in_contact().sum() >= 2)
+        if self._time >= self.config.duration - 1e-9:
+            return dm_env.truncation(reward, obs)
+        return dm_env.transition(reward, obs)
+
+    def advance(self, action: Any) -> bool:
+        """:meth:`step` without building the observation (the scripted trial's fast path).
+
+        Returns False when MuJoCo reported an instability (then :attr:`unstable` is True).
+        """
         scene, model, data = self.scene, self.model, self.data
         a = np.asarray(action, dtype=float).reshape(-1)
         n = scene.n_fingers
@@ -157,12 +170,7 @@ class GraspEnv(dm_env.Environment):
         self._time += steps * model.opt.timestep
         if self._check_unstable():
             self._unstable = True
-            return dm_env.termination(0.0, self._observation())
-        obs = self._observation()
-        reward = float((obs["fingertip_force"] > 0).sum() >= 2)
-        if self._time >= self.config.duration - 1e-9:
-            return dm_env.truncation(reward, obs)
-        return dm_env.transition(reward, obs)
+        return not self._unstable
 
     def observation_spec(self) -> dict[str, specs.Array]:
         n = self.scene.n_fingers

@@ -82,5 +82,7 @@ def mug_handle_grasp(
         for side in (1.0, -1.0)
         for a in (angle, -angle)
     ])
-    points, _, faces = trimesh.proximity.closest_point(mesh, targets)
+    from envs.geometry import closest_point
+
+    points, _, faces = closest_point(mesh, targets)
     return np.asarray(points, float), np.asarray(mesh.face_normals[faces], float)

@@ -175,7 +175,7 @@ def run_trial(
         from envs.replay import TrialRecorder
 
         recorder = TrialRecorder(rrd, scene, config)
-    ts = env.reset()
+    env.reset()
     base = {
         "n_hulls": scene.n_hulls, "fallback": scene.decomposition.fallback,
         "decomposition": scene.decomposition.info(), "n_fingers": scene.n_fingers,
@@ -209,16 +209,16 @@ def run_trial(
     fingers_at_lift = 0
     lost_since: float | None = None
     dt = config.steps_per_control * config.timestep
-    while not ts.last():
-        ts = env.step(policy(env.time + dt))
+    end = config.duration - 1e-9
+    while env.time < end:
+        stable = env.advance(policy(env.time + dt))
         t = env.time
         if recorder is not None:
             recorder.log(env)
-        if env.unstable:
+        if not stable:
             return finish("unstable", lifted, max_d, max_r, fingers_at_lift)
         touching = env.fingers_in_contact()
-        obs = ts.observation
-        pose = _relative_pose(obs)
+        pose = _relative_pose(env)
         if ref0 is None and t >= phases.gravity_on - 1e-9:
             if not touching.any():
                 return finish("no_contact", False, 0.0, 0.0, 0)
@@ -246,25 +246,17 @@ def run_trial(
         elif t - lost_since >= config.lost_time:
             reason = "dropped_on_shake" if lifted else "slipped_on_lift"
             return finish(reason, lifted, max_d, max_r, fingers_at_lift)
-    d, r = _pose_error(ref, _relative_pose(ts.observation)) if ref is not None else (0.0, 0.0)
+    d, r = _pose_error(ref, _relative_pose(env)) if ref is not None else (0.0, 0.0)
     held = d <= thr_d and r <= thr_r and env.fingers_in_contact().any()
     return finish("held" if held else "dropped_on_shake", lifted, max_d, max_r, fingers_at_lift)
 
 
-def _quat_to_mat(q: np.ndarray) -> np.ndarray:
-    w, x, y, z = q / np.linalg.norm(q)
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-    ])
-
-
-def _relative_pose(obs: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+def _relative_pose(env: GraspEnv) -> tuple[np.ndarray, np.ndarray]:
     """Object centre of mass (3,) and rotation (3, 3) in the hand base frame."""
-    rh = _quat_to_mat(obs["hand_quat"])
-    ro = _quat_to_mat(obs["object_quat"])
-    return rh.T @ (obs["object_com"] - obs["hand_pos"]), rh.T @ ro
+    data, scene = env.data, env.scene
+    rh = data.xmat[scene.hand_body].reshape(3, 3)
+    ro = data.xmat[scene.object_body].reshape(3, 3)
+    return rh.T @ (data.xipos[scene.object_body] - data.xpos[scene.hand_body]), rh.T @ ro
 
 
 def _pose_error(

@@ -8,6 +8,7 @@ import trimesh
 
 import envs
 from envs import examples
+from envs.geometry import closest_point, signed_distance
 
 # A held object still sits where it sat in the hand: well inside the 3 cm / 30 degree success
 # limits. Measured here: ~1.5 mm and < 1 degree for the box pinch, ~1 cm and ~7 degrees for the
@@ -102,7 +103,7 @@ def test_no_fingertip_starts_in_penetration(grasp: str, config) -> None:
     assert (env.penetrations() == 0).all()
     assert not env.fingers_in_contact().any()
     centres = env.data.geom_xpos[env.scene.tip_geoms]
-    outside = -trimesh.proximity.signed_distance(mesh, centres)  # > 0 outside
+    outside = signed_distance(mesh, centres)  # > 0 outside
     assert (outside >= env.scene.hand.radius + config.standoff - START_CLEARANCE_SLACK).all()
 
 
@@ -110,7 +111,7 @@ def test_fingertip_that_cannot_start_clear_is_reported(config) -> None:
     # a contact on the mug's wall inside the handle's loop, pointing at the handle: the 1 cm
     # fingertip cannot fit between wall and handle
     mesh = examples.mug()
-    point, _, face = trimesh.proximity.closest_point(mesh, np.array([[examples.MUG_RADIUS, 0, 0]]))
+    point, _, face = closest_point(mesh, np.array([[examples.MUG_RADIUS, 0, 0]]))
     r = envs.run_trial(mesh, point, mesh.face_normals[face], mu=GRIPPY_MU, config=config)
     assert r.reason == "penetration_at_start" and not r.success and r.sim_time == 0.0
 
