@@ -1,4 +1,4 @@
-"""Child-process entry point for CoACD: ``python -m handlegrasp.segmentation._coacd_child IN OUT``.
+"""Child process for CoACD: ``python -m handlegrasp.segmentation._coacd_child IN OUT SEED``.
 
 Reads vertices, faces and options from the ``IN`` .npz, writes the hulls to the ``OUT`` .npz
 (``v0, f0, v1, f1, ...``). Run in its own process because CoACD can abort on an assertion.
@@ -21,7 +21,9 @@ def main(argv: list[str]) -> int:
         coacd.Mesh(data["vertices"], data["faces"]),
         threshold=float(data["threshold"]),
         max_convex_hull=int(data["max_hulls"]),
-        seed=int(data["seed"]),
+        mcts_iterations=int(data["mcts_iterations"]),
+        resolution=int(data["resolution"]),
+        seed=int(argv[2]),
     )
     out = {}
     for i, (v, f) in enumerate(parts):

@@ -71,11 +71,32 @@ def run_coacd(
     max_hulls: int = -1,
     seed: int = 0,
     timeout: float = 120.0,
+    mcts_iterations: int = 60,
+    resolution: int = 1000,
+    retries: int = 1,
 ) -> list[tuple[NDArray[np.float64], NDArray[np.int64]]]:
     """CoACD's convex hulls of a mesh, computed in a child process with a time limit.
 
-    Returns a list of ``(vertices (k, 3), faces (j, 3))``. Raises DecompositionError when the
-    child crashes, times out or fails; MissingExtraError when coacd is not installed.
+    A child that crashes (CoACD can abort on an assertion) is retried up to ``retries`` times
+    with the next seed; one that runs out of time is not (another seed takes as long).
+
+    Parameters
+    ----------
+    vertices : (n, 3) float
+    faces : (m, 3) int
+    threshold, max_hulls, seed, mcts_iterations, resolution : CoACD's options
+    timeout : seconds allowed for each attempt
+
+    Returns
+    -------
+    list of ``(vertices (k, 3), faces (j, 3))``, one per convex part.
+
+    Raises
+    ------
+    DecompositionError
+        The child crashed on every attempt, ran out of time, or returned nothing.
+    MissingExtraError
+        coacd is not installed.
     """
     if importlib.util.find_spec("coacd") is None:
         raise MissingExtraError("method='coacd' needs the coacd package: pip install coacd")
@@ -87,20 +108,27 @@ def run_coacd(
             faces=np.asarray(faces, dtype=np.int32),
             threshold=threshold,
             max_hulls=max_hulls,
-            seed=seed,
+            mcts_iterations=mcts_iterations,
+            resolution=resolution,
         )
         cmd = [sys.executable, "-m", "handlegrasp.segmentation._coacd_child", str(src), str(dst)]
-        try:
-            done = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
-        except subprocess.TimeoutExpired:
-            raise DecompositionError(
-                f"CoACD took longer than {timeout:g} s on {len(faces)} faces"
-            ) from None
-        if done.returncode != 0 or not dst.exists():
+        for attempt in range(retries + 1):
+            try:
+                done = subprocess.run(
+                    [*cmd, str(seed + attempt)], capture_output=True, text=True, timeout=timeout
+                )
+            except subprocess.TimeoutExpired:
+                raise DecompositionError(
+                    f"CoACD took longer than {timeout:g} s on {len(faces)} faces; "
+                    "allow more time (timeout=...) or simplify further (max_faces=...)"
+                ) from None
+            if done.returncode == 0 and dst.exists():
+                break
+        else:
             tail = (done.stderr or "").strip().splitlines()[-1:] or ["no message"]
             raise DecompositionError(
-                f"CoACD's process failed (exit code {done.returncode}) on {len(faces)} faces: "
-                f"{tail[0]}"
+                f"CoACD's process failed {retries + 1} time(s) (last exit code "
+                f"{done.returncode}) on {len(faces)} faces: {tail[0]}"
             )
         with np.load(dst) as out:
             hulls = [(out[f"v{i}"], out[f"f{i}"]) for i in range(len(out.files) // 2)]
@@ -140,16 +168,19 @@ class CoacdSegmenter(Segmenter):
     Parameters
     ----------
     threshold : CoACD concavity threshold (smaller: more pieces)
-    max_faces : the mesh is simplified to about this many faces before CoACD
+    max_faces : the mesh is simplified to about this many faces before CoACD (its time grows
+        steeply with the face count)
     timeout : seconds allowed for CoACD's child process
-    seed : CoACD's seed (one retry with seed + 1 on failure)
+    seed : CoACD's seed (one retry with seed + 1 if the child crashes)
+    mcts_iterations : CoACD's search effort per cut
     radius, min_strength, contrast, min_area, max_parts : merging, as in the watershed
     """
 
     threshold: float = 0.05
-    max_faces: int = 3000
+    max_faces: int = 1500
     timeout: float = 120.0
     seed: int = 0
+    mcts_iterations: int = 60
     radius: float = 0.03
     min_strength: float = 0.1
     contrast: float = 1.0
@@ -159,20 +190,26 @@ class CoacdSegmenter(Segmenter):
     def __post_init__(self) -> None:
         if not 0 < self.threshold <= 1:
             raise InputError(f"threshold must be in (0, 1], got {self.threshold}")
-        if self.max_faces < 100 or self.timeout <= 0:
-            raise InputError("max_faces must be >= 100 and timeout > 0")
+        if self.max_faces < 100 or not self.timeout > 0:
+            raise InputError(
+                f"max_faces must be >= 100 and timeout > 0, got {self.max_faces}, {self.timeout}"
+            )
+        if self.mcts_iterations < 1:
+            raise InputError(f"mcts_iterations must be >= 1, got {self.mcts_iterations}")
         if self.max_parts is not None and self.max_parts < 1:
             raise InputError(f"max_parts must be a positive integer or None, got {self.max_parts}")
 
     def segment_graph(self, graph: MeshGraph) -> NDArray[np.int64]:
         """Face labels (m,) for a welded mesh graph."""
         v, f = cluster_simplify(graph.vertices, graph.faces, self.max_faces)
-        try:
-            hulls = run_coacd(v, f, threshold=self.threshold, seed=self.seed, timeout=self.timeout)
-        except DecompositionError:
-            hulls = run_coacd(
-                v, f, threshold=self.threshold, seed=self.seed + 1, timeout=self.timeout
-            )
+        hulls = run_coacd(
+            v,
+            f,
+            threshold=self.threshold,
+            seed=self.seed,
+            timeout=self.timeout,
+            mcts_iterations=self.mcts_iterations,
+        )
         centroids = graph.vertices[graph.faces].mean(axis=1)
         labels = assign_to_hulls(centroids, hulls)
         smoother = HeatSmoother(graph, self.radius * graph.diagonal)
