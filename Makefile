@@ -40,8 +40,14 @@ system-deps: ## off-screen GL for MuJoCo snapshots (Debian's libosmesa6), when r
 test: setup ## run the whole test suite
 	$(PY) -m pytest -q
 
-bench: setup ## the main job: the grasp benchmark on the default corpora
-	$(VENV)/bin/handlegrasp info --bundled mug
+BENCH_ARGS ?=
+bench: setup ## the main job: every planner over the synthetic and YCB corpora, 3 trials each
+	$(VENV)/bin/handlegrasp bench --corpus synthetic --corpus ycb --trials 3 --limit 12 \
+	  --out $(BENCH_OUT) $(BENCH_ARGS)
+
+bench-quick: setup ## a one-minute smoke run of the benchmark (results/bench-quick)
+	$(VENV)/bin/handlegrasp bench --corpus synthetic --limit 2 --planner handle \
+	  --planner hull-random --planner random --trials 1 --gallery 2 --out results/bench-quick
 
 lint: setup ## ruff
 	$(VENV)/bin/ruff check handlegrasp envs benchmarks tests

@@ -1,1 +1,2 @@
-"""Benchmarks: scripts that measure speed and quality and print tables (``python -m benchmarks.NAME``)."""
+"""Benchmarks: the grasp benchmark (``handlegrasp bench``: corpora, planners, runner, report,
+gates) and scripts that measure speed and quality (``python -m benchmarks.NAME``)."""

@@ -1,0 +1,112 @@
+"""``handlegrasp bench``: the benchmark's subcommand, registered by ``handlegrasp.cli``.
+
+    handlegrasp bench [--corpus NAME|DIR]... [--planner NAME]... [--trials N] [--limit N]
+                      [--seed S] [--out DIR] [--executor local|ray] [--address ADDR]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from typing import Any
+
+__all__ = ["register", "config_from_args", "cmd_bench"]
+
+
+def _harness_pair(text: str) -> tuple[str, Any]:
+    if "=" not in text:
+        raise argparse.ArgumentTypeError(f"expected FIELD=VALUE, got {text!r}")
+    key, value = text.split("=", 1)
+    try:
+        return key, json.loads(value)
+    except json.JSONDecodeError:
+        return key, value
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``bench`` subcommand to the ``handlegrasp`` parser."""
+    from .corpora import corpus_names
+    from .executors import EXECUTORS
+    from .planners import planner_names
+
+    p = subparsers.add_parser(
+        "bench", help="run grasp planners over corpora in the physics harness and report",
+        description="Run every planner over the corpora, execute each grasp in MuJoCo "
+        "(lift and shake) and write trials.jsonl, summary.json, report.md, plots and "
+        "replays to --out. A second run over the same --out resumes.")
+    p.add_argument("--corpus", action="append", metavar="NAME|DIR",
+                   help=f"a corpus ({', '.join(corpus_names())}) or a folder of meshes; "
+                   "repeatable (default: synthetic and ycb)")
+    p.add_argument("--planner", action="append", metavar="NAME",
+                   help=f"a planner ({', '.join(planner_names())}); repeatable (default: all)")
+    p.add_argument("--trials", type=int, default=3, help="trials per object and planner (3)")
+    p.add_argument("--limit", type=int, help="at most N objects per corpus")
+    p.add_argument("--seed", type=int, default=0, help="base seed of every trial (0)")
+    p.add_argument("--out", default="results/bench", metavar="DIR",
+                   help="output folder (results/bench)")
+    p.add_argument("--executor", choices=EXECUTORS, default="local",
+                   help="local: a process pool over every core; ray: Ray tasks")
+    p.add_argument("--address", metavar="ADDR",
+                   help="with --executor ray: the cluster to join ('auto' or host:port)")
+    p.add_argument("--workers", type=int, metavar="N",
+                   help="worker processes (default: every core; 1 runs in this process)")
+    p.add_argument("--fingers", type=int, default=4, help="contacts per grasp (4)")
+    p.add_argument("--mu", type=float, default=0.5, help="friction coefficient (0.5)")
+    p.add_argument("--sets", type=int, default=200,
+                   help="sampling budget of every planner, in contact sets (200)")
+    p.add_argument("--timeout", type=float, default=300.0,
+                   help="seconds a trial may take before it is recorded as timed out (300)")
+    p.add_argument("--perturbation", type=float, default=0.002,
+                   help="std (m) of the tangential offset of each executed contact (0.002)")
+    p.add_argument("--harness", action="append", type=_harness_pair, metavar="FIELD=VALUE",
+                   help="override a TrialConfig field, e.g. --harness shake_frequency=3")
+    p.add_argument("--no-replays", action="store_true", help="do not write .rrd replays")
+    p.add_argument("--gallery", type=int, default=6, metavar="N",
+                   help="trials rendered to the PNG snapshot gallery (6; 0: none)")
+    p.add_argument("--retry-errors", action="store_true",
+                   help="re-run trials recorded as crashed or timed out")
+    p.add_argument("--gates", nargs="?", const="", metavar="TOML",
+                   help="check the success-rate gates (default: benchmarks/gates.toml, "
+                   "section [full]) and exit 1 when one fails")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(handler=cmd_bench)
+
+
+def config_from_args(args: argparse.Namespace) -> Any:
+    """A :class:`~benchmarks.runner.BenchConfig` from parsed ``bench`` arguments."""
+    from .runner import DEFAULT_CORPORA, BenchConfig
+
+    return BenchConfig(
+        corpora=tuple(args.corpus or DEFAULT_CORPORA), planners=tuple(args.planner or ()),
+        trials=args.trials, limit=args.limit, seed=args.seed, out=args.out,
+        executor=args.executor, address=args.address, workers=args.workers,
+        fingers=args.fingers, mu=args.mu, sets=args.sets, timeout=args.timeout,
+        perturbation=args.perturbation, harness=dict(args.harness or []),
+        replays=not args.no_replays, gallery=args.gallery, retry_errors=args.retry_errors,
+    )
+
+
+def cmd_bench(args: argparse.Namespace) -> int:
+    """Run the benchmark, print the summary table; with ``--gates``, exit 1 on a failed gate."""
+    from .report import summary_table
+    from .runner import run_bench
+
+    config = config_from_args(args)
+    result = run_bench(config, progress=not args.quiet)
+    print(summary_table(result.summary))
+    print(f"\n{len(result.records)} trials ({result.ran} run now, {result.skipped} resumed); "
+          f"report: {config.out}/report.md")
+    for t in result.summary["targets"]:
+        met = {True: "met", False: "SHORT", None: "-"}[t["met"]]
+        print(f"target {t['name']} {t['target']}: {t['value']} ({met})")
+    if args.gates is not None:
+        from .gates import check_gates, load_gates
+
+        failures = check_gates(result.summary, load_gates(args.gates or None, "full"))
+        for line in failures:
+            print(f"gate failed: {line}", file=sys.stderr)
+        if failures:
+            return 1
+        print("gates: all passed")
+    return 0

@@ -1,0 +1,76 @@
+"""Benchmark corpora: a registry of :class:`Corpus` classes by name, plus any folder of meshes.
+
+A new corpus is one class (a :class:`Corpus` subclass with a ``name``) and one line in
+:data:`CORPORA` below, or ``register(MyCorpus)`` from outside.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from handlegrasp.errors import BenchError, choices
+
+from .base import (
+    CATEGORY_SIZES,
+    DEFAULT_SIZE,
+    MAX_FACES,
+    BenchObject,
+    Corpus,
+    realistic_size,
+    rescale,
+    simplify,
+)
+from .folder import FolderCorpus, PSBSegCorpus, psb_seg_dir, read_cla
+from .synthetic import SyntheticCorpus
+from .ycb import YCB_HANDLED, YCB_OTHERS, YCBCorpus, ycb_dir
+
+__all__ = [
+    "BenchObject", "Corpus", "CORPORA", "register", "get_corpus", "corpus_names",
+    "SyntheticCorpus", "YCBCorpus", "PSBSegCorpus", "FolderCorpus", "read_cla", "psb_seg_dir",
+    "ycb_dir", "YCB_HANDLED", "YCB_OTHERS", "CATEGORY_SIZES", "DEFAULT_SIZE", "MAX_FACES",
+    "realistic_size", "rescale", "simplify",
+]
+
+#: name -> corpus class (instantiated without arguments)
+CORPORA: dict[str, type[Corpus]] = {}
+
+
+def register(cls: type[Corpus]) -> type[Corpus]:
+    """Add a corpus class to the registry under ``cls.name`` (usable as a decorator)."""
+    if not (isinstance(cls, type) and issubclass(cls, Corpus)) or not cls.name:
+        raise BenchError(f"a corpus must be a Corpus subclass with a name, got {cls!r}")
+    CORPORA[cls.name] = cls
+    return cls
+
+
+for _cls in (SyntheticCorpus, YCBCorpus, PSBSegCorpus):
+    register(_cls)
+
+
+def corpus_names() -> list[str]:
+    """Registered corpus names."""
+    return list(CORPORA)
+
+
+def get_corpus(name_or_dir: str | os.PathLike[str]) -> Corpus:
+    """The corpus registered as ``name_or_dir``, or a :class:`FolderCorpus` over that folder.
+
+    Raises
+    ------
+    BenchError
+        Neither a registered name nor an existing folder (the message lists the names), or a
+        registered corpus whose data is not on this machine.
+    """
+    key = os.fspath(name_or_dir)
+    cls = CORPORA.get(key)
+    if cls is not None:
+        corpus = cls()
+        if not corpus.available():
+            raise BenchError(f"corpus {key!r} is not available on this machine "
+                             f"({cls.description})")
+        return corpus
+    if Path(key).is_dir():
+        return FolderCorpus(key)
+    raise BenchError(f"unknown corpus {key!r}: not a folder of meshes and not one of "
+                     f"{choices(CORPORA)}")

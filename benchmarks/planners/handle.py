@@ -1,0 +1,38 @@
+"""``handle``: ours. ``handlegrasp.plan_grasp``: the handle part, the paper's sufficient test."""
+
+from __future__ import annotations
+
+from typing import Any, ClassVar
+
+import numpy as np
+import trimesh
+
+from .base import PlannedGrasp, Planner
+
+__all__ = ["HandlePlanner"]
+
+
+class HandlePlanner(Planner):
+    """The whole handlegrasp chain: segment, fit superquadrics, pick the handle with the
+    network, then n-finger force-closure contacts on the handle by the sufficient condition,
+    resisting the given gravity."""
+
+    name = "handle"
+    description = "handlegrasp.plan_grasp: contacts on the handle, sufficient force-closure test"
+    #: extra keyword arguments for plan_grasp (a subclass changes the force-closure test here)
+    options: ClassVar[dict[str, Any]] = {}
+
+    def plan(self, mesh: trimesh.Trimesh, *, fingers: int, mu: float, gravity: np.ndarray,
+             rng: np.random.Generator, seed: int) -> PlannedGrasp:
+        from handlegrasp.pipeline import plan_grasp
+
+        plan = plan_grasp(mesh, fingers=fingers, mu=mu, seed=seed,
+                                      gravity=np.asarray(gravity, dtype=float), **self.options)
+        handle = plan.parts[plan.handle]
+        info: dict[str, Any] = {
+            "handle": int(plan.handle),
+            "parts": len(plan.parts),
+            "handle_faces": int(len(handle.faces)),
+        }
+        return PlannedGrasp(plan.contacts, plan.normals,
+                            {k: float(v) for k, v in plan.timings.items()}, info)

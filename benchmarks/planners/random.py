@@ -1,0 +1,27 @@
+"""``random``: random contacts on the whole surface, no force-closure check (the floor)."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import trimesh
+
+from .base import PlannedGrasp, Planner, sample_sets
+
+__all__ = ["RandomPlanner"]
+
+
+class RandomPlanner(Planner):
+    """The first random set of ``fingers`` area-weighted surface points, unchecked: the floor
+    every other planner must beat."""
+
+    name = "random"
+    description = "random whole-surface contacts, no force-closure check"
+
+    def plan(self, mesh: trimesh.Trimesh, *, fingers: int, mu: float, gravity: np.ndarray,
+             rng: np.random.Generator, seed: int) -> PlannedGrasp:
+        t0 = time.perf_counter()
+        points, normals = sample_sets(mesh, 1, fingers, rng)
+        return PlannedGrasp(points[0], normals[0], {"sample": time.perf_counter() - t0},
+                            {"sets_tried": 1})

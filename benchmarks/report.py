@@ -1,0 +1,182 @@
+"""The run's outputs: ``summary.json``, ``report.md`` (tables), plots and the snapshot gallery,
+and :func:`list_replays` for ``handlegrasp replay OUT``."""
+
+from __future__ import annotations
+
+import json
+import os
+import platform
+import time
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from .summary import summarize
+
+__all__ = ["write_outputs", "machine_info", "summary_table", "render_report", "list_replays",
+           "SUMMARY_FILE", "REPORT_FILE"]
+
+SUMMARY_FILE = "summary.json"
+REPORT_FILE = "report.md"
+
+
+def machine_info(executor: dict[str, Any] | None = None) -> dict[str, Any]:
+    """Where the numbers were measured: host, CPU, Python and library versions, executor."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    versions = {}
+    for pkg in ("handlegrasp", "numpy", "scipy", "trimesh", "mujoco", "coacd", "torch", "ray"):
+        try:
+            versions[pkg] = version(pkg)
+        except PackageNotFoundError:
+            versions[pkg] = None
+    cpu = platform.processor() or ""
+    try:
+        with open("/proc/cpuinfo") as fh:
+            cpu = next((ln.split(":", 1)[1].strip() for ln in fh if ln.startswith("model name")),
+                       cpu)
+    except OSError:
+        pass
+    return {"host": platform.node(), "platform": platform.platform(), "cpu": cpu,
+            "cores": os.cpu_count(), "python": platform.python_version(), "versions": versions,
+            **(executor or {})}
+
+
+def _pct(x: float | None) -> str:
+    return "-" if x is None else f"{100 * x:.1f}%"
+
+
+def _ci(block: dict[str, Any]) -> str:
+    lo, hi = block["success_ci"]
+    return f"{_pct(block['success_rate'])} [{100 * lo:.0f}-{100 * hi:.0f}]"
+
+
+def _secs(x: float | None) -> str:
+    if x is None:
+        return "-"
+    return f"{x * 1000:.0f} ms" if x < 1 else f"{x:.2f} s"
+
+
+def summary_table(summary: dict[str, Any]) -> str:
+    """The headline markdown table: one row per planner."""
+    lines = ["| planner | lift-and-shake success [95% CI] | lift | trials | handle contacts | "
+             "plan time median (p90) | plan failed | errors |",
+             "|---|---|---|---|---|---|---|---|"]
+    for name, b in summary["planners"].items():
+        st = b["statuses"]
+        errors = st.get("error", 0) + st.get("timeout", 0)
+        lines.append(f"| {name} | {_ci(b)} | {_pct(b['lift_rate'])} | {b['trials']} | "
+                     f"{_pct(b['handle_contact_rate'])} | {_secs(b['plan_time_median'])} "
+                     f"({_secs(b['plan_time_p90'])}) | {st.get('plan_failed', 0)} | {errors} |")
+    return "\n".join(lines)
+
+
+def _grid(blocks: dict[str, dict[str, Any]], planners: Sequence[str], head: str) -> list[str]:
+    lines = [f"| {head} | " + " | ".join(planners) + " |",
+             "|---|" + "---|" * len(planners)]
+    for row, by in blocks.items():
+        cells = []
+        for p in planners:
+            b = by.get(p)
+            cells.append("-" if not b else f"{b['successes']}/{b['trials']} {_ci(b)}")
+        lines.append(f"| {row} | " + " | ".join(cells) + " |")
+    return lines
+
+
+def render_report(summary: dict[str, Any]) -> str:
+    """``report.md``: headline, per corpus, per category, handle contacts, stages, failures."""
+    planners = list(summary["planners"])
+    cfg, m = summary["config"], summary["machine"]
+    out = ["# handlegrasp benchmark", "",
+           f"Corpora {', '.join(cfg['corpora'])}; planners {', '.join(planners)}; "
+           f"{cfg['trials']} trial(s) per object and planner; {cfg['fingers']} fingers, "
+           f"mu {cfg['mu']}, budget {cfg['sets']} sets; seed {cfg['seed']}. "
+           f"{summary['objects']} objects, wall time {summary['wall_time']:.0f} s on "
+           f"{m.get('cores')} cores ({m.get('cpu')}; executor {m.get('executor')}, "
+           f"{m.get('workers')} workers).", "",
+           "Success is lift-and-shake (held within 3 cm and 30 degrees to the end); every "
+           "trial counts, a planner that found no grasp or a trial that failed counts as a "
+           "failure. Intervals are 95% Wilson score intervals.", "",
+           "## Summary", "", summary_table(summary), "",
+           "## Targets", "", "| target | wanted | measured | met |", "|---|---|---|---|"]
+    if not summary["targets"]:
+        out.append("| (the targets are about the `handle` planner, not in this run) | | | |")
+    for t in summary["targets"]:
+        v = t["value"]
+        shown = "-" if v is None else (_secs(v) if "time" in t["name"] else
+                                       f"{100 * v:+.1f} points" if "minus" in t["name"]
+                                       else _pct(v))
+        out.append(f"| {t['name']} | {t['target']} | {shown} | "
+                   f"{ {True: 'yes', False: 'no', None: '-'}[t['met']] } |")
+    out += ["", "## Per corpus", ""] + _grid(summary["corpora"], planners, "corpus")
+    out += ["", "## Objects with and without a handle", ""]
+    out += _grid(summary["handled"], planners, "objects")
+    out += ["", "## Per category", ""] + _grid(summary["categories"], planners, "category")
+    out += ["", "## Handle contacts (objects with true handle labels)", "",
+            "| planner | mean fraction of contacts on the handle | trials with every contact "
+            "on it | labelled trials |", "|---|---|---|---|"]
+    for name, b in summary["planners"].items():
+        out.append(f"| {name} | {_pct(b['handle_contact_rate'])} | "
+                   f"{_pct(b['all_on_handle_rate'])} | {b['labelled_trials']} |")
+    stages = sorted({s for v in summary["stages"].values() for s in v})
+    out += ["", "## Planning time per stage (median seconds over trials)", "",
+            "| planner | measured from outside | " + " | ".join(stages) + " |",
+            "|---|---|" + "---|" * len(stages)]
+    for name, by in summary["stages"].items():
+        cells = [_secs(by.get(s)) for s in stages]
+        out.append(f"| {name} | {_secs(summary['planners'][name]['plan_time_median'])} | "
+                   + " | ".join(cells) + " |")
+    reasons = sorted({r for b in summary["planners"].values() for r in b["reasons"]})
+    out += ["", "## Outcomes", "", "| planner | " + " | ".join(reasons) + " |",
+            "|---|" + "---|" * len(reasons)]
+    for name, b in summary["planners"].items():
+        out.append(f"| {name} | " + " | ".join(str(b["reasons"].get(r, 0)) for r in reasons)
+                   + " |")
+    if summary.get("files"):
+        out += ["", "## Files", ""]
+        for label, path in summary["files"].items():
+            out.append(f"- {label}: `{path}`" + (f"\n\n  ![{label}]({path})"
+                                                 if path.endswith(".png") else ""))
+        if summary.get("replays"):
+            out.append(f"\n{summary['replays']} rerun replays (one per simulated trial) under "
+                       "`replays/`: list them with `handlegrasp replay OUT`, open the K-th with "
+                       "`handlegrasp replay OUT --open K`.")
+    return "\n".join(out) + "\n"
+
+
+def write_outputs(out: Path, config: Any, records: Sequence[dict[str, Any]],
+                  objects: Sequence[dict[str, Any]], executor: dict[str, Any], wall: float,
+                  tasks: Sequence[Any] = ()) -> tuple[dict[str, str], dict[str, Any]]:
+    """Write ``summary.json``, ``report.md``, ``objects.json``, the plots and the gallery.
+
+    Returns the files written (label -> path relative to ``out``) and the summary.
+    """
+    from .plots import write_plots
+
+    summary: dict[str, Any] = summarize(records, config.planner_list)
+    summary.update(config=config.to_dict(), machine=machine_info(executor), wall_time=wall,
+                   objects=len(objects), generated=time.strftime("%Y-%m-%dT%H:%M:%SZ",
+                                                                 time.gmtime()))
+    files: dict[str, str] = {"trials": "trials.jsonl", "summary": SUMMARY_FILE,
+                             "report": REPORT_FILE, "objects": "objects.json"}
+    (out / "objects.json").write_text(json.dumps(list(objects), indent=1, default=str) + "\n")
+    files.update(write_plots(out, summary, records))
+    if config.gallery and tasks:
+        from .gallery import write_gallery
+
+        gallery = write_gallery(out, records, tasks, config.gallery)
+        if gallery:
+            files["gallery"] = gallery
+    replays = list_replays(out)
+    if replays:
+        files["replays"] = "replays"
+        summary["replays"] = len(replays)
+    summary["files"] = files
+    (out / SUMMARY_FILE).write_text(json.dumps(summary, indent=2, default=str) + "\n")
+    (out / REPORT_FILE).write_text(render_report(summary))
+    return files, summary
+
+
+def list_replays(out: str | os.PathLike[str]) -> list[Path]:
+    """The ``.rrd`` replays under a run's folder, sorted."""
+    return sorted(Path(out).rglob("*.rrd"))

@@ -1,0 +1,262 @@
+"""The benchmark runner: corpora x planners x trials, resumable, isolated, with a progress bar.
+
+Every finished trial is one JSON line appended (and flushed) to ``OUT/trials.jsonl``, so a
+killed run loses nothing and a second run over the same ``OUT`` skips what is done. The run's
+settings are kept in ``OUT/run.json``; resuming with settings that would change the numbers
+(seed, fingers, mu, budget, perturbation, harness) is refused rather than mixed. The objects are
+decomposed once (CoACD, cached on disk by the harness) before their trials, then the trials run
+on the executor; a trial that raises, times out or kills its worker is recorded and the run goes
+on. At the end the report (:mod:`benchmarks.report`), plots and snapshot gallery are written.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+import sys
+import time
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from handlegrasp.errors import BenchError
+
+from .corpora import BenchObject, get_corpus
+from .executors import WorkerCrash, make_executor
+from .planners import Budget, get_planner, planner_names
+from .trial import TrialTask, prepare_pair, run_task, trial_seed
+
+__all__ = ["BenchConfig", "RunResult", "run_bench", "read_records", "append_record",
+           "make_tasks", "drop_torn_tail", "TRIALS_FILE", "RUN_FILE", "DEFAULT_CORPORA"]
+
+TRIALS_FILE = "trials.jsonl"
+RUN_FILE = "run.json"
+DEFAULT_CORPORA = ("synthetic", "ycb")
+#: settings that change a trial's outcome: a resumed run must use the same ones
+IDENTITY = ("seed", "fingers", "mu", "sets", "edges", "perturbation", "harness")
+
+
+@dataclass(frozen=True)
+class BenchConfig:
+    """Settings of one benchmark run (recorded in ``run.json`` and ``summary.json``).
+
+    ``limit`` is per corpus; ``harness`` holds :class:`envs.TrialConfig` overrides; ``workers``
+    defaults to every core; ``replays`` writes one ``.rrd`` per trial; ``gallery`` is the number
+    of trials rendered to PNG snapshots at the end (0: none).
+    """
+
+    corpora: tuple[str, ...] = DEFAULT_CORPORA
+    planners: tuple[str, ...] = ()  # empty: every registered planner
+    trials: int = 3
+    limit: int | None = None
+    seed: int = 0
+    out: str = "results/bench"
+    executor: str = "local"
+    address: str | None = None
+    workers: int | None = None
+    fingers: int = 4
+    mu: float = 0.5
+    sets: int = 200
+    edges: int = 8
+    perturbation: float = 0.002
+    timeout: float = 300.0
+    replays: bool = True
+    gallery: int = 6
+    retry_errors: bool = False
+    harness: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        if self.trials < 1:
+            raise BenchError(f"trials must be >= 1, got {self.trials}")
+        if self.limit is not None and self.limit < 1:
+            raise BenchError(f"limit must be >= 1 (or omitted for every object), got {self.limit}")
+        if not self.corpora:
+            raise BenchError("give at least one corpus")
+        if self.fingers < 4:
+            raise BenchError(f"fingers must be >= 4, got {self.fingers}")
+        if not self.mu > 0:
+            raise BenchError(f"mu must be > 0, got {self.mu}")
+        if not self.timeout > 0:
+            raise BenchError(f"timeout must be > 0 seconds, got {self.timeout}")
+        for name in self.planners:
+            get_planner(name)  # BenchError listing the valid names
+
+    @property
+    def planner_list(self) -> list[str]:
+        return list(self.planners) or planner_names()
+
+    def trial_config(self) -> Any:
+        import envs
+
+        return envs.TrialConfig(**self.harness)
+
+    def identity(self) -> dict[str, Any]:
+        return {k: getattr(self, k) for k in IDENTITY}
+
+    def to_dict(self) -> dict[str, Any]:
+        out = dataclasses.asdict(self)
+        out["corpora"], out["planners"] = list(self.corpora), self.planner_list
+        return out
+
+
+@dataclass
+class RunResult:
+    """What a run produced: every record of the requested trials and the files written."""
+
+    records: list[dict[str, Any]]
+    objects: list[dict[str, Any]]
+    ran: int
+    skipped: int
+    files: dict[str, str]
+    summary: dict[str, Any]
+
+
+def read_records(path: str | os.PathLike[str]) -> dict[str, dict[str, Any]]:
+    """Key -> record of a trials file; the last line of a key wins; a torn last line (a run
+    killed mid-write) is ignored."""
+    out: dict[str, dict[str, Any]] = {}
+    p = Path(path)
+    if not p.is_file():
+        return out
+    with p.open() as fh:
+        for line in fh:
+            try:
+                record = json.loads(line)
+            except json.JSONDecodeError:
+                continue
+            if isinstance(record, dict) and "key" in record:
+                out[record["key"]] = record
+    return out
+
+
+def drop_torn_tail(path: str | os.PathLike[str]) -> int:
+    """Cut a trials file after its last complete line (a run killed mid-write leaves half a
+    line, which the next append would corrupt). Returns the bytes removed."""
+    p = Path(path)
+    if not p.is_file():
+        return 0
+    with p.open("rb+") as fh:
+        data = fh.read()
+        if not data or data.endswith(b"\n"):
+            return 0
+        keep = data.rfind(b"\n") + 1
+        fh.truncate(keep)
+    return len(data) - keep
+
+
+def append_record(fh: Any, record: dict[str, Any]) -> None:
+    """Write one record as a JSON line and push it to disk."""
+    fh.write(json.dumps(record, default=str) + "\n")
+    fh.flush()
+    os.fsync(fh.fileno())
+
+
+def _check_resume(out: Path, config: BenchConfig) -> None:
+    path = out / RUN_FILE
+    if path.is_file():
+        old = json.loads(path.read_text()).get("identity", {})
+        new = json.loads(json.dumps(config.identity()))
+        diff = sorted(k for k in set(old) | set(new) if old.get(k) != new.get(k))
+        if diff and (out / TRIALS_FILE).is_file():
+            raise BenchError(
+                f"{out} holds trials run with other settings ({', '.join(diff)} differ: "
+                f"{ {k: old.get(k) for k in diff} }); use another --out or delete it"
+            )
+    path.write_text(json.dumps({"identity": config.identity(), "config": config.to_dict()},
+                               indent=2, default=str) + "\n")
+
+
+def make_tasks(config: BenchConfig, objects: Iterable[BenchObject], out: Path) -> list[TrialTask]:
+    """Every (object, planner, trial) of the run, in a fixed order: trial-major, so a run cut
+    short has every object and planner at least once."""
+    budget = Budget(sets=config.sets, edges=config.edges)
+    planners = [get_planner(name, budget) for name in config.planner_list]
+    harness = config.trial_config()
+    objects = list(objects)
+    tasks = []
+    for trial in range(config.trials):
+        for obj in objects:
+            seed = trial_seed(config.seed, obj.uid, trial)
+            for planner in planners:
+                key = f"{obj.uid}|{planner.name}|{trial}"
+                rrd = None
+                if config.replays:
+                    rrd = str(out / "replays" / obj.corpus / obj.name.replace("/", "_")
+                              / f"{planner.name}-{trial}.rrd")
+                tasks.append(TrialTask(key=key, obj=obj, planner=planner, trial=trial, seed=seed,
+                                       fingers=config.fingers, mu=config.mu,
+                                       perturbation=config.perturbation, timeout=config.timeout,
+                                       trial_config=harness, rrd=rrd))
+    return tasks
+
+
+def _crash_record(task: TrialTask, exc: BaseException) -> dict[str, Any]:
+    obj = task.obj
+    return {"key": task.key, "corpus": obj.corpus, "object": obj.name, "category": obj.category,
+            "has_handle": obj.has_handle, "labelled": obj.labelled, "planner": task.planner.name,
+            "trial": task.trial, "seed": task.seed, "status": "error", "success": False,
+            "lifted": False, "reason": "crash", "error": f"{type(exc).__name__}: {exc}",
+            "stage": "worker", "plan_time": None, "timings": {}, "handle_contact_rate": None}
+
+
+def _progress(total: int, desc: str, enabled: bool) -> Any:
+    from tqdm import tqdm
+
+    return tqdm(total=total, desc=desc, unit="trial" if desc == "trials" else "object",
+                disable=not enabled or total == 0, file=sys.stderr, dynamic_ncols=True,
+                smoothing=0.1)
+
+
+def run_bench(config: BenchConfig, *, progress: bool = True,
+              log: Callable[[str], None] | None = None) -> RunResult:
+    """Run (or resume) the benchmark described by ``config`` and write its report.
+
+    Returns a :class:`RunResult`; raises :class:`BenchError` for bad settings (unknown corpus or
+    planner, an ``out`` holding trials of other settings).
+    """
+    from .report import write_outputs
+
+    say = log or (lambda msg: print(msg, file=sys.stderr))
+    out = Path(config.out)
+    out.mkdir(parents=True, exist_ok=True)
+    _check_resume(out, config)
+    corpora = [get_corpus(name) for name in config.corpora]
+    objects = [obj for corpus in corpora for obj in corpus.objects(config.limit)]
+    tasks = make_tasks(config, objects, out)
+    drop_torn_tail(out / TRIALS_FILE)
+    done = read_records(out / TRIALS_FILE)
+    if config.retry_errors:
+        done = {k: r for k, r in done.items() if r.get("status") not in ("error", "timeout")}
+    todo = [t for t in tasks if t.key not in done]
+    say(f"bench: {len(objects)} objects x {len(config.planner_list)} planners x {config.trials} "
+        f"trials = {len(tasks)} trials; {len(tasks) - len(todo)} already done in {out}")
+    start = time.perf_counter()
+    objects_info: dict[str, dict[str, Any]] = {o.uid: o.describe() for o in objects}
+    with make_executor(config.executor, workers=config.workers, address=config.address) as ex:
+        pending = list({t.obj.uid: t.obj for t in todo}.values())
+        harness = config.trial_config()
+        with _progress(len(pending), "decompose", progress) as bar:
+            for i, info in ex.map_unordered(prepare_pair, [(o, harness) for o in pending]):
+                if isinstance(info, BaseException):
+                    info = {"ok": False, "error": f"{type(info).__name__}: {info}"}
+                objects_info[pending[i].uid]["decomposition"] = info
+                bar.update(1)
+        successes = 0
+        with (out / TRIALS_FILE).open("a") as fh, _progress(len(todo), "trials", progress) as bar:
+            for i, record in ex.map_unordered(run_task, todo):
+                if isinstance(record, WorkerCrash | BaseException):
+                    record = _crash_record(todo[i], record)
+                append_record(fh, record)
+                done[record["key"]] = record
+                successes += bool(record.get("success"))
+                bar.update(1)
+                bar.set_postfix_str(f"held {successes}/{bar.n}")
+        machine = ex.describe()
+    wall = time.perf_counter() - start
+    records = [done[t.key] for t in tasks if t.key in done]
+    files, summary = write_outputs(out, config, records, list(objects_info.values()), machine,
+                                   wall, tasks=tasks)
+    return RunResult(records, list(objects_info.values()), len(todo), len(tasks) - len(todo),
+                     files, summary)

@@ -1,0 +1,241 @@
+"""One benchmark trial, as a pure function of a picklable :class:`TrialTask`.
+
+plan (timed from outside, with the task's seed) -> handle-contact rate against the true labels
+-> a small tangential perturbation of the contacts (so a success is not luck of exact placement)
+-> the physics trial. Every failure is caught and becomes a record: a planner that finds no grasp
+(``status="plan_failed"``), an unexpected exception anywhere (``"error"``, with the stage and the
+traceback's tail) or a trial past its time limit (``"timeout"``). The function never raises.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import platform
+import signal
+import time
+import traceback
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import trimesh
+
+from handlegrasp.errors import HandleGraspError
+
+from .corpora.base import BenchObject
+from .planners.base import Planner
+
+__all__ = ["TrialTask", "TrialTimeout", "run_task", "prepare_object", "perturb_contacts",
+           "handle_contact_rate", "closest_faces", "prepare_pair", "trial_seed", "STATUSES"]
+
+STATUSES = ("ok", "plan_failed", "error", "timeout")
+
+#: the scene's gravity in the mesh's coordinates: objects stand with +z up (TrialConfig.up)
+GRAVITY_DIRECTION = (0.0, 0.0, -1.0)
+
+
+class TrialTimeout(Exception):
+    """A trial ran past its time limit."""
+
+
+@dataclass(frozen=True)
+class TrialTask:
+    """Everything a worker needs to run one trial (picklable)."""
+
+    key: str
+    obj: BenchObject
+    planner: Planner
+    trial: int
+    seed: int
+    fingers: int = 4
+    mu: float = 0.5
+    perturbation: float = 0.002
+    timeout: float = 300.0
+    trial_config: Any = None  # envs.TrialConfig or None for the default
+    rrd: str | None = None
+    simulator: Callable[..., Any] | None = None  # default envs.run_trial
+    extra: dict[str, Any] = field(default_factory=dict)
+
+
+def trial_seed(base: int, uid: str, trial: int) -> int:
+    """The seed of trial ``trial`` of object ``uid``: the same for every planner (common random
+    numbers make the planners' comparison paired), different across trials and objects."""
+    import zlib
+
+    state = np.random.SeedSequence([int(base), zlib.crc32(uid.encode()), int(trial)])
+    return int(state.generate_state(1, dtype=np.uint32)[0] & 0x7FFFFFFF)
+
+
+@contextmanager
+def _time_limit(seconds: float) -> Iterator[None]:
+    """Raise :class:`TrialTimeout` in this thread after ``seconds`` (SIGALRM; a no-op where
+    signals cannot be used: off the main thread or on Windows)."""
+    usable = (seconds and math.isfinite(seconds) and hasattr(signal, "setitimer"))
+    if usable:
+        try:
+            def _alarm(signum: int, frame: Any) -> None:
+                raise TrialTimeout(f"trial exceeded its time limit of {seconds:g} s")
+
+            previous = signal.signal(signal.SIGALRM, _alarm)
+        except ValueError:  # not the main thread
+            usable = False
+    if not usable:
+        yield
+        return
+    signal.setitimer(signal.ITIMER_REAL, float(seconds))
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0.0)
+        signal.signal(signal.SIGALRM, previous)
+
+
+def closest_faces(mesh: trimesh.Trimesh, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Closest surface point and its face for each of a few points (exact, brute force over the
+    faces: trimesh's proximity queries need the optional ``rtree``).
+
+    Returns (k, 3) points and (k,) int faces.
+    """
+    p = np.asarray(points, dtype=float).reshape(-1, 3)
+    tri = np.asarray(mesh.triangles, dtype=float)
+    out = np.zeros_like(p)
+    faces = np.zeros(len(p), dtype=np.int64)
+    for i, q in enumerate(p):
+        near = trimesh.triangles.closest_point(tri, np.broadcast_to(q, (len(tri), 3)))
+        faces[i] = int(np.argmin(np.einsum("ij,ij->i", near - q, near - q)))
+        out[i] = near[faces[i]]
+    return out, faces
+
+
+def handle_contact_rate(obj: BenchObject, mesh: trimesh.Trimesh,
+                        contacts: np.ndarray) -> float | None:
+    """Fraction of contacts whose nearest face belongs to the true handle (None: no labels)."""
+    if not obj.labelled:
+        return None
+    _, faces = closest_faces(mesh, contacts)
+    return float(np.mean(obj.face_labels[faces] == obj.handle_label))
+
+
+def perturb_contacts(mesh: trimesh.Trimesh, contacts: np.ndarray, normals: np.ndarray,
+                     sigma: float, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+    """Move each contact by a random tangential offset (std ``sigma`` per tangent axis, metres)
+    and project it back onto the surface; the normal becomes that face's normal.
+
+    Returns (n, 3) contacts and (n, 3) unit normals.
+    """
+    c = np.asarray(contacts, dtype=float)
+    n = np.asarray(normals, dtype=float)
+    if sigma <= 0:
+        return c, n
+    offset = rng.normal(scale=sigma, size=c.shape)
+    offset -= np.sum(offset * n, axis=1, keepdims=True) * n  # tangential part only
+    moved, faces = closest_faces(mesh, c + offset)
+    return moved, np.asarray(mesh.face_normals)[faces]
+
+
+def prepare_object(obj: BenchObject, trial_config: Any = None) -> dict[str, Any]:
+    """Decompose the object once (the harness caches it on disk) before its trials run, so
+    parallel trials of one object do not all run CoACD. Returns the decomposition's facts."""
+    start = time.perf_counter()
+    try:
+        import envs
+        from handlegrasp.mesh import load_mesh
+
+        config = trial_config if trial_config is not None else envs.TrialConfig()
+        dec = envs.decompose(load_mesh(obj.mesh()), config)
+        info = dict(dec.info())
+        info["ok"] = True
+    except Exception as exc:  # recorded; the trials will meet (and record) the same problem
+        info = {"ok": False, "error": f"{type(exc).__name__}: {exc}"}
+    info["object"] = obj.uid
+    info["wall_time"] = time.perf_counter() - start
+    return info
+
+
+def prepare_pair(pair: tuple[BenchObject, Any]) -> dict[str, Any]:
+    """:func:`prepare_object` on an ``(object, trial_config)`` pair (for executors' ``map``)."""
+    return prepare_object(*pair)
+
+
+def _json_array(a: Any) -> list[list[float]]:
+    return np.round(np.asarray(a, dtype=float), 6).tolist()
+
+
+def _sim_fields(result: Any) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for name in ("displacement", "rotation", "sim_time", "wall_time", "n_hulls", "fallback",
+                 "mass", "force_limit", "fingers_at_lift"):
+        value = getattr(result, name, None)
+        if isinstance(value, (bool, np.bool_)):
+            out[name] = bool(value)
+        elif isinstance(value, (int, float, np.integer, np.floating)):
+            out[name] = float(value) if isinstance(value, (float, np.floating)) else int(value)
+    return out
+
+
+def run_task(task: TrialTask) -> dict[str, Any]:
+    """Run one trial and return its JSON-ready record (never raises)."""
+    start = time.perf_counter()
+    obj = task.obj
+    record: dict[str, Any] = {
+        "key": task.key, "corpus": obj.corpus, "object": obj.name, "category": obj.category,
+        "has_handle": obj.has_handle, "labelled": obj.labelled, "planner": task.planner.name,
+        "trial": task.trial, "seed": task.seed, "status": "error", "success": False,
+        "lifted": False, "reason": None, "error": None, "stage": "plan",
+        "plan_time": None, "timings": {}, "plan_info": {}, "handle_contact_rate": None,
+        "contacts": None, "normals": None, "executed_contacts": None,
+        "executed_normals": None, "sim": {}, "rrd": None,
+        "host": platform.node(), "pid": os.getpid(),
+    }
+    try:
+        with _time_limit(task.timeout):
+            mesh = obj.mesh()
+            rng = np.random.default_rng(task.seed)
+            t0 = time.perf_counter()
+            try:
+                grasp = task.planner.plan(mesh, fingers=task.fingers, mu=task.mu,
+                                          gravity=np.array(GRAVITY_DIRECTION), rng=rng,
+                                          seed=task.seed)
+            except HandleGraspError as exc:
+                record.update(status="plan_failed", reason="plan_failed",
+                              error=f"{type(exc).__name__}: {exc}",
+                              plan_time=time.perf_counter() - t0)
+                return record
+            record["plan_time"] = time.perf_counter() - t0
+            record["timings"] = {k: float(v) for k, v in grasp.timings.items()}
+            record["plan_info"] = grasp.info
+            record["contacts"] = _json_array(grasp.contacts)
+            record["normals"] = _json_array(grasp.normals)
+            record["stage"] = "evaluate"
+            record["handle_contact_rate"] = handle_contact_rate(obj, mesh, grasp.contacts)
+            prng = np.random.default_rng([task.seed, 1])
+            contacts, normals = perturb_contacts(mesh, grasp.contacts, grasp.normals,
+                                                 task.perturbation, prng)
+            record["executed_contacts"] = _json_array(contacts)
+            record["executed_normals"] = _json_array(normals)
+            record["stage"] = "simulate"
+            simulate = task.simulator
+            if simulate is None:
+                import envs
+
+                simulate = envs.run_trial
+            if task.rrd:
+                os.makedirs(os.path.dirname(task.rrd) or ".", exist_ok=True)
+            result = simulate(mesh, contacts, normals, mu=task.mu, seed=task.seed,
+                              config=task.trial_config, rrd=task.rrd)
+            record.update(status="ok", success=bool(result.success),
+                          lifted=bool(result.lifted), reason=str(result.reason),
+                          sim=_sim_fields(result), stage="done")
+            record["rrd"] = task.rrd if task.rrd and os.path.exists(task.rrd) else None
+    except TrialTimeout as exc:
+        record.update(status="timeout", reason="timeout", error=str(exc))
+    except Exception as exc:  # isolation: the run goes on, the record says what happened
+        tail = traceback.format_exc().strip().splitlines()[-6:]
+        record.update(status="error", reason="error", error=f"{type(exc).__name__}: {exc}",
+                      traceback=tail)
+    finally:
+        record["wall_time"] = time.perf_counter() - start
+    return record

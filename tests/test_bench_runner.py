@@ -1,0 +1,117 @@
+"""The benchmark runner on real parts: two synthetic objects, the `random` planner, the MuJoCo
+harness. Outputs, resume after a kill, refusal to mix settings, the CLI and replay listing."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import pytest
+
+from benchmarks.report import list_replays
+from benchmarks.runner import TRIALS_FILE, BenchConfig, read_records, run_bench
+from handlegrasp.cli import main
+from handlegrasp.errors import BenchError
+
+OBJECTS = 2  # synthetic objects per run: enough for two categories, cheap (CoACD is cached)
+TRIALS = 1
+# Every output the issue asks for, by file name.
+OUTPUTS = ("trials.jsonl", "summary.json", "report.md", "objects.json", "success_by_planner.png",
+           "success_by_category.png", "plan_time.png")
+PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
+
+
+def _config(out: Path, **kw: object) -> BenchConfig:
+    base = dict(corpora=("synthetic",), planners=("random",), trials=TRIALS, limit=OBJECTS,
+                out=str(out), executor="local", workers=1, gallery=1)
+    base.update(kw)
+    return BenchConfig(**base)  # type: ignore[arg-type]
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory: pytest.TempPathFactory):
+    out = tmp_path_factory.mktemp("bench") / "run"
+    return out, run_bench(_config(out), progress=False, log=lambda _: None)
+
+
+def test_outputs_written(run) -> None:
+    out, result = run
+    for name in OUTPUTS:
+        assert (out / name).is_file(), name
+    for name in OUTPUTS:
+        if name.endswith(".png"):
+            assert (out / name).read_bytes()[:8] == PNG_MAGIC
+    lines = (out / TRIALS_FILE).read_text().splitlines()
+    assert len(lines) == OBJECTS * TRIALS == len(result.records) == result.ran
+    records = [json.loads(line) for line in lines]
+    assert {r["status"] for r in records} == {"ok"}  # random always plans; the sim ran
+    assert all(r["planner"] == "random" and r["labelled"] for r in records)
+    # the random planner's contacts are somewhere on the object: a rate in [0, 1] per trial
+    assert all(0.0 <= r["handle_contact_rate"] <= 1.0 for r in records)
+
+
+def test_summary_matches_records(run) -> None:
+    out, result = run
+    summary = json.loads((out / "summary.json").read_text())
+    block = summary["planners"]["random"]
+    held = sum(r["success"] for r in result.records)
+    assert block["trials"] == OBJECTS * TRIALS and block["successes"] == held
+    assert block["success_rate"] == pytest.approx(held / (OBJECTS * TRIALS))
+    lo, hi = block["success_ci"]
+    assert 0.0 <= lo <= block["success_rate"] <= hi <= 1.0
+    assert set(summary["corpora"]) == {"synthetic"}
+    assert len(summary["categories"]) == OBJECTS  # one template per object
+    assert summary["machine"]["cores"] >= 1 and summary["config"]["trials"] == TRIALS
+    assert "lift_rate" in block and block["plan_time_median"] > 0
+    report = (out / "report.md").read_text()
+    assert "| random |" in report and "Wilson" in report
+
+
+def test_replays_per_trial_and_cli_lists_them(run, capsys: pytest.CaptureFixture) -> None:
+    out, result = run
+    replays = list_replays(out)
+    assert len(replays) == OBJECTS * TRIALS
+    assert {Path(r["rrd"]) for r in result.records} == set(replays)
+    assert main(["replay", str(out)]) == 0
+    printed = capsys.readouterr().out.split()
+    assert [Path(p) for p in printed] == replays
+
+
+def test_resume_skips_done_and_survives_torn_line(run, tmp_path: Path) -> None:
+    out, first = run
+    copy = tmp_path / "resumed"
+    shutil.copytree(out, copy)
+    lines = (copy / TRIALS_FILE).read_text().splitlines(keepends=True)
+    # a run killed while writing its second line: one whole record and half of the next
+    (copy / TRIALS_FILE).write_text(lines[0] + lines[1][: len(lines[1]) // 2])
+    assert len(read_records(copy / TRIALS_FILE)) == 1
+    again = run_bench(_config(copy), progress=False, log=lambda _: None)
+    assert again.ran == OBJECTS * TRIALS - 1 and again.skipped == 1
+    assert len(read_records(copy / TRIALS_FILE)) == OBJECTS * TRIALS
+    redo = {r["key"]: r for r in again.records}
+    for r in first.records:  # the same seed gives the same trial, resumed or not
+        assert redo[r["key"]]["success"] == r["success"]
+        assert redo[r["key"]]["reason"] == r["reason"]
+    third = run_bench(_config(copy), progress=False, log=lambda _: None)
+    assert third.ran == 0 and third.skipped == OBJECTS * TRIALS
+
+
+def test_resume_refuses_other_settings(run, tmp_path: Path) -> None:
+    out, _ = run
+    copy = tmp_path / "other"
+    shutil.copytree(out, copy)
+    with pytest.raises(BenchError, match="mu"):
+        run_bench(_config(copy, mu=0.3), progress=False, log=lambda _: None)
+
+
+def test_cli_bad_input_is_one_error_line(capsys: pytest.CaptureFixture, tmp_path: Path) -> None:
+    assert main(["bench", "--corpus", str(tmp_path / "nowhere"), "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("error: unknown corpus") and "synthetic" in err[0]
+    assert main(["bench", "--planner", "nope", "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "unknown planner 'nope'" in err and "hull-random" in err
+    with pytest.raises(SystemExit) as exc:
+        main(["bench", "--help"])
+    assert exc.value.code == 0
