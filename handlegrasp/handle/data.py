@@ -14,7 +14,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from handlegrasp.errors import FitError, InputError, choices
-from handlegrasp.pipeline import FIT_POINTS
+from handlegrasp.handle.find import FIT_POINTS
 from handlegrasp.synth.objects import SynthObject, SynthSpec
 
 __all__ = ["SOURCES", "FIT_POINTS", "ideal_codes", "recovered_codes", "object_codes", "pairs"]
@@ -40,7 +40,7 @@ def recovered_codes(obj: SynthObject, seed: int = 0, n_points: int = FIT_POINTS)
     sampling and fit), only on the true parts instead of the segmentation's. Seeded by ``seed``
     and the object's variation.
     """
-    from handlegrasp.pipeline import fit_parts, normalised
+    from handlegrasp.handle.find import fit_parts, normalised
 
     _, _, unit = normalised(obj.mesh)
     rng = np.random.default_rng([int(seed), obj.spec.variation, len(obj.mesh.faces)])

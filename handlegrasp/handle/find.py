@@ -1,0 +1,215 @@
+"""Finding the handle of a mesh: load, object frame, segmentation, one superquadric per part,
+part codes, the tournament (paper III-IV). :func:`handlegrasp.plan_grasp` then puts fingers on
+the handle; training on fitted parts (:mod:`handlegrasp.handle.data`) uses the same fitting.
+
+Everything after loading runs on a *normalised* copy of the mesh: in the object frame
+(centroid at the origin, principal axes along x, y, z) and scaled to a unit bounding-box
+diagonal. Where the object lies, how it is turned and how large it is therefore never reach the
+segmentation, the fit or the network, and the same seed draws the same samples whatever the
+pose.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import trimesh
+
+from handlegrasp.errors import FitError, PlanError
+from handlegrasp.frame import ObjectFrame
+from handlegrasp.mesh import MeshSource, load_mesh
+
+__all__ = ["Analysis", "find_handle", "normalised", "sample_faces", "fit_parts", "Clock",
+           "FIT_POINTS", "MIN_CHOICE_AREA"]
+
+FIT_POINTS = 1500  # points sampled on each part's surface for the superquadric fit
+MIN_CHOICE_AREA = 0.02  # parts under this share of the surface area are never the handle
+
+
+def sample_faces(triangles: np.ndarray, n: int, rng: np.random.Generator) -> np.ndarray:
+    """Points spread uniformly by area over triangles.
+
+    Parameters
+    ----------
+    triangles : (m, 3, 3) float
+    n : int
+    rng : np.random.Generator
+
+    Returns
+    -------
+    (n, 3) float
+    """
+    tri = np.asarray(triangles, dtype=float)
+    a, b, c = tri[:, 0], tri[:, 1], tri[:, 2]
+    area = 0.5 * np.linalg.norm(np.cross(b - a, c - a), axis=1)
+    if not area.sum() > 0:
+        raise FitError(f"the {len(tri)} faces of the part have no area to sample points on")
+    pick = rng.choice(len(tri), size=n, p=area / area.sum())
+    u, v = rng.random(n), rng.random(n)
+    flip = u + v > 1.0
+    u[flip], v[flip] = 1.0 - u[flip], 1.0 - v[flip]
+    return a[pick] + u[:, None] * (b[pick] - a[pick]) + v[:, None] * (c[pick] - a[pick])
+
+
+def fit_parts(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray], rng: np.random.Generator,
+              n_points: int = FIT_POINTS) -> list[Any]:
+    """One superquadric per part, fitted to points sampled on its faces; None where it failed.
+
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh
+    part_faces : sequence of (m_i,) int
+        Face indices of each part.
+    rng : np.random.Generator
+        Draws the samples and the fit's subsamples, in part order.
+    n_points : int
+    """
+    from handlegrasp.superquadric import fit
+
+    triangles = np.asarray(mesh.triangles)
+    fitted = []
+    for faces in part_faces:
+        try:
+            points = sample_faces(triangles[faces], n_points, rng)
+            fitted.append(fit(points, rng=rng))
+        except FitError:
+            fitted.append(None)
+    return fitted
+
+
+def normalised(mesh: trimesh.Trimesh) -> tuple[ObjectFrame, float, trimesh.Trimesh]:
+    """The mesh in its object frame, scaled to a unit bounding-box diagonal.
+
+    Returns
+    -------
+    frame : ObjectFrame
+    size : float
+        The bounding-box diagonal in the frame, in the mesh's units.
+    unit : trimesh.Trimesh
+        Same faces; vertices ``frame.to_local(v) / size``.
+    """
+    frame = ObjectFrame.from_mesh(mesh)
+    local = frame.to_local(mesh.vertices)
+    size = float(np.linalg.norm(np.ptp(local, axis=0)))
+    return frame, size, trimesh.Trimesh(local / size, mesh.faces, process=False)
+
+
+class Clock:
+    """Seconds spent per named stage (stages may repeat and add up)."""
+
+    def __init__(self) -> None:
+        self.timings: dict[str, float] = {}
+
+    @contextmanager
+    def stage(self, name: str) -> Iterator[None]:
+        start = time.perf_counter()
+        try:
+            yield
+        finally:
+            self.timings[name] = self.timings.get(name, 0.0) + time.perf_counter() - start
+
+
+@dataclass(frozen=True)
+class Analysis:
+    """The object taken apart: everything :func:`plan_grasp` knows before placing fingers.
+
+    All geometry is in the normalised frame (see :func:`normalised`).
+
+    Attributes
+    ----------
+    mesh : trimesh.Trimesh
+        The loaded (validated, repaired) mesh, input coordinates.
+    frame : ObjectFrame
+    size : float
+        Normalisation length (input units).
+    unit : trimesh.Trimesh
+        The normalised mesh.
+    part_faces : list of (m_i,) int
+        Faces of each part, indices into ``mesh`` / ``unit``.
+    areas : (S,) float
+        Part areas in the normalised frame.
+    fitted : list of Superquadric or None
+        Each part's superquadric in the normalised frame (None where the fit failed).
+    codes : (S, 8) float
+        Part codes (NaN rows for parts without a superquadric).
+    scores : (S,) float
+        Tournament scores of the candidate parts (NaN for parts that were not candidates).
+    candidates : list of int
+        Parts that took part in the choice (fitted, and not tiny).
+    handle : int
+        The chosen part.
+    """
+
+    mesh: trimesh.Trimesh
+    frame: ObjectFrame
+    size: float
+    unit: trimesh.Trimesh
+    part_faces: list[np.ndarray]
+    areas: np.ndarray
+    fitted: list[Any]
+    codes: np.ndarray
+    scores: np.ndarray
+    candidates: list[int]
+    handle: int
+
+
+def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *,
+            segment: dict | None = None, fit_points: int = FIT_POINTS,
+            weights: Any = None, clock: Clock | None = None) -> Analysis:
+    """Load, frame, segment, fit and code the object, and choose its handle.
+
+    Parameters
+    ----------
+    mesh_or_path
+        A mesh file path or a ``trimesh.Trimesh``.
+    seed
+        Seed (or generator) of the point samples and fits.
+    segment
+        Options for :func:`handlegrasp.segment` (e.g. ``{"method": "coacd"}``).
+    fit_points
+        Points sampled on each part for its fit.
+    weights
+        HandleNet weights (a path or a HandleNet); None = the shipped ones.
+
+    Raises
+    ------
+    MeshError
+        The mesh cannot be used.
+    PlanError
+        No part could be fitted.
+    """
+    from handlegrasp.coding import part_codes
+    from handlegrasp.handle import choose_handle
+    from handlegrasp.segmentation import segment as segment_mesh
+
+    rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
+    clock = clock or Clock()
+    with clock.stage("load"):
+        mesh = load_mesh(mesh_or_path)
+    with clock.stage("frame"):
+        frame, size, unit = normalised(mesh)
+    with clock.stage("segment"):
+        raw = np.asarray(segment_mesh(unit, **dict(segment or {})))
+        _, labels = np.unique(raw, return_inverse=True)
+        part_faces = [np.flatnonzero(labels == i) for i in range(int(labels.max()) + 1)]
+        areas = np.array([float(unit.area_faces[f].sum()) for f in part_faces])
+    with clock.stage("fit"):
+        fitted = fit_parts(unit, part_faces, rng, int(fit_points))
+    usable = [i for i, s in enumerate(fitted) if s is not None]
+    if not usable:
+        raise PlanError(f"no superquadric could be fitted to any of the {len(part_faces)} parts "
+                        "(all degenerate: flat or too few faces)")
+    with clock.stage("handle"):
+        codes = np.full((len(part_faces), 8), np.nan)
+        codes[usable] = part_codes([fitted[i] for i in usable])
+        big = [i for i in usable if areas[i] >= MIN_CHOICE_AREA * areas.sum()] or usable
+        choice, big_scores = choose_handle(codes[big], weights=weights)
+        scores = np.full(len(part_faces), np.nan)
+        scores[big] = big_scores
+    return Analysis(mesh, frame, size, unit, part_faces, areas, fitted, codes, scores, big,
+                    big[choice])

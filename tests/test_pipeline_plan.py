@@ -1,0 +1,183 @@
+"""plan_grasp: the handle survives any pose and scale, the same seed gives the same plan, the
+contacts lie on the handle in the input's coordinates, odd objects and bad arguments."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+import trimesh
+from scipy.spatial.transform import Rotation
+
+from handlegrasp import plan_grasp
+from handlegrasp.errors import InputError, PlanError
+from handlegrasp.synth import make_object
+
+# Contacts are points on the mesh surface: allow float noise, relative to the object's size.
+ON_SURFACE_RTOL = 1e-6
+# Normals are unit vectors, and outward: close to the normal of the face they lie on.
+UNIT_ATOL = 1e-9
+OUTWARD_MIN_COS = 0.5
+# The normalised object frame removes pose and scale up to rounding: plans agree to this,
+# relative to the object's size.
+POSE_RTOL = 1e-6
+# A part counts as "the handle" when most of its area lies on the labelled handle faces.
+MAJORITY = 0.5
+
+
+@pytest.fixture(scope="module")
+def mug():
+    return make_object("mug", 40)
+
+
+@pytest.fixture(scope="module")
+def mug_plan(mug):
+    return plan_grasp(mug.mesh, seed=0)
+
+
+def closest_faces(mesh: trimesh.Trimesh, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Distance from each point to the mesh surface and the nearest face (brute force).
+
+    (trimesh.proximity needs rtree, which is not installed.)
+    """
+    tri = np.asarray(mesh.triangles)  # (m, 3, 3)
+    a, b, c = tri[:, 0], tri[:, 1], tri[:, 2]
+    distance, face = [], []
+    for p in np.asarray(points, dtype=float):
+        # Ericson's closest point on a triangle, vectorised over the triangles
+        ab, ac, ap = b - a, c - a, p - a
+        d1, d2 = np.einsum("ij,ij->i", ab, ap), np.einsum("ij,ij->i", ac, ap)
+        bp, cp = p - b, p - c
+        d3, d4 = np.einsum("ij,ij->i", ab, bp), np.einsum("ij,ij->i", ac, bp)
+        d5, d6 = np.einsum("ij,ij->i", ab, cp), np.einsum("ij,ij->i", ac, cp)
+        va, vb, vc = d3 * d6 - d5 * d4, d5 * d2 - d1 * d6, d1 * d4 - d3 * d2
+        denom = np.where(np.abs(va + vb + vc) > 0, va + vb + vc, 1.0)
+        v, w = vb / denom, vc / denom
+        q = a + ab * v[:, None] + ac * w[:, None]  # interior
+        with np.errstate(divide="ignore", invalid="ignore"):
+            cases = [
+                (d1 <= 0) & (d2 <= 0), (d3 >= 0) & (d4 <= d3), (d6 >= 0) & (d5 <= d6),
+                (vc <= 0) & (d1 >= 0) & (d3 <= 0), (vb <= 0) & (d2 >= 0) & (d6 <= 0),
+                (va <= 0) & (d4 - d3 >= 0) & (d5 - d6 >= 0),
+            ]
+            edge_ab = a + ab * np.nan_to_num(d1 / (d1 - d3))[:, None]
+            edge_ac = a + ac * np.nan_to_num(d2 / (d2 - d6))[:, None]
+            t = np.nan_to_num((d4 - d3) / ((d4 - d3) + (d5 - d6)))
+            edge_bc = b + (c - b) * t[:, None]
+        for mask, value in reversed(list(zip(cases, [a, b, c, edge_ab, edge_ac, edge_bc],
+                                                strict=True))):
+            q = np.where(mask[:, None], value, q)
+        dist = np.linalg.norm(q - p, axis=1)
+        face.append(int(np.argmin(dist)))
+        distance.append(float(dist[face[-1]]))
+    return np.array(distance), np.array(face)
+
+
+def _handle_share(obj, faces: np.ndarray) -> float:
+    """Share of the area of ``faces`` that lies on the object's labelled handle."""
+    area = obj.mesh.area_faces[faces]
+    return float(area[obj.face_labels[faces] == obj.handle].sum() / area.sum())
+
+
+def _moved(mesh: trimesh.Trimesh, seed: int) -> tuple[trimesh.Trimesh, np.ndarray, np.ndarray,
+                                                       float]:
+    rng = np.random.default_rng(seed)
+    rotation = Rotation.random(random_state=rng).as_matrix()
+    translation = rng.uniform(-5.0, 5.0, 3)
+    scale = float(np.exp(rng.uniform(np.log(0.01), np.log(100.0))))
+    vertices = scale * mesh.vertices @ rotation.T + translation
+    return trimesh.Trimesh(vertices, mesh.faces, process=False), rotation, translation, scale
+
+
+def test_mug_plan_grasps_the_handle_in_input_coordinates(mug, mug_plan) -> None:
+    plan = mug_plan
+    assert _handle_share(mug, plan.parts[plan.handle].faces) > MAJORITY
+    assert plan.grasp_part == plan.handle and plan.contacts.shape == (4, 3)
+    assert plan.force_closure["sufficient"] and plan.force_closure["epsilon"] > 0
+    size = float(np.linalg.norm(mug.mesh.extents))
+    distance, triangle = closest_faces(mug.mesh, plan.contacts)
+    assert distance.max() < ON_SURFACE_RTOL * size
+    np.testing.assert_allclose(np.linalg.norm(plan.normals, axis=1), 1.0, atol=UNIT_ATOL)
+    cos = np.einsum("ij,ij->i", plan.normals, mug.mesh.face_normals[triangle])
+    assert cos.min() > OUTWARD_MIN_COS
+    assert np.isin(triangle, plan.parts[plan.handle].faces).all()
+    stages = {"load", "frame", "segment", "fit", "handle", "grasp", "total"}
+    assert stages <= set(plan.timings) and all(v >= 0 for v in plan.timings.values())
+
+
+@pytest.mark.parametrize("seed", [1, 2])
+def test_pose_and_scale_never_change_the_handle(mug, mug_plan, seed: int) -> None:
+    moved, rotation, translation, scale = _moved(mug.mesh, seed)
+    plan = plan_grasp(moved, seed=0)
+    assert np.array_equal(np.sort(plan.parts[plan.handle].faces),
+                          np.sort(mug_plan.parts[mug_plan.handle].faces))
+    size = scale * float(np.linalg.norm(mug.mesh.extents))
+    expected = scale * mug_plan.contacts @ rotation.T + translation
+    np.testing.assert_allclose(plan.contacts, expected, atol=POSE_RTOL * size)
+    np.testing.assert_allclose(plan.normals, mug_plan.normals @ rotation.T, atol=POSE_RTOL)
+
+
+def test_same_seed_same_plan(mug, mug_plan) -> None:
+    again = plan_grasp(mug.mesh, seed=0)
+    np.testing.assert_array_equal(again.contacts, mug_plan.contacts)
+    np.testing.assert_array_equal(again.normals, mug_plan.normals)
+    assert again.handle == mug_plan.handle
+    other = plan_grasp(mug.mesh, seed=1)
+    assert not np.array_equal(other.contacts, mug_plan.contacts)
+
+
+def test_parts_are_mapped_back_to_the_input(mug, mug_plan) -> None:
+    faces = np.concatenate([p.faces for p in mug_plan.parts])
+    assert np.array_equal(np.sort(faces), np.arange(len(mug.mesh.faces)))
+    handle = mug_plan.parts[mug_plan.handle].superquadric
+    points = handle.sample_surface(200, np.random.default_rng(0))
+    distance, _ = closest_faces(mug.mesh, points)
+    assert np.median(distance) < 0.05 * float(np.linalg.norm(mug.mesh.extents))
+
+
+def test_to_dict_is_json_with_the_contract_keys(mug_plan) -> None:
+    data = json.loads(json.dumps(mug_plan.to_dict()))
+    assert {"contacts", "normals", "handle", "parts", "force_closure", "timings"} <= set(data)
+    assert {"sufficient", "hull", "epsilon"} <= set(data["force_closure"])
+    for part in data["parts"]:
+        assert {"n_faces", "superquadric", "code"} <= set(part)
+        assert len(part["code"]) == 8
+    assert np.allclose(data["contacts"], mug_plan.contacts)
+
+
+def test_a_sphere_is_its_own_handle() -> None:
+    plan = plan_grasp(trimesh.creation.icosphere(3, radius=0.05), seed=0)
+    assert plan.handle == plan.grasp_part
+    assert plan.force_closure["sufficient"]
+
+
+def test_a_flat_plate_gets_a_plan_or_a_clear_error() -> None:
+    plate = trimesh.creation.box((0.2, 0.15, 0.004))
+    try:
+        plan = plan_grasp(plate, seed=0)
+    except PlanError as exc:
+        assert "tried" in str(exc) or "fitted" in str(exc)
+    else:
+        assert plan.force_closure["hull"]
+
+
+def test_no_closing_grasp_raises_plan_error_saying_what_was_tried() -> None:
+    # on a sphere every normal passes through the centre: with almost no friction nothing
+    # resists a torque about it, so no grasp closes on any part
+    with pytest.raises(PlanError, match="tried part 0"):
+        plan_grasp(trimesh.creation.icosphere(2), mu=1e-3, seed=0, budget=50)
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"fingers": 3}, "fingers"),
+    ({"fingers": 4.5}, "fingers"),
+    ({"mu": 0.0}, "mu"),
+    ({"mu": float("nan")}, "mu"),
+    ({"gravity": (0.0, 0.0, 0.0)}, "gravity"),
+    ({"gravity": (0.0, 1.0)}, "gravity"),
+    ({"colour": "red"}, "unknown option"),
+])
+def test_bad_arguments_raise_input_error(kwargs: dict, match: str) -> None:
+    with pytest.raises(InputError, match=match):
+        plan_grasp(trimesh.creation.icosphere(1), **kwargs)
