@@ -38,18 +38,20 @@ from .cones import check_contacts, check_edges, check_mu
 from .sufficient import FARKAS_TOL, certify, gamma_weights, target_basis
 from .wrenches import edge_wrench_columns, reference
 
-__all__ = ["closing_candidates", "MAX_PIVOTS", "SEEDS", "SHARE"]
+__all__ = ["closing_candidates", "MAX_PIVOTS", "SEEDS", "CHUNK", "MAX_POOL"]
 
 #: pivots per candidate before its walk gives up (measured: walks of the benchmark's grasps
 #: end in a median of a few pivots; the cap only bounds degenerate cycling).
 MAX_PIVOTS = 40
 
 #: candidates sampled for seed bases.
-SEEDS = 8
+SEEDS = 24
 
-#: new facets of ``pos(W')`` shared with every walker per pivot step (each blocked walker
-#: always uses its own; sharing only prunes hopeless trials earlier).
-SHARE = 0
+#: candidates processed together (arrays that stay in cache).
+CHUNK = 4096
+
+#: most facets of ``pos(W')`` kept for exact rejection of later chunks' candidates.
+MAX_POOL = 48
 
 #: a coefficient counts as non-negative (target reached) above ``-_REACH_TOL * max|beta|``.
 _REACH_TOL = 1e-12
@@ -114,57 +116,80 @@ def closing_candidates(points: object, normals: object, cand_points: object,
     wp = edge_wrench_columns(p, nrm, mu, edges, c, length).transpose(1, 0, 2).reshape(6, -1)
     if np.linalg.matrix_rank(wp) < 6:
         return result  # no basis at all: Proposition 3 cannot certify anything
-    cw = edge_wrench_columns(cp, cn, mu, edges, c, length)  # (k, 6, e)
-    rows = cw.transpose(0, 2, 1).reshape(-1, 6)  # (k e, 6): one wrench per row
-    gam_axis = cw.mean(axis=2)  # (k, 6)
-    target = -gam_axis
-
-    # 1. seeds, and exact rejections by their Farkas directions
-    picks = np.random.default_rng(0).choice(k, size=min(SEEDS, k), replace=False)
-    bases, farkas = _seed_bases(wp, target[picks])
-    alive = np.ones(k, dtype=bool)
-    if farkas:
-        side = (rows @ np.asarray(farkas).T).reshape(k, edges, -1)  # (k, e, q)
-        alive &= ~np.any(np.max(side, axis=1) <= FARKAS_TOL, axis=1)
-    idx = np.flatnonzero(alive)
-    if idx.size == 0:
-        return result  # every candidate refuted exactly
+    # 1. seeds from a few sampled candidates: bases by NNLS, Farkas facets of pos(W')
+    picks = np.sort(np.random.default_rng(0).choice(k, size=min(SEEDS, k), replace=False))
+    seed_targets = -edge_wrench_columns(cp[picks], cn[picks], mu, edges, c, length).mean(axis=2)
+    bases, farkas = _seed_bases(wp, seed_targets)
     seed_idx = np.asarray(bases)  # (S, 6)
     seed_inv = np.linalg.inv(wp.T[seed_idx].transpose(0, 2, 1))  # (S, 6, 6)
-    beta = (seed_inv.reshape(-1, 6) @ target[idx].T).reshape(len(seed_idx), 6, -1)  # (S, 6, a)
-    worst = (np.min(beta, axis=1) / np.max(np.abs(beta), axis=1)).T  # (a, S)
-    start = np.argmax(worst, axis=1)
-    weights = gamma_weights(edges)
-    # (a, g, 6): every trial wrench of every live candidate, in one matrix product
-    gam = (cw[idx].reshape(-1, edges) @ weights).reshape(len(idx), 6, -1)
-    gam = np.ascontiguousarray(gam.transpose(0, 2, 1))
-    reached_id, reached_basis = _walk(wp, gam, seed_idx[start], seed_inv[start],
-                                      np.asarray(farkas).reshape(-1, 6), max_pivots)
-
-    # 4. certificates for the walks that reached their targets
-    if reached_id.size:
-        basis = wp.T[reached_basis].transpose(0, 2, 1)  # (r, 6, 6)
-        cand = idx[reached_id]
-        result[cand] = certify(basis, gam[reached_id].transpose(0, 2, 1))
+    pool = np.asarray(farkas).reshape(-1, 6)
+    # 2-4 chunk by chunk (cache-sized arrays); facets found by one chunk's walks refute
+    # candidates of the next ones before they walk
+    for lo in range(0, k, CHUNK):
+        sl = slice(lo, min(lo + CHUNK, k))
+        result[sl], found = _chunk(wp, cp[sl], cn[sl], mu, edges, c, length, seed_idx,
+                                   seed_inv, pool, max_pivots)
+        if len(found) and len(pool) < MAX_POOL:
+            pool = np.vstack([pool, found[: MAX_POOL - len(pool)]])
     return result
 
 
-def _walk(wp: np.ndarray, gam: np.ndarray, bidx: np.ndarray, binv: np.ndarray,
-          pool: np.ndarray, max_pivots: int) -> tuple[np.ndarray, np.ndarray]:
+def _chunk(wp: np.ndarray, cp: np.ndarray, cn: np.ndarray, mu: float, edges: int,
+           c: np.ndarray, length: float, seed_idx: np.ndarray, seed_inv: np.ndarray,
+           pool: np.ndarray, max_pivots: int) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`closing_candidates` on one chunk: (k,) bool and the new facets its walks proved.
+
+    Trial wrenches are never stored for all trials at once: trial ``s`` of candidate ``i`` is
+    ``cw[i] @ weights[:, s]``, formed when the walk targets it or a facet scores it.
+    """
+    k = len(cp)
+    result = np.zeros(k, dtype=bool)
+    cw = edge_wrench_columns(cp, cn, mu, edges, c, length)  # (k, 6, e)
+    alive = np.ones(k, dtype=bool)
+    if len(pool):  # exact rejections: every edge wrench on the far side of a facet
+        side = (cw.transpose(0, 2, 1).reshape(-1, 6) @ pool.T).reshape(k, edges, -1)
+        alive &= ~np.any(np.max(side, axis=1) <= FARKAS_TOL, axis=1)
+    idx = np.flatnonzero(alive)
+    if idx.size == 0:
+        return result, np.zeros((0, 6))
+    cwa = cw[idx]  # (a, 6, e)
+    target = -cwa.mean(axis=2)  # (a, 6): minus the axis wrench
+    beta = (seed_inv.reshape(-1, 6) @ target.T).reshape(len(seed_idx), 6, -1)  # (S, 6, a)
+    worst = (np.min(beta, axis=1) / np.max(np.abs(beta), axis=1)).T  # (a, S)
+    start = np.argmax(worst, axis=1)
+    weights = gamma_weights(edges)
+    reached, basis_idx, inverse, trial, found = _walk(wp, cwa, weights, seed_idx[start],
+                                                      seed_inv[start], pool, max_pivots)
+    if reached.size:  # certificates: first the trial each walk reached, then all trials
+        basis = wp.T[basis_idx].transpose(0, 2, 1)  # (r, 6, 6)
+        gamma = np.einsum("rje,re->rj", cwa[reached], weights.T[trial])[:, :, None]
+        ok = certify(basis, gamma, inverse)
+        retry = np.flatnonzero(~ok)
+        if retry.size:
+            ok[retry] = certify(basis[retry], cwa[reached[retry]] @ weights, inverse[retry])
+        result[idx[reached]] = ok
+    return result, found
+
+
+def _walk(wp: np.ndarray, cw: np.ndarray, weights: np.ndarray, bidx: np.ndarray,
+          binv: np.ndarray, pool: np.ndarray, max_pivots: int,
+          ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Pivoting walks toward each walker's targets, all at once (module docstring, 2-3).
 
-    Each walker has ``g`` trial wrenches ``gamma_s`` (its cone's axis first) and a score per
-    trial, ``min y . gamma_s`` over the facets ``y`` of ``pos(W')`` found so far (``+inf`` at
-    first). ``-gamma_s`` can lie in ``pos(W')`` only if its score is >= 0, so the target is
-    always the best-scored trial, and a walker whose trials are all scored negative stops: none
-    of them could ever be certified.
+    Each walker has ``g`` trial wrenches ``gamma_s = cw @ weights[:, s]`` (its cone's axis
+    first) and a score per trial, ``min y . gamma_s`` over the facets ``y`` of ``pos(W')`` it
+    has met (``+inf`` at first). ``-gamma_s`` can lie in ``pos(W')`` only if its score is >= 0,
+    so the target is always the best-scored trial, and a walker whose trials are all scored
+    negative stops: none of them could ever be certified.
 
     Parameters
     ----------
     wp : (6, m) float
         Given wrenches as columns.
-    gam : (a, g, 6) float
-        Each walker's trial wrenches (rows), ``gam[:, 0]`` the axis.
+    cw : (a, 6, e) float
+        Each walker's edge wrenches.
+    weights : (e, g) float
+        Trial combinations (:func:`.sufficient.gamma_weights`).
     bidx : (a, 6) int
         Start bases (column indices into ``wp``).
     binv : (a, 6, 6) float
@@ -179,33 +204,41 @@ def _walk(wp: np.ndarray, gam: np.ndarray, bidx: np.ndarray, binv: np.ndarray,
         Walkers that reached a target.
     bases : (r, 6) int
         The bases whose cones hold their targets.
+    inverses : (r, 6, 6) float
+        Their inverses as the pivots left them (approximate; :func:`certify` bounds that).
+    trials : (r,) int
+        The trial each reached.
+    facets : (f, 6) float
+        Proven facets ``y`` of ``pos(wp)`` met on the way, not in ``pool``.
     """
-    a, g = gam.shape[:2]
+    a, g = len(cw), weights.shape[1]
     cid = np.arange(a)
     lam = np.ones((a, 6))
     bidx = bidx.copy()
     binv = binv.copy()
     score = np.full((a, g), np.inf)
-    if len(pool):
-        score = np.min((gam.reshape(-1, 6) @ np.ascontiguousarray(pool.T)).reshape(a, g, -1),
-                       axis=2)
+    for lo in range(0, len(pool), 8):  # (a, g): min over the pool of y . gamma_s, 8 at a time
+        side = np.einsum("qj,aje->aqe", pool[lo:lo + 8], cw) @ weights  # (a, q, g)
+        np.minimum(score, np.min(side, axis=1), out=score)
     cur = np.argmax(score, axis=1)
     alive = score[np.arange(a), cur] >= -_SCORE_TOL
-    # gam and score stay whole (indexed by cid); only the small per-walk state is compacted
+    # cw and score stay whole (indexed by cid); only the small per-walk state is compacted
     cid, lam, bidx, binv, cur = (x[alive] for x in (cid, lam, bidx, binv, cur))
     colnorm = np.linalg.norm(wp, axis=0)
     hash_dir = np.random.default_rng(1).normal(size=6)  # fingerprints facets for dedup
     seen = set(np.round(pool @ hash_dir, 9).tolist())
-    done_id, done_basis = [], []
+    done_id, done_basis, done_inv, done_trial, facets = [], [], [], [], []
     for _ in range(max_pivots):
         if cid.size == 0:
             break
         rows = np.arange(cid.size)
-        d = -gam[cid, cur]
+        d = -np.einsum("rje,re->rj", cw[cid], weights.T[cur])
         bt = np.einsum("rij,rj->ri", binv, d)  # (r, 6): the target in basis coordinates
         inside = np.min(bt, axis=1) >= -_REACH_TOL * np.max(np.abs(bt), axis=1)
         done_id.append(cid[inside])
         done_basis.append(bidx[inside])
+        done_inv.append(binv[inside])
+        done_trial.append(cur[inside])
         keep = ~inside
         # ratio test: walk lam -> bt until the first coefficient reaches 0
         delta = bt - lam
@@ -222,27 +255,23 @@ def _walk(wp: np.ndarray, gam: np.ndarray, bidx: np.ndarray, binv: np.ndarray,
         enter = np.argmin(across, axis=1)
         blocked = keep & (across[rows, enter] >= -1e-12)
         if np.any(blocked):
-            # y = -row separates the given wrenches from d: a facet of pos(W'). New facets
-            # rescore every walker; blocked walkers retarget to their best-scored trial.
+            # y = -row separates the given wrenches from d: a facet of pos(W') if proven.
+            # The blocked walker rescores its trials against it and retargets.
             y = -row[blocked]
             y /= np.linalg.norm(y, axis=1, keepdims=True)
-            proven = np.max(y @ wp, axis=1) <= FARKAS_TOL  # a facet of pos(W'), certainly
-            # each blocked walker scores its own trials against its own facet ...
-            who = cid[blocked][proven]
-            own = np.einsum("bgj,bj->bg", gam[who], y[proven])
+            proven = np.max(y @ wp, axis=1) <= FARKAS_TOL
+            bl = np.flatnonzero(blocked)[proven]
+            yp = y[proven]
+            who = cid[bl]
+            own = np.einsum("bj,bje->be", yp, cw[who]) @ weights  # (b, g)
             score[who] = np.minimum(score[who], own)
-            # ... and a few facets not seen before are shared with every walker
-            key = np.round(y[proven] @ hash_dir, 9)
+            key = np.round(yp @ hash_dir, 9)
             _, first = np.unique(key, return_index=True)
-            fresh = np.asarray([i for i in first if key[i] not in seen], dtype=int)[:SHARE]
+            fresh = np.asarray([i for i in first if key[i] not in seen], dtype=int)
             seen.update(key[fresh].tolist())
-            y_new = y[proven][fresh]
-            if len(y_new):
-                side = (gam[cid].reshape(-1, 6) @ np.ascontiguousarray(y_new.T))
-                score[cid] = np.minimum(score[cid], np.min(side.reshape(cid.size, g, -1), axis=2))
+            facets.append(yp[fresh])
+            # unproven facets are ignored: the walker gives up below (its target unrefuted)
             sc = score[cid]
-            # a blocked walker's own facet, if it was not new (seen before), is in its score
-            # already; if it failed the FARKAS_TOL check it is ignored (not a proven facet)
             best = np.argmax(sc, axis=1)
             best_score = sc[rows, best]
             stale = keep & (blocked | (sc[rows, cur] < -_SCORE_TOL))
@@ -260,6 +289,9 @@ def _walk(wp: np.ndarray, gam: np.ndarray, bidx: np.ndarray, binv: np.ndarray,
             binv[piv, lp] = new_row
             bidx[piv, lp] = ep
         cid, lam, bidx, binv, cur = (x[keep] for x in (cid, lam, bidx, binv, cur))
+    found = np.concatenate(facets) if facets else np.zeros((0, 6))
     if not done_id:
-        return np.zeros(0, dtype=int), np.zeros((0, 6), dtype=int)
-    return np.concatenate(done_id), np.concatenate(done_basis)
+        empty = np.zeros(0, dtype=int)
+        return empty, np.zeros((0, 6), dtype=int), np.zeros((0, 6, 6)), empty, found
+    return (np.concatenate(done_id), np.concatenate(done_basis), np.concatenate(done_inv),
+            np.concatenate(done_trial), found)

@@ -15,7 +15,7 @@ import numpy as np
 from handlegrasp.errors import HandleGraspError
 
 __all__ = ["HULL_TOL", "LP_TOL", "wrench_rank", "hull_equations", "hull_test", "hull_epsilon",
-           "lp_margin", "lp_test", "ray_exits", "SolverError"]
+           "lp_margin", "lp_test", "lp_feasible", "ray_exits", "SolverError"]
 
 #: the origin counts as strictly inside when every facet is at least this far from it (the
 #: wrenches are unit-free and of norm ~1, so this is a relative tolerance, far above qhull's
@@ -187,3 +187,25 @@ def ray_exits(equations: np.ndarray, directions: np.ndarray) -> np.ndarray:
     with np.errstate(divide="ignore"):
         reach = np.where(along > 0.0, -b[:, None] / along, np.inf)
     return np.min(reach, axis=0)
+
+
+def lp_feasible(wrenches: np.ndarray) -> bool:
+    """Force-closure by the smallest exact LP: rank 6 and some ``lambda >= 1`` has ``W lambda = 0``.
+
+    Equivalent to :func:`lp_test` (scale a strictly positive null combination until its
+    smallest weight is 1) with only 6 equality rows and simple bounds, about twice as fast;
+    HiGHS decides feasibility to its tolerance of 1e-7, so on knife-edge grasps it can be
+    more lenient than :func:`lp_test`'s margin ``LP_TOL``.
+    """
+    from scipy.optimize import linprog
+
+    w = _as_rows(wrenches)
+    if len(w) < 7 or wrench_rank(w) < 6:
+        return False
+    res = linprog(np.zeros(len(w)), A_eq=w.T, b_eq=np.zeros(6), bounds=(1.0, None),
+                  method="highs")
+    if res.status == 2:
+        return False
+    if res.status != 0:
+        raise SolverError(f"HiGHS failed on {len(w)} wrenches: {res.message}")
+    return True

@@ -62,7 +62,8 @@ def gamma_weights(edges: int) -> np.ndarray:
 
     Column 0 is the axis (the mean edge); then the edges, the midpoints of adjacent edges (on
     the pyramid's faces), for fewer than 12 edges also the quarter points between adjacent
-    edges, and the edges and midpoints pulled half-way toward the axis.
+    edges, the edges and midpoints pulled half-way toward the axis, and points on the chords
+    between non-adjacent edges (midpoints; below 12 edges also the thirds).
 
     Parameters
     ----------
@@ -71,8 +72,7 @@ def gamma_weights(edges: int) -> np.ndarray:
     Returns
     -------
     (edges, g) float, read-only
-        Non-negative columns, each summing to 1; ``g = 6 edges + 1`` (``4 edges + 1`` from 12
-        edges on, where the edges themselves are at most 30 degrees apart).
+        Non-negative columns, each summing to 1; ``g = 109`` for 8 edges, ``169`` for 16.
     """
     e = check_edges(edges)
     eye = np.eye(e)
@@ -83,6 +83,17 @@ def gamma_weights(edges: int) -> np.ndarray:
     if e < 12:
         parts += [0.75 * eye + 0.25 * nxt, 0.25 * eye + 0.75 * nxt]
     parts += [0.5 * eye + 0.5 * axis, 0.5 * mids + 0.5 * axis]
+    # chords between non-adjacent edges: forces well off the axis but inside the cone, where
+    # the closing forces of knife-edge grasps often are (thirds too below 12 edges)
+    i, j = np.triu_indices(e, k=2)
+    keep = (j - i) != e - 1  # edge 0 and edge e-1 are adjacent
+    i, j = i[keep], j[keep]
+    splits = (0.5,) if e >= 12 else (1 / 3, 0.5, 2 / 3)
+    for t in splits:
+        chord = np.zeros((e, len(i)))
+        chord[i, np.arange(len(i))] = t
+        chord[j, np.arange(len(i))] = 1.0 - t
+        parts.append(chord)
     out = np.hstack(parts)
     out.flags.writeable = False
     return out
@@ -93,7 +104,8 @@ def _strictly_negative(beta: np.ndarray, axis: int) -> np.ndarray:
     return np.max(beta, axis=axis) < -CERT_TOL * np.max(np.abs(beta), axis=axis)
 
 
-def certify(basis: np.ndarray, gammas: np.ndarray) -> np.ndarray:
+def certify(basis: np.ndarray, gammas: np.ndarray,
+            inverse: np.ndarray | None = None) -> np.ndarray:
     """Check Proposition 3 certificates with an a-posteriori error bound.
 
     Parameters
@@ -102,35 +114,50 @@ def certify(basis: np.ndarray, gammas: np.ndarray) -> np.ndarray:
         Columns are primitive wrenches of the ``n - 1`` contacts.
     gammas : (r, 6, g) float
         Wrenches of the n-th cone (positive combinations of its edge wrenches).
+    inverse : (r, 6, 6) float or None
+        Approximate inverses ``X`` of the bases (e.g. kept up to date by rank-one pivots);
+        None computes them. Any ``X`` will do: its quality enters the bound.
 
     Returns
     -------
     (r,) bool
-        True where some ``beta = B^-1 gamma`` is certainly strictly negative: the computed
-        ``beta`` has ``max(beta) + err < -CERT_TOL * max|beta|`` with
-        ``err = |B^-1|_F |B beta - gamma|_2 + 1e-12 |beta|`` bounding the error of ``beta``
-        (``beta_true - beta = B^-1 (gamma - B beta)``), so round-off cannot fake a certificate.
-        A singular basis certifies nothing.
+        True where some ``beta = X gamma`` is certainly strictly negative:
+        ``max(beta) + err < -CERT_TOL * max|beta|`` with
+        ``err = |X|_F / (1 - |I - X B|_F) * |B beta - gamma|_2 + 1e-12 |beta|``, a bound on
+        ``|B^-1 gamma - beta|`` (``B^-1 (gamma - B beta)``, and
+        ``|B^-1| <= |X| / (1 - |I - X B|)``), so neither round-off nor a drifted inverse can
+        fake a certificate. A singular basis certifies nothing.
     """
     r = len(basis)
     out = np.zeros(r, dtype=bool)
     if r == 0:
         return out
-    try:
-        binv = np.linalg.inv(basis)
-    except np.linalg.LinAlgError:  # some basis exactly singular: certify the others
-        if r == 1:
+    if inverse is None:
+        try:
+            inverse = np.linalg.inv(basis)
+        except np.linalg.LinAlgError:  # some basis exactly singular: certify the others
+            if r == 1:
+                return out
+            for i in range(r):
+                out[i] = bool(certify(basis[i:i + 1], gammas[i:i + 1])[0])
             return out
-        for i in range(r):
-            out[i] = bool(certify(basis[i:i + 1], gammas[i:i + 1])[0])
-        return out
-    finite = np.all(np.isfinite(binv), axis=(1, 2))
-    beta = binv @ gammas  # (r, 6, g)
-    resid = np.linalg.norm(basis @ beta - gammas, axis=1)  # (r, g)
-    size = np.max(np.abs(beta), axis=1)  # (r, g)
-    err = np.linalg.norm(binv, axis=(1, 2))[:, None] * resid + 1e-12 * size
-    ok = np.max(beta, axis=1) + err < -CERT_TOL * size
-    return finite & np.any(ok, axis=1)
+        fresh = True
+    else:
+        fresh = False
+    drift = np.linalg.norm(np.eye(6) - inverse @ basis, axis=(1, 2))  # (r,)
+    good = drift < 0.5  # also False for NaN
+    if not fresh and not np.all(good):  # a drifted inverse: start those again from LAPACK
+        redo = np.flatnonzero(~good)
+        out[redo] = certify(basis[redo], gammas[redo])
+    with np.errstate(invalid="ignore", over="ignore"):
+        beta = inverse @ gammas  # (r, 6, g)
+        resid = np.linalg.norm(basis @ beta - gammas, axis=1)  # (r, g)
+        size = np.max(np.abs(beta), axis=1)  # (r, g)
+        bound = np.linalg.norm(inverse, axis=(1, 2)) / np.maximum(1.0 - drift, 0.5)
+        err = bound[:, None] * resid + 1e-12 * size
+        ok = np.any(np.max(beta, axis=1) + err < -CERT_TOL * size, axis=1)
+    out[good] = ok[good]
+    return out
 
 
 def _complete_basis(wp: np.ndarray, idx: np.ndarray) -> np.ndarray | None:
