@@ -135,6 +135,9 @@ def table(rows: list[dict], synth: dict, method: str, opts: dict) -> str:
         ]
         groups = {c: [r for r in rows if r["category"] == c] for c in CATEGORIES}
         groups["overall"] = rows
+        # The watershed defaults were tuned on the odd-numbered meshes: the even ones are held out.
+        groups["tuning half (odd ids)"] = [r for r in rows if r["mesh"] % 2]
+        groups["held-out half (even ids)"] = [r for r in rows if not r["mesh"] % 2]
         for name, group in groups.items():
             if not group:
                 continue

@@ -90,19 +90,24 @@ class WatershedSegmenter(Segmenter):
 
     Parameters
     ----------
-    radius : neighbourhood radius as a fraction of the bounding diagonal
+    radius : neighbourhood radius as a fraction of the object's size (the diagonal of its box in
+        its principal axes), so a remeshed copy sees the same neighbourhood
     threshold : boundary height above which a vertex is a boundary (not inner) vertex
     slope : how much flooding slows on high ground during plateau erosion
     min_strength : boundaries weaker than this, on average, are merged away
     contrast : a boundary counts by how much it rises above its regions' mean height
     min_area : parts smaller than this fraction of the area join a neighbour
     max_parts : at most this many parts (None: no limit)
+
+    The defaults were tuned on the odd-numbered half of the Princeton Cup, Plier and Vase meshes
+    (benchmarks/segmentation.py reports the held-out even half separately) and checked on the
+    synthetic assemblies of :mod:`handlegrasp.synth`.
     """
 
     radius: float = 0.03
-    threshold: float = 0.1
-    slope: float = 10.0
-    min_strength: float = 0.1
+    threshold: float = 0.03
+    slope: float = 20.0
+    min_strength: float = 0.05
     contrast: float = 1.0
     min_area: float = 0.02
     max_parts: int | None = None

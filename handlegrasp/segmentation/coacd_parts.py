@@ -182,7 +182,7 @@ class CoacdSegmenter(Segmenter):
     seed: int = 0
     mcts_iterations: int = 60
     radius: float = 0.03
-    min_strength: float = 0.1
+    min_strength: float = 0.05
     contrast: float = 1.0
     min_area: float = 0.02
     max_parts: int | None = None
