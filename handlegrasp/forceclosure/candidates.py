@@ -117,7 +117,8 @@ def closing_candidates(points: object, normals: object, cand_points: object,
     if np.linalg.matrix_rank(wp) < 6:
         return result  # no basis at all: Proposition 3 cannot certify anything
     # 1. seeds from a few sampled candidates: bases by NNLS, Farkas facets of pos(W')
-    picks = np.sort(np.random.default_rng(0).choice(k, size=min(SEEDS, k), replace=False))
+    count = min(SEEDS, max(4, k // 64), k)  # NNLS costs ~0.1 ms: fewer for small batches
+    picks = np.sort(np.random.default_rng(0).choice(k, size=count, replace=False))
     seed_targets = -edge_wrench_columns(cp[picks], cn[picks], mu, edges, c, length).mean(axis=2)
     bases, farkas = _seed_bases(wp, seed_targets)
     seed_idx = np.asarray(bases)  # (S, 6)

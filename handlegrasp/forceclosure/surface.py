@@ -73,7 +73,7 @@ class ReachFilter:
     """
 
     def __init__(self, mesh: trimesh.Trimesh, radius: float, rng: np.random.Generator,
-                 density: int = 20000) -> None:
+                 density: int = 3000) -> None:
         from scipy.spatial import cKDTree
 
         tri = np.asarray(mesh.triangles, dtype=float)

@@ -46,12 +46,12 @@ __all__ = ["Grasp", "synthesize", "task_directions", "BUDGET", "POOL", "EVALUATE
 #: default number of tries (seed sets), each with a fresh pool of samples.
 BUDGET = 24
 #: contact samples per try.
-POOL = 400
+POOL = 300
 #: stop once this many tries found closing grasps (more only polish the score).
-ENOUGH = 3
+ENOUGH = 2
 #: closing grasps kept per try for the exact score, and scored exactly in total.
 PER_TRY = 3
-EVALUATE = 6
+EVALUATE = 4
 #: pyramid edges per contact in the ranking hull (a subset of the cone's edges).
 SCORE_EDGES = 4
 #: shake acceleration (in g) added to the weight along each axis in the gravity score.
