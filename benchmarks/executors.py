@@ -3,8 +3,9 @@
 An executor maps a function over items and yields ``(index, result)`` as each finishes, in
 completion order. The function (here :func:`benchmarks.trial.run_task`) never raises; an
 exception in place of a result means the worker itself died (a segfault, a C++ abort, the OOM
-killer): the local pool then restarts and resubmits what was in flight, and an item that was in
-flight at two deaths is reported as the culprit with a :class:`WorkerCrash`.
+killer): the local pool then restarts and reruns what was in flight one item at a time, so an
+item whose worker dies again while it runs alone is the culprit, reported with a
+:class:`WorkerCrash`, and the others finish normally.
 """
 
 from __future__ import annotations
@@ -21,7 +22,7 @@ __all__ = ["Executor", "SerialExecutor", "LocalExecutor", "RayExecutor", "Worker
 
 EXECUTORS = ("local", "ray")
 
-#: deaths an item may be in flight for before it is blamed
+#: times Ray runs a task whose worker died before it is recorded as a crash
 MAX_STRIKES = 2
 
 
@@ -64,22 +65,17 @@ class SerialExecutor(Executor):
 
 
 def _init_worker() -> None:
-    """One thread per worker process: the pool already uses every core."""
+    """One thread per worker process: the pool already uses every core (torch, OpenBLAS and
+    OpenMP read these when they are first imported, which is after this runs)."""
     for var in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
         os.environ[var] = "1"
-    try:
-        import torch
-
-        torch.set_num_threads(1)
-    except Exception:  # torch is optional for the hull planners
-        pass
 
 
 class LocalExecutor(Executor):
     """A pool of ``workers`` processes on this machine (default: every core).
 
     Keeps at most ``workers`` items in flight, so that when a worker dies only the items that
-    were running are suspects.
+    were running are suspects; they are rerun one at a time before the rest continues.
     """
 
     name = "local"
@@ -99,18 +95,26 @@ class LocalExecutor(Executor):
                                    initializer=_init_worker)
 
     def map_unordered(self, fn, items):  # noqa: ANN001, ANN201
+        from collections import deque
         from concurrent.futures import FIRST_COMPLETED, wait
         from concurrent.futures.process import BrokenProcessPool
 
-        pending = list(range(len(items)))[::-1]  # a stack: pop() takes the next in order
-        strikes: dict[int, int] = {}
+        pending = deque(range(len(items)))
+        suspects: deque[int] = deque()  # in flight when a worker died: rerun one at a time
         running: dict[Any, int] = {}
+        alone: int | None = None  # the suspect running by itself
         if self._pool is None:
             self._pool = self._new_pool()
-        while pending or running:
-            while pending and len(running) < self.workers:
-                i = pending.pop()
-                running[self._pool.submit(fn, items[i])] = i
+        while pending or suspects or running:
+            if suspects:
+                if not running:
+                    alone = suspects.popleft()
+                    running[self._pool.submit(fn, items[alone])] = alone
+            else:
+                alone = None
+                while pending and len(running) < self.workers:
+                    i = pending.popleft()
+                    running[self._pool.submit(fn, items[i])] = i
             done, _ = wait(list(running), return_when=FIRST_COMPLETED)
             broken = False
             for fut in done:
@@ -119,17 +123,15 @@ class LocalExecutor(Executor):
                     result = fut.result()
                 except BrokenProcessPool:
                     broken = True
-                    strikes[i] = strikes.get(i, 0) + 1
-                    if strikes[i] >= MAX_STRIKES:
-                        yield i, WorkerCrash("the worker process died while running this trial")
+                    if i == alone:  # it ran by itself and its worker died again: the culprit
+                        yield i, WorkerCrash("the worker process died while running this item "
+                                             "(twice: once with others, once alone)")
                     else:
-                        pending.append(i)
+                        suspects.append(i)
                     continue
                 yield i, result
             if broken:
-                for i in list(running.values()):  # they died with the pool
-                    strikes[i] = strikes.get(i, 0) + 1
-                    pending.append(i)
+                suspects.extend(running.values())  # they died with the pool
                 running.clear()
                 self._pool.shutdown(wait=False, cancel_futures=True)
                 self._pool = self._new_pool()
@@ -179,9 +181,15 @@ class RayExecutor(Executor):
             for ref in done:
                 i = refs.pop(ref)
                 try:
-                    yield i, ray.get(ref)
-                except Exception as exc:  # WorkerCrashedError, RayTaskError...
-                    yield i, WorkerCrash(f"the Ray task died: {type(exc).__name__}: {exc}")
+                    result = ray.get(ref)
+                except ray.exceptions.WorkerCrashedError as exc:
+                    result = WorkerCrash(f"the Ray worker died while running this item "
+                                         f"({MAX_STRIKES} attempts): {exc}")
+                except Exception as exc:  # RayTaskError (an import failure on a node...)
+                    text = str(exc).strip().splitlines()
+                    result = WorkerCrash(f"the Ray task failed: {type(exc).__name__}: "
+                                         f"{text[-1] if text else ''}")
+                yield i, result
 
     def describe(self) -> dict[str, Any]:
         out = super().describe()

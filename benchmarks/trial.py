@@ -29,7 +29,8 @@ from .corpora.base import BenchObject
 from .planners.base import Planner
 
 __all__ = ["TrialTask", "TrialTimeout", "run_task", "prepare_object", "perturb_contacts",
-           "handle_contact_rate", "closest_faces", "prepare_pair", "trial_seed", "STATUSES"]
+           "handle_contact_rate", "closest_faces", "prepare_pair", "fingertip_radius",
+           "trial_seed", "STATUSES"]
 
 STATUSES = ("ok", "plan_failed", "error", "timeout")
 
@@ -155,6 +156,18 @@ def prepare_object(obj: BenchObject, trial_config: Any = None) -> dict[str, Any]
     return info
 
 
+def fingertip_radius(mesh: trimesh.Trimesh, trial_config: Any = None) -> float:
+    """The harness's fingertip radius for ``mesh``, in mesh units (as ``envs.build_scene``
+    computes it: ``config.fingertip_radius`` or a fraction of the largest extent, clipped)."""
+    import envs
+
+    config = trial_config if trial_config is not None else envs.TrialConfig()
+    if config.fingertip_radius:
+        return float(config.fingertip_radius) / config.scale
+    extent = float(np.max(mesh.extents)) * config.scale
+    return float(np.clip(config.radius_fraction * extent, *config.radius_range)) / config.scale
+
+
 def prepare_pair(pair: tuple[BenchObject, Any]) -> dict[str, Any]:
     """:func:`prepare_object` on an ``(object, trial_config)`` pair (for executors' ``map``)."""
     return prepare_object(*pair)
@@ -194,11 +207,12 @@ def run_task(task: TrialTask) -> dict[str, Any]:
         with _time_limit(task.timeout):
             mesh = obj.mesh()
             rng = np.random.default_rng(task.seed)
+            radius = fingertip_radius(mesh, task.trial_config)
             t0 = time.perf_counter()
             try:
                 grasp = task.planner.plan(mesh, fingers=task.fingers, mu=task.mu,
                                           gravity=np.array(GRAVITY_DIRECTION), rng=rng,
-                                          seed=task.seed)
+                                          seed=task.seed, fingertip_radius=radius)
             except HandleGraspError as exc:
                 record.update(status="plan_failed", reason="plan_failed",
                               error=f"{type(exc).__name__}: {exc}",

@@ -17,9 +17,10 @@ from typing import Any, ClassVar
 import numpy as np
 import trimesh
 
-from handlegrasp.errors import BenchError
+from handlegrasp.errors import BenchError, HandleGraspError
 
-__all__ = ["Budget", "PlannedGrasp", "Planner", "sample_surface", "sample_sets"]
+__all__ = ["Budget", "PlannedGrasp", "Planner", "sample_surface", "sample_sets",
+           "first_hull_closure"]
 
 
 @dataclass(frozen=True)
@@ -111,6 +112,7 @@ class Planner(ABC):
         gravity: np.ndarray,
         rng: np.random.Generator,
         seed: int,
+        fingertip_radius: float | None = None,
     ) -> PlannedGrasp:
         """Plan a grasp of ``mesh``.
 
@@ -128,6 +130,9 @@ class Planner(ABC):
             The only source of randomness.
         seed : int
             The trial's seed (for planners that take a seed rather than a generator).
+        fingertip_radius : float or None
+            Radius of the hand's fingertips in mesh units (a planner that models its hand may
+            use it; the point-contact baselines ignore it).
 
         Raises
         ------
@@ -140,15 +145,17 @@ class Planner(ABC):
 
 
 def sample_surface(
-    mesh: trimesh.Trimesh, count: int, rng: np.random.Generator
+    mesh: trimesh.Trimesh, count: int, rng: np.random.Generator, faces: np.ndarray | None = None
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Area-weighted uniform samples on the surface of a mesh.
+    """Area-weighted uniform samples on the surface of a mesh (or on some of its faces).
 
     Parameters
     ----------
     mesh : trimesh.Trimesh
     count : int
     rng : numpy.random.Generator
+    faces : (m,) int or None
+        Sample only these faces (a part); None: the whole surface.
 
     Returns
     -------
@@ -158,26 +165,44 @@ def sample_surface(
     faces : (count,) int
         The face each point lies on.
     """
-    area = np.asarray(mesh.area_faces, dtype=float)
+    pool = np.arange(len(mesh.faces)) if faces is None else np.asarray(faces, dtype=np.int64)
+    area = np.asarray(mesh.area_faces, dtype=float)[pool]
     total = float(area.sum())
     if not math.isfinite(total) or total <= 0:
-        raise BenchError("cannot sample the surface of a mesh of zero area")
-    faces = rng.choice(len(area), size=count, p=area / total)
+        raise BenchError("cannot sample a surface of zero area")
+    picked = pool[rng.choice(len(pool), size=count, p=area / total)]
     u, v = rng.random(count), rng.random(count)
     flip = u + v > 1.0
     u[flip], v[flip] = 1.0 - u[flip], 1.0 - v[flip]
-    tri = np.asarray(mesh.triangles)[faces]
+    tri = np.asarray(mesh.triangles)[picked]
     points = tri[:, 0] + u[:, None] * (tri[:, 1] - tri[:, 0]) + v[:, None] * (tri[:, 2] - tri[:, 0])
-    normals = np.asarray(mesh.face_normals)[faces]
-    return points, normals, faces
+    normals = np.asarray(mesh.face_normals)[picked]
+    return points, normals, picked
 
 
 def sample_sets(
-    mesh: trimesh.Trimesh, sets: int, fingers: int, rng: np.random.Generator
+    mesh: trimesh.Trimesh, sets: int, fingers: int, rng: np.random.Generator,
+    faces: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """``sets`` independent sets of ``fingers`` surface samples.
+    """``sets`` independent sets of ``fingers`` surface samples (on ``faces`` when given).
 
     Returns (sets, fingers, 3) points and (sets, fingers, 3) outward normals.
     """
-    points, normals, _ = sample_surface(mesh, sets * fingers, rng)
+    points, normals, _ = sample_surface(mesh, sets * fingers, rng, faces)
     return points.reshape(sets, fingers, 3), normals.reshape(sets, fingers, 3)
+
+
+def first_hull_closure(points: np.ndarray, normals: np.ndarray, mu: float,
+                       edges: int) -> tuple[int | None, int]:
+    """Index of the first of (sets, n, 3) contact sets that is force-closure by the exact
+    convex-hull (qhull) test, or None; and how many sets the solver could not decide."""
+    from handlegrasp import forceclosure as fc
+
+    solver_errors = 0
+    for k in range(len(points)):  # early exit: each test is one qhull call
+        try:
+            if fc.is_force_closure(points[k], normals[k], mu, edges=edges, method="hull"):
+                return k, solver_errors
+        except HandleGraspError:
+            solver_errors += 1
+    return None, solver_errors

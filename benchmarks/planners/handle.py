@@ -15,24 +15,32 @@ __all__ = ["HandlePlanner"]
 class HandlePlanner(Planner):
     """The whole handlegrasp chain: segment, fit superquadrics, pick the handle with the
     network, then n-finger force-closure contacts on the handle by the sufficient condition,
-    resisting the given gravity."""
+    resisting the given gravity. Uses ``plan_grasp``'s own synthesis budget (each try tests a
+    seed set against a pool of candidates for the last finger at once); ``info`` records it."""
 
     name = "handle"
     description = "handlegrasp.plan_grasp: contacts on the handle, sufficient force-closure test"
-    #: extra keyword arguments for plan_grasp (a subclass changes the force-closure test here)
+    #: extra keyword arguments for plan_grasp
     options: ClassVar[dict[str, Any]] = {}
 
     def plan(self, mesh: trimesh.Trimesh, *, fingers: int, mu: float, gravity: np.ndarray,
-             rng: np.random.Generator, seed: int) -> PlannedGrasp:
+             rng: np.random.Generator, seed: int,
+             fingertip_radius: float | None = None) -> PlannedGrasp:
         from handlegrasp.pipeline import plan_grasp
 
         plan = plan_grasp(mesh, fingers=fingers, mu=mu, seed=seed,
-                                      gravity=np.asarray(gravity, dtype=float), **self.options)
+                          gravity=np.asarray(gravity, dtype=float),
+                          edges=self.budget.edges, **self.options,
+                          **({} if fingertip_radius is None
+                             else {"fingertip_radius": float(fingertip_radius)}))
         handle = plan.parts[plan.handle]
         info: dict[str, Any] = {
-            "handle": int(plan.handle),
-            "parts": len(plan.parts),
-            "handle_faces": int(len(handle.faces)),
+            "handle": int(plan.handle), "grasp_part": int(plan.grasp_part),
+            "parts": len(plan.parts), "handle_faces": int(len(handle.faces)),
+            "force_closure": {k: (float(v) if k == "epsilon" else bool(v))
+                              for k, v in plan.force_closure.items()},
         }
+        if plan.notes:
+            info["notes"] = list(plan.notes)
         return PlannedGrasp(plan.contacts, plan.normals,
                             {k: float(v) for k, v in plan.timings.items()}, info)

@@ -1,18 +1,53 @@
-"""``handle-hull``: our handle, with the exact convex-hull test instead of the sufficient one."""
+"""``handle-hull``: our handle (the same analysis as ``handle``), then the classic sampling
+planner on it: random contact sets on the handle, the first that passes the convex-hull test."""
 
 from __future__ import annotations
 
-from typing import Any, ClassVar
+import time
 
-from .handle import HandlePlanner
+import numpy as np
+import trimesh
+
+from handlegrasp.errors import GraspError
+
+from .base import PlannedGrasp, Planner, first_hull_closure, sample_sets
 
 __all__ = ["HandleHullPlanner"]
 
 
-class HandleHullPlanner(HandlePlanner):
-    """Same chain as ``handle`` but each candidate is checked by qhull: the same kind of grasps,
-    found more slowly; the pair measures what the sufficient test saves."""
+class HandleHullPlanner(Planner):
+    """``handlegrasp.handle.find_handle`` (segment, fit, code, the network's choice), then up to
+    ``budget.sets`` random sets of ``fingers`` points on the handle's faces, the first that is
+    force-closure by qhull; when none is, the next candidate parts by score, as ``plan_grasp``
+    does. The pair with ``handle`` measures what the paper's synthesis (sufficient test,
+    vectorised n-th finger, fingertip reach) adds over testing random sets on the same part."""
 
     name = "handle-hull"
-    description = "handlegrasp.plan_grasp with the convex-hull force-closure test"
-    options: ClassVar[dict[str, Any]] = {"fc_method": "hull"}
+    description = "our handle, random contact sets on it checked by the convex-hull test"
+
+    def plan(self, mesh: trimesh.Trimesh, *, fingers: int, mu: float, gravity: np.ndarray,
+             rng: np.random.Generator, seed: int,
+             fingertip_radius: float | None = None) -> PlannedGrasp:
+        from handlegrasp.handle.find import Clock, find_handle
+
+        clock = Clock()
+        found = find_handle(mesh, rng, clock=clock)
+        scores = np.nan_to_num(np.asarray(found.scores, dtype=float), nan=-1.0)
+        order = [found.handle] + [int(i) for i in np.argsort(-scores)
+                                  if int(i) != found.handle and int(i) in found.candidates]
+        timings = dict(clock.timings)
+        for part in order:
+            t0 = time.perf_counter()
+            points, normals = sample_sets(found.mesh, self.budget.sets, fingers, rng,
+                                          faces=found.part_faces[part])
+            t1 = time.perf_counter()
+            k, solver_errors = first_hull_closure(points, normals, mu, self.budget.edges)
+            timings["sample"] = timings.get("sample", 0.0) + t1 - t0
+            timings["hull_test"] = timings.get("hull_test", 0.0) + time.perf_counter() - t1
+            if k is not None:
+                return PlannedGrasp(points[k], normals[k], timings, {
+                    "handle": int(found.handle), "grasp_part": part, "parts": len(order),
+                    "sets_tried": k + 1, "solver_errors": solver_errors})
+        raise GraspError(f"handle-hull: no force-closure set among {self.budget.sets} random "
+                         f"sets on each of {len(order)} candidate parts (mu={mu}, {fingers} "
+                         "fingers)")

@@ -24,7 +24,8 @@ class HullBestPlanner(Planner):
     description = "best Ferrari-Canny epsilon of random whole-surface contact sets"
 
     def plan(self, mesh: trimesh.Trimesh, *, fingers: int, mu: float, gravity: np.ndarray,
-             rng: np.random.Generator, seed: int) -> PlannedGrasp:
+             rng: np.random.Generator, seed: int,
+             fingertip_radius: float | None = None) -> PlannedGrasp:
         from handlegrasp import forceclosure as fc
 
         t0 = time.perf_counter()

@@ -7,9 +7,9 @@ import time
 import numpy as np
 import trimesh
 
-from handlegrasp.errors import GraspError, HandleGraspError
+from handlegrasp.errors import GraspError
 
-from .base import PlannedGrasp, Planner, sample_sets
+from .base import PlannedGrasp, Planner, first_hull_closure, sample_sets
 
 __all__ = ["HullRandomPlanner"]
 
@@ -27,27 +27,17 @@ class HullRandomPlanner(Planner):
     description = "first random whole-surface contact set passing the convex-hull test"
 
     def plan(self, mesh: trimesh.Trimesh, *, fingers: int, mu: float, gravity: np.ndarray,
-             rng: np.random.Generator, seed: int) -> PlannedGrasp:
-        from handlegrasp import forceclosure as fc
-
+             rng: np.random.Generator, seed: int,
+             fingertip_radius: float | None = None) -> PlannedGrasp:
         t0 = time.perf_counter()
         points, normals = sample_sets(mesh, self.budget.sets, fingers, rng)
         t1 = time.perf_counter()
-        solver_errors = 0
-        for k in range(self.budget.sets):  # early exit: each test is one qhull call
-            try:
-                ok = fc.is_force_closure(points[k], normals[k], mu, edges=self.budget.edges,
-                                         method="hull")
-            except HandleGraspError:
-                solver_errors += 1
-                continue
-            if ok:
-                t2 = time.perf_counter()
-                return PlannedGrasp(
-                    points[k], normals[k], {"sample": t1 - t0, "hull_test": t2 - t1},
-                    {"sets_tried": k + 1, "solver_errors": solver_errors},
-                )
-        raise GraspError(
-            f"hull-random: none of {self.budget.sets} random contact sets is force-closure "
-            f"(mu={mu}, {fingers} fingers)"
-        )
+        k, solver_errors = first_hull_closure(points, normals, mu, self.budget.edges)
+        t2 = time.perf_counter()
+        if k is None:
+            raise GraspError(
+                f"hull-random: none of {self.budget.sets} random contact sets is force-closure "
+                f"(mu={mu}, {fingers} fingers; {solver_errors} undecided by qhull)"
+            )
+        return PlannedGrasp(points[k], normals[k], {"sample": t1 - t0, "hull_test": t2 - t1},
+                            {"sets_tried": k + 1, "solver_errors": solver_errors})

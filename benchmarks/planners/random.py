@@ -20,7 +20,8 @@ class RandomPlanner(Planner):
     description = "random whole-surface contacts, no force-closure check"
 
     def plan(self, mesh: trimesh.Trimesh, *, fingers: int, mu: float, gravity: np.ndarray,
-             rng: np.random.Generator, seed: int) -> PlannedGrasp:
+             rng: np.random.Generator, seed: int,
+             fingertip_radius: float | None = None) -> PlannedGrasp:
         t0 = time.perf_counter()
         points, normals = sample_sets(mesh, 1, fingers, rng)
         return PlannedGrasp(points[0], normals[0], {"sample": time.perf_counter() - t0},
