@@ -17,6 +17,7 @@ from handlegrasp.superquadric import (
     fit_with_info,
     max_curvature,
 )
+from handlegrasp.superquadric.axes import normal_axes, principal_axes, smallest_eigenvectors
 from handlegrasp.superquadric.lm import project
 from handlegrasp.superquadric.residual import residuals
 from handlegrasp.superquadric.rotation import euler_zyz_to_matrix, rotvec_to_matrix
@@ -29,6 +30,9 @@ NOISY_TOL = 5e-3  # Chamfer/diagonal with that noise: half the 1% target (measur
 MOTION_TOL = 1e-3  # Chamfer/diagonal between fit(moved points) and the moved fit(points)
 OUTLIER_TOL = 5e-3  # Chamfer/diagonal with 10% uniform outliers in the bounding box
 METRIC_TOL = 0.03  # relative error of the Chamfer distance of two concentric spheres
+MISSING_TOL = 5e-3  # Chamfer/diagonal with 30% of the surface unseen (beyond a plane)
+AXIS_TOL_DEG = 10.0  # normals' axes vs a box's axes, 250 points, 8 neighbours (measured ~6)
+EIGEN_TOL = 1e-9  # 1 - |cos| between closed-form and LAPACK smallest eigenvectors
 JAC_TOL = 1e-5  # median relative error analytic vs central differences (h = 1e-6)
 
 KNOWN = {
@@ -82,6 +86,34 @@ def test_outliers_are_ignored() -> None:
     lo, hi = points.min(0), points.max(0)
     points[: N_POINTS // 10] = rng.uniform(lo, hi, size=(N_POINTS // 10, 3))
     assert error(fit(points, rng=0), truth) < OUTLIER_TOL
+
+
+@pytest.mark.parametrize("name", ["box", "tapered", "bent"])
+def test_one_side_unseen(name: str) -> None:
+    truth = KNOWN[name].replace(**POSE)
+    points = truth.sample_surface(int(N_POINTS / 0.7), np.random.default_rng(8))
+    seen = points[np.argsort(points @ np.array([0.3, -0.8, 0.5]))[:N_POINTS]]
+    assert error(fit(seen, rng=0), truth) < MISSING_TOL
+
+
+def test_closed_form_smallest_eigenvectors() -> None:
+    a = np.random.default_rng(9).normal(size=(500, 3, 3))
+    c = a @ a.transpose(0, 2, 1)
+    got = smallest_eigenvectors(c)
+    want = np.linalg.eigh(c)[1][:, :, 0]
+    assert np.max(1.0 - np.abs(np.einsum("mi,mi->m", got, want))) < EIGEN_TOL
+
+
+def test_normal_axes_find_a_box_seen_from_one_side() -> None:
+    rot = euler_zyz_to_matrix(0.5, 0.9, -0.4)
+    box = KNOWN["box"].replace(rotation=rot)
+    points = box.sample_surface(3000, np.random.default_rng(10))
+    points = points[points @ rot[:, 0] + points @ rot[:, 1] < 0.3]  # a corner region unseen
+    axes = normal_axes(points[np.random.default_rng(11).permutation(len(points))])
+    moments = principal_axes(points)[2]
+    # every box axis is near one of the normals' axes; the moments' axes turn by ~30 degrees
+    assert np.all(np.max(np.abs(rot.T @ axes), axis=1) > np.cos(np.radians(AXIS_TOL_DEG)))
+    assert not np.all(np.max(np.abs(rot.T @ moments), axis=1) > np.cos(np.radians(AXIS_TOL_DEG)))
 
 
 def test_fit_moves_with_a_rigid_motion_of_the_points() -> None:

@@ -3,12 +3,13 @@
 Least squares over all 15 parameters by Levenberg-Marquardt (Solina & Bajcsy 1990) with an
 analytic, vectorised Jacobian (:mod:`residual`) and a batched, bounded LM (:mod:`lm`):
 
-1. Normalise: centre on the centroid, scale by the RMS radius; principal axes of the points
-   (signs fixed by the third moment, so the fit moves with the points).
-2. Multi-start: every principal axis as the local z axis (tapering and bending act along z)
-   times a few (e1, e2) seeds; sizes from the spread of the points about a parabola fitted to
-   their mid-line, whose curvature seeds the bend. All starts iterate together on a small
-   subsample for a few steps; the best ones survive each stage (``FitConfig.stages``).
+1. Normalise: centre on the centroid, scale by the RMS radius.
+2. Multi-start: the local z axis (tapering and bending act along z) along each principal axis
+   of the points' moments and of their estimated normals (:mod:`axes`; the normals' axes do
+   not turn when one side of the part is unseen, the moments' do), times a few (e1, e2)
+   seeds; sizes from the spread of the points about a parabola fitted to their mid-line,
+   whose curvature seeds the bend. All starts iterate together on a small subsample for a
+   few steps; the best survive each stage (``FitConfig.stages``).
 3. Refine the winner on a larger subsample (``FitConfig.refine_points``).
 
 Accuracy is measured on all points and on the true surface by ``benchmarks/superquadric.py``.
@@ -27,17 +28,26 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from handlegrasp.errors import FitError, choices
+from handlegrasp.superquadric.axes import normal_axes, principal_axes
 from handlegrasp.superquadric.lm import Candidates, levenberg_marquardt, project
 from handlegrasp.superquadric.model import Superquadric
 from handlegrasp.superquadric.residual import COSTS, residuals
 from handlegrasp.superquadric.rotation import matrix_to_euler_zyz
 
-__all__ = ["FitConfig", "FitResult", "fit", "fit_with_info", "MIN_POINTS", "BEND_SEEDS"]
+__all__ = [
+    "FitConfig",
+    "FitResult",
+    "fit",
+    "fit_with_info",
+    "MIN_POINTS",
+    "BEND_SEEDS",
+    "AXIS_SOURCES",
+]
 
 MIN_POINTS = 20
-_FLAT_RATIO = 1e-6  # smallest/largest principal std below this: coplanar (or collinear) points
 _SIZE_BOUNDS = (1e-3, 20.0)  # sizes in units of the points' RMS radius
 _START_POINTS = 500  # points used for the moment and mid-line estimates of the starts
+AXIS_SOURCES = ("both", "moments", "normals")
 BEND_SEEDS = ("parabola", "straight", "flip")
 
 
@@ -51,6 +61,8 @@ class FitConfig:
     robust : soft-L1 scale as a fraction of the points' RMS radius; None for plain L2
     e_seeds : (e1, e2) starting exponents, each tried with every axis choice
     axis_choices : which principal axes (0 = largest variance) to try as the local z axis
+    axes : principal axes of the points' ``"moments"``, of their estimated ``"normals"``
+        (robust to an unseen side), or ``"both"`` (twice the starts)
     bend_seeds : per start, ``"parabola"`` (mid-line curvature), ``"straight"``, ``"flip"``
     stages : (points, LM iterations, starts kept) of each multi-start stage
     refine_points : points of the final refinement of the winner (None: all)
@@ -67,6 +79,7 @@ class FitConfig:
     refine_points: int | None = 600
     refine_iter: int = 15
     ftol: float = 1e-4
+    axes: str = "both"
 
     def __post_init__(self) -> None:
         if self.cost not in COSTS:
@@ -74,6 +87,8 @@ class FitConfig:
         unknown = sorted(set(self.bend_seeds) - set(BEND_SEEDS))
         if unknown or not self.bend_seeds:
             raise FitError(f"bend_seeds must be some of {choices(BEND_SEEDS)}, got {unknown}")
+        if self.axes not in AXIS_SOURCES:
+            raise FitError(f"axes must be {choices(AXIS_SOURCES)}, got {self.axes!r}")
         if not self.e_seeds or not self.axis_choices or not set(self.axis_choices) <= {0, 1, 2}:
             raise FitError("e_seeds must be non-empty and axis_choices some of 0, 1, 2")
 
@@ -111,29 +126,15 @@ def _subsample(p: np.ndarray, n: int | None, gen: np.random.Generator) -> np.nda
     return p[gen.choice(len(p), n, replace=False)]
 
 
-def _principal(p: np.ndarray) -> tuple[np.ndarray, float, np.ndarray]:
-    """Centroid (3,), RMS radius, axes (3, 3) columns by decreasing variance; checks flatness."""
-    c = p.mean(axis=0)
-    d = p - c
-    cov = d.T @ d / len(p)
-    evals, evecs = np.linalg.eigh(cov)
-    evals, evecs = evals[::-1], evecs[:, ::-1]
-    skew = np.sum((d @ evecs) ** 3, axis=0)
-    evecs = evecs * np.where(skew < 0.0, -1.0, 1.0)  # covariant signs: the fit moves along
-    std = np.sqrt(np.maximum(evals, 0.0))
-    if std[0] <= 0.0:
-        raise FitError("points are all the same point: nothing to fit")
-    if std[1] < _FLAT_RATIO * std[0]:
-        raise FitError("points are collinear: a superquadric needs a 3-D spread of points")
-    if std[2] < _FLAT_RATIO * std[0]:
-        raise FitError("points are coplanar: a superquadric needs a 3-D spread of points")
-    return c, float(np.sqrt(np.sum(evals))), evecs
-
-
 def _starts(p: np.ndarray, axes: np.ndarray, config: FitConfig) -> Candidates:
     """Initial candidates: axis choice x e seed, sizes and bend from the points' spread."""
     shapes, rots, trans = [], [], []
-    for zi in config.axis_choices:
+    sets = []
+    if config.axes in ("both", "moments"):
+        sets.append(axes)
+    if config.axes in ("both", "normals"):
+        sets.append(normal_axes(p))
+    for axes, zi in [(a, z) for a in sets for z in config.axis_choices]:
         others = [i for i in range(3) if i != zi]
         rot = axes[:, [others[0], others[1], zi]].copy()
         if np.linalg.det(rot) < 0:
@@ -204,7 +205,7 @@ def fit_with_info(
     cfg = config or FitConfig()
     p = _check_points(points)
     gen = np.random.default_rng(0 if rng is None else rng)
-    centre, scale, axes = _principal(p)
+    centre, scale, axes = principal_axes(p)
     pn = (p - centre) / scale
     lm_opts = {"cost": cfg.cost, "f_scale": cfg.robust, "size_bounds": _SIZE_BOUNDS,
                "ftol": cfg.ftol}  # fmt: skip
