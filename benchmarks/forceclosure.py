@@ -8,13 +8,13 @@ ellipsoid's by Gaussian noise (sigma 0.35 per component before renormalising), m
    sufficient test's recall against the LP there.
 2. n-th finger: ``closing_candidates`` on 20,000 candidates for ``n - 1`` given contacts
    against the qhull test of each candidate's grasp, per candidate, in the same run (ratio).
-3. Soundness: >= 100,000 grasps (given sets x candidates) through ``closing_candidates`` and
-   a subset through ``is_force_closure(method="sufficient")``, each against an exact LP:
+3. Soundness: >= 100,000 grasps (given sets x candidates) through ``closing_candidates``, every
+   k-th given set also through ``is_force_closure(method="sufficient")``, against an exact LP:
    ``lp_test`` wherever the sufficient test said True (a false positive must be caught by the
    strict LP), the faster equivalent ``lp_feasible`` elsewhere (only recall depends on it,
    and its leniency at knife edges can only lower the recall reported). Recall by n and mu.
 
-    .venv/bin/python -m benchmarks.forceclosure [--quick] [--seed S] [--out results/forceclosure.md]
+    .venv/bin/python -m benchmarks.forceclosure [--quick] [--soundness N] [--seed S] [--out F]
 """
 
 from __future__ import annotations
@@ -61,6 +61,9 @@ def methods_table(size: dict, rng: np.random.Generator) -> list[str]:
     rows = ["| contacts x edges | grasps | force-closure (LP) | sufficient ms | hull ms | "
             "LP ms | sufficient recall | sufficient false positives |",
             "|---|---|---|---|---|---|---|---|"]
+    warm, _ = ellipsoid_contacts(4, rng)
+    for method in ("sufficient", "hull", "lp"):  # imports and caches outside the timings
+        fc.is_force_closure(warm, warm, 0.5, method=method)
     for n, e in CONFIGS:
         t = {"sufficient": 0.0, "hull": 0.0, "lp": 0.0}
         pos = hit = fp = 0
@@ -121,6 +124,7 @@ def soundness_table(size: dict, rng: np.random.Generator) -> tuple[list[str], di
     """Section 3: closing_candidates (all) and is_force_closure (subset) against the LP."""
     per = size["per_set"]
     sets = size["soundness"] // per
+    every = max(1, sets * per // max(size["sufficient_subset"], 1))  # sets with the full test
     counts: dict[tuple[str, int, float], list[int]] = {}  # (test, n, mu) -> pos hit fp all
     done = 0
     for s in range(sets):
@@ -134,7 +138,7 @@ def soundness_table(size: dict, rng: np.random.Generator) -> tuple[list[str], di
             pts, nn = np.vstack([p, cp[j]]), np.vstack([nrm, cn[j]])
             w = contact_wrenches(pts, nn, mu, edges=e)
             tests = [("closing_candidates", bool(ok[j]))]
-            if done < size["sufficient_subset"]:
+            if s % every == 0:
                 tests.append(("is_force_closure", fc.is_force_closure(pts, nn, mu, edges=e)))
             any_true = any(v for _, v in tests)
             exact = lp_test(w) if any_true else lp_feasible(w)
@@ -158,9 +162,10 @@ def soundness_table(size: dict, rng: np.random.Generator) -> tuple[list[str], di
             graded = sum(1 for key in counts if key[0] == name and key[1] == n)
             if not graded:
                 continue
-            summary[(name, n)] = (tot[1] / max(tot[0], 1), tot[2])
+            recall = tot[1] / tot[0] if tot[0] else float("nan")
+            summary[(name, n)] = (recall, tot[2])
             rows.append(f"| {name} | {n} | " + " | ".join(cells) +
-                        f" | {tot[1] / max(tot[0], 1):.1%} | {tot[3]} | {tot[2]} |")
+                        f" | {recall:.1%} | {tot[3]} | {tot[2]} |")
     summary["grasps"] = done
     return rows, summary
 
@@ -169,9 +174,13 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="small sizes for development")
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--soundness", type=int, default=None,
+                        help="grasps in the soundness run (default 100,000; quick 2,000)")
     parser.add_argument("--out", type=Path, default=Path("results/forceclosure.md"))
     args = parser.parse_args(argv)
-    size = QUICK if args.quick else FULL
+    size = dict(QUICK if args.quick else FULL)
+    if args.soundness is not None:
+        size["soundness"] = args.soundness
     rng = np.random.default_rng(args.seed)
     t0 = time.perf_counter()
     lines = ["# Force-closure benchmark", "",
@@ -184,12 +193,12 @@ def main(argv: list[str] | None = None) -> int:
     cand_rows, cand = candidates_table(size, rng)
     lines += cand_rows
     lines += ["", f"## Soundness and recall against the LP ({size['soundness']:,} grasps; "
-              f"is_force_closure on the first {size['sufficient_subset']:,})",
+              f"is_force_closure on about {size['sufficient_subset']:,} of them)",
               "", "cells: recall (force-closure grasps by the LP)", ""]
     sound_rows, sound = soundness_table(size, rng)
     lines += sound_rows
     fps = sum(v[1] for k, v in sound.items() if k != "grasps")
-    worst = min(v[0] for k, v in sound.items() if k != "grasps")
+    worst = min(v[0] for k, v in sound.items() if k != "grasps" and np.isfinite(v[0]))
     fastest = min(v[0] for v in cand.values())
     lines += ["", f"false positives: {fps} (target 0); lowest recall {worst:.1%} (target "
               f">= {TARGETS['recall']:.0%}); closing_candidates {fastest:.1f} us/candidate at "
