@@ -42,6 +42,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help=f"a planner ({', '.join(planner_names())}); repeatable (default: all)")
     p.add_argument("--trials", type=int, default=3, help="trials per object and planner (3)")
     p.add_argument("--limit", type=int, help="at most N objects per corpus")
+    p.add_argument("--object", action="append", metavar="PATTERN",
+                   help="only objects whose corpus/name matches (shell pattern, repeatable)")
     p.add_argument("--seed", type=int, default=0, help="base seed of every trial (0)")
     p.add_argument("--out", default="results/bench", metavar="DIR",
                    help="output folder (results/bench)")
@@ -79,7 +81,8 @@ def config_from_args(args: argparse.Namespace) -> Any:
 
     return BenchConfig(
         corpora=tuple(args.corpus or DEFAULT_CORPORA), planners=tuple(args.planner or ()),
-        trials=args.trials, limit=args.limit, seed=args.seed, out=args.out,
+        trials=args.trials, limit=args.limit, objects=tuple(args.object or ()), seed=args.seed,
+        out=args.out,
         executor=args.executor, address=args.address, workers=args.workers,
         fingers=args.fingers, mu=args.mu, sets=args.sets, timeout=args.timeout,
         perturbation=args.perturbation, harness=dict(args.harness or []),

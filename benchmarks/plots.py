@@ -32,8 +32,8 @@ def _bars(ax: Any, groups: dict[str, dict[str, Any]], planners: Sequence[str]) -
             r = b["success_rate"] if b and b["trials"] else np.nan
             lo, hi = b["success_ci"] if b and b["trials"] else (np.nan, np.nan)
             rate.append(r)
-            low.append(r - lo)
-            high.append(hi - r)
+            low.append(max(0.0, r - lo))  # rounding can put r a hair outside its interval
+            high.append(max(0.0, hi - r))
         ax.bar(x + (j - (len(planners) - 1) / 2) * width, rate, width, label=name,
                yerr=[low, high], capsize=2, error_kw={"lw": 0.8})
     ax.set_xticks(x)

@@ -18,6 +18,7 @@ import sys
 import time
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
+from fnmatch import fnmatch
 from pathlib import Path
 from typing import Any
 
@@ -42,15 +43,18 @@ IDENTITY = ("seed", "fingers", "mu", "sets", "edges", "perturbation", "harness")
 class BenchConfig:
     """Settings of one benchmark run (recorded in ``run.json`` and ``summary.json``).
 
-    ``limit`` is per corpus; ``harness`` holds :class:`envs.TrialConfig` overrides; ``workers``
-    defaults to every core; ``replays`` writes one ``.rrd`` per trial; ``gallery`` is the number
-    of trials rendered to PNG snapshots at the end (0: none).
+    ``limit`` is per corpus; ``objects`` keeps, among those, the objects whose ``corpus/name``
+    matches one of these shell patterns (``"ycb/048_*"``); ``harness`` holds
+    :class:`envs.TrialConfig` overrides; ``workers`` defaults to every core; ``replays`` writes
+    one ``.rrd`` per trial; ``gallery`` is the number of trials rendered to PNG snapshots at the
+    end (0: none).
     """
 
     corpora: tuple[str, ...] = DEFAULT_CORPORA
     planners: tuple[str, ...] = ()  # empty: every registered planner
     trials: int = 3
     limit: int | None = None
+    objects: tuple[str, ...] = ()  # keep only objects whose corpus/name matches a pattern
     seed: int = 0
     out: str = "results/bench"
     executor: str = "local"
@@ -98,6 +102,7 @@ class BenchConfig:
     def to_dict(self) -> dict[str, Any]:
         out = dataclasses.asdict(self)
         out["corpora"], out["planners"] = list(self.corpora), self.planner_list
+        out["objects"] = list(self.objects)
         return out
 
 
@@ -224,6 +229,11 @@ def run_bench(config: BenchConfig, *, progress: bool = True,
     _check_resume(out, config)
     corpora = [get_corpus(name) for name in config.corpora]
     objects = [obj for corpus in corpora for obj in corpus.objects(config.limit)]
+    if config.objects:
+        objects = [o for o in objects if any(fnmatch(o.uid, pat) for pat in config.objects)]
+        if not objects:
+            raise BenchError(f"no object matches {list(config.objects)} (patterns on "
+                             "corpus/name, among the first --limit of each corpus)")
     tasks = make_tasks(config, objects, out)
     drop_torn_tail(out / TRIALS_FILE)
     done = read_records(out / TRIALS_FILE)

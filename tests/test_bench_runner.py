@@ -4,7 +4,9 @@ harness. Outputs, resume after a kill, refusal to mix settings, the CLI and repl
 from __future__ import annotations
 
 import json
+import os
 import shutil
+from ctypes.util import find_library
 from pathlib import Path
 
 import pytest
@@ -49,6 +51,16 @@ def test_outputs_written(run) -> None:
     assert all(r["planner"] == "random" and r["labelled"] for r in records)
     # the random planner's contacts are somewhere on the object: a rate in [0, 1] per trial
     assert all(0.0 <= r["handle_contact_rate"] <= 1.0 for r in records)
+
+
+@pytest.mark.skipif(find_library("OSMesa") is None and not os.environ.get("DISPLAY"),
+                    reason="no OpenGL here for MuJoCo's off-screen renderer")
+def test_snapshot_gallery(run) -> None:
+    out, result = run
+    shots = sorted((out / "snapshots").glob("*.png"))
+    assert len(shots) == 1  # gallery=1
+    assert shots[0].read_bytes()[:8] == PNG_MAGIC == (out / "gallery.png").read_bytes()[:8]
+    assert result.files["gallery"] == "gallery.png"
 
 
 def test_summary_matches_records(run) -> None:
