@@ -3,7 +3,8 @@
 Per category and overall: area-weighted Rand Index error (1 - RI) of ``handlegrasp.segment``
 against each human segmentation of a mesh, averaged over the humans and then the meshes; Cut
 Discrepancy (Euclidean, see :func:`handlegrasp.segmentation.cut_discrepancy`); number of
-segments; seconds per 10k faces; and the Rand Index error between the segmentation of a mesh and
+segments; CPU and wall seconds per 10k faces (the machine is shared: CPU time is the one-core
+figure); and the Rand Index error between the segmentation of a mesh and
 that of its subdivided copy (each face cut in four), the resolution-independence check. Then
 the synthetic assemblies of :mod:`handlegrasp.synth` (the training templates' test split and the
 novel everyday objects): the share whose handle comes out as its own segment (area IoU >= 0.8).
@@ -18,6 +19,7 @@ beside the project (or ``--data DIR``); without it only the synthetic part runs.
 from __future__ import annotations
 
 import argparse
+import os
 import time
 from pathlib import Path
 
@@ -29,6 +31,14 @@ CATEGORIES = {"Cup": range(21, 41), "Plier": range(201, 221), "Vase": range(361,
 DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data" / "psb-seg"
 IOU_GOAL = 0.8  # the handle is "its own segment" when a segment covers it with this area IoU
 SUBDIVIDE_EVERY = 3  # the subdivision check runs on every third mesh (it costs 4x the faces)
+HOLES = 0.03  # scan-like copies: this share of the faces removed ...
+NOISE = 0.002  # ... and Gaussian vertex noise of this fraction of the size
+
+
+def cpu_seconds() -> float:
+    """CPU time of this process and of its finished children (CoACD runs in a child)."""
+    t = os.times()
+    return t.user + t.system + t.children_user + t.children_system
 
 
 def load_off(path: Path) -> tuple[np.ndarray, np.ndarray]:
@@ -68,9 +78,9 @@ def run_psb(data: Path, limit: int | None, opts: dict) -> list[dict]:
             humans = [
                 np.loadtxt(p, dtype=np.int64) for p in sorted((data / "seg" / str(n)).glob("*.seg"))
             ]
-            start = time.perf_counter()
+            start, cpu = time.perf_counter(), cpu_seconds()
             labels = segment(trimesh.Trimesh(v, f, process=False), **opts)
-            seconds = time.perf_counter() - start
+            seconds, cpu = time.perf_counter() - start, cpu_seconds() - cpu
             area = face_areas(v, f)
             ri = [rand_index_error(labels, h, area) for h in humans]
             cd = [cut_discrepancy(v, f, labels, h) for h in humans]
@@ -84,6 +94,7 @@ def run_psb(data: Path, limit: int | None, opts: dict) -> list[dict]:
                     faces=len(f),
                     segments=int(labels.max()) + 1,
                     seconds=seconds,
+                    cpu=cpu,
                     ri=float(np.mean(ri)),
                     cd=float(np.nanmean(cd)) if not np.all(np.isnan(cd)) else np.nan,
                     sub=sub,
@@ -97,6 +108,19 @@ def run_psb(data: Path, limit: int | None, opts: dict) -> list[dict]:
     return rows
 
 
+def scan_like(obj: object, rng: np.random.Generator) -> object:
+    """A copy of a SynthObject with holes (HOLES of the faces gone) and vertex noise."""
+    import trimesh
+
+    from handlegrasp.synth import SynthObject
+
+    mesh = obj.mesh  # type: ignore[attr-defined]
+    keep = rng.random(len(mesh.faces)) > HOLES
+    noisy = mesh.vertices + rng.normal(0, NOISE * mesh.scale, mesh.vertices.shape)
+    cut = trimesh.Trimesh(noisy, mesh.faces[keep], process=False)
+    return SynthObject(obj.spec, cut, obj.face_labels[keep])  # type: ignore[attr-defined]
+
+
 def run_synthetic(per_kind: int, opts: dict) -> dict[str, tuple[int, int, float]]:
     """Kind -> (objects, handles found with IoU >= IOU_GOAL, mean segments)."""
     from handlegrasp.synth import dataset, novel_dataset
@@ -104,6 +128,9 @@ def run_synthetic(per_kind: int, opts: dict) -> dict[str, tuple[int, int, float]
     kinds = {
         "templates (test split)": lambda: dataset("test"),
         "novel objects": lambda: novel_dataset(per_object=3),
+        f"templates, {HOLES:.0%} faces removed + {NOISE:.1%} noise": lambda: [
+            scan_like(obj, np.random.default_rng(i)) for i, obj in enumerate(dataset("test"))
+        ],
     }
     out = {}
     for kind, make in kinds.items():
@@ -129,9 +156,10 @@ def table(rows: list[dict], synth: dict, method: str, opts: dict) -> str:
     lines = [f"## Segmentation, method `{method}` {opts or ''}".rstrip(), ""]
     if rows:
         lines += [
-            "| category | meshes | RI error | Cut Discrepancy | segments | s / 10k faces "
+            "| category | meshes | RI error | Cut Discrepancy | segments | CPU s / 10k faces "
+            "| wall s / 10k faces "
             "| subdivided RI error |",
-            "|---|---|---|---|---|---|---|",
+            "|---|---|---|---|---|---|---|---|",
         ]
         groups = {c: [r for r in rows if r["category"] == c] for c in CATEGORIES}
         groups["overall"] = rows
@@ -145,10 +173,11 @@ def table(rows: list[dict], synth: dict, method: str, opts: dict) -> str:
                 k: np.array([r[k] for r in group], dtype=float) for k in group[0] if k != "category"
             }
             per10k = col["seconds"].sum() / col["faces"].sum() * 1e4
+            cpu10k = col["cpu"].sum() / col["faces"].sum() * 1e4
             lines.append(
                 f"| {name} | {len(group)} | {col['ri'].mean():.3f} | {np.nanmean(col['cd']):.3f} | "
-                f"{col['segments'].mean():.1f} | {per10k:.3f} | {np.nanmean(col['sub']):.3f} "
-                f"(max {np.nanmax(col['sub']):.3f}) |"
+                f"{col['segments'].mean():.1f} | {cpu10k:.3f} | {per10k:.3f} | "
+                f"{np.nanmean(col['sub']):.3f} (max {np.nanmax(col['sub']):.3f}) |"
             )
         lines.append("")
     if synth:

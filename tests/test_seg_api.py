@@ -7,12 +7,17 @@ import pytest
 import trimesh
 
 from handlegrasp.errors import InputError
-from handlegrasp.segmentation import SEGMENTERS, rand_index_error, segment, segmenter
+from handlegrasp.segmentation import SEGMENTERS, handle_iou, rand_index_error, segment, segmenter
 from handlegrasp.synth import make_object
 
 # Agreement (Rand Index error) between the segmentations of one object given in two ways that
 # describe the same surface (welded or not, faces shuffled): the same up to float noise.
 SAME_SURFACE_RI = 1e-9
+# A scan-like copy: 3% of the faces gone (holes everywhere, not watertight) and Gaussian noise
+# of 0.2% of the size on every vertex. The handle must still come out whole.
+HOLES_FRACTION = 0.03
+NOISE_FRACTION = 0.002
+NOISY_HANDLE_IOU = 0.8
 
 
 def _labels_ok(labels: np.ndarray, n_faces: int) -> None:
@@ -65,16 +70,18 @@ def test_plain_arrays_and_tiny_meshes() -> None:
     assert segment(tri).tolist() == [0]
 
 
-def test_open_and_noisy_mesh_still_segments() -> None:
-    obj = make_object("mug", 40)
+@pytest.mark.parametrize("name", ["mug", "hammer"])
+def test_open_and_noisy_mesh_still_segments(name: str) -> None:
+    obj = make_object(name, 40)
     rng = np.random.default_rng(1)
-    keep = rng.random(len(obj.mesh.faces)) > 0.03  # 3% of the faces gone: holes everywhere
-    noisy = obj.mesh.vertices + rng.normal(0, 0.002 * obj.mesh.scale, obj.mesh.vertices.shape)
-    mesh = trimesh.Trimesh(noisy, obj.mesh.faces[keep], process=False)
+    keep = rng.random(len(obj.mesh.faces)) > HOLES_FRACTION
+    noise = rng.normal(0, NOISE_FRACTION * obj.mesh.scale, obj.mesh.vertices.shape)
+    mesh = trimesh.Trimesh(obj.mesh.vertices + noise, obj.mesh.faces[keep], process=False)
     assert not mesh.is_watertight
     labels = segment(mesh)
     _labels_ok(labels, int(keep.sum()))
-    assert 1 <= labels.max() + 1 <= 6
+    handle = (obj.face_labels == obj.handle)[keep]
+    assert handle_iou(labels, handle, mesh.area_faces) >= NOISY_HANDLE_IOU
 
 
 def test_unknown_method_lists_the_valid_ones() -> None:

@@ -31,8 +31,9 @@ __all__ = ["HeatSmoother", "Curvature", "angle_deficit", "curvature"]
 def angle_deficit(graph: MeshGraph) -> NDArray[np.float64]:
     """Discrete integrated Gaussian curvature per vertex, 2 pi - sum of corner angles, (n,).
 
-    Vertices on an open border get pi - sum (geodesic curvature of the border), so that a flat
-    open sheet reads as flat.
+    Vertices on an open border (a hole, a scan's edge) get 0: the curvature of the missing
+    surface is unknown, and the geodesic curvature of a small hole's rim (about -2 rad per
+    vertex) would otherwise read as a strong saddle and cut the surface at every hole.
     """
     v, f = graph.vertices, graph.faces
     n = len(v)
@@ -48,8 +49,9 @@ def angle_deficit(graph: MeshGraph) -> NDArray[np.float64]:
     e = np.sort(f[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
     _, idx, cnt = np.unique(e, axis=0, return_index=True, return_counts=True)
     border = np.unique(e[idx[cnt == 1]])
-    full[border] = np.pi
-    return full - total
+    deficit = full - total
+    deficit[border] = 0.0
+    return deficit
 
 
 class HeatSmoother:
