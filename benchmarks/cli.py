@@ -102,7 +102,10 @@ def cmd_bench(args: argparse.Namespace) -> int:
           f"report: {config.out}/report.md")
     for t in result.summary["targets"]:
         met = {True: "met", False: "SHORT", None: "-"}[t["met"]]
-        print(f"target {t['name']} {t['target']}: {t['value']} ({met})")
+        v = t["value"]
+        shown = ("-" if v is None else f"{v:.2f} s" if "time" in t["name"]
+                 else f"{100 * v:+.1f} points" if "minus" in t["name"] else f"{100 * v:.1f}%")
+        print(f"target: {t['name']} {t['target']}: {shown} ({met})")
     if args.gates is not None:
         from .gates import check_gates, load_gates
 

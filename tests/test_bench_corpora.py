@@ -109,3 +109,13 @@ def test_ycb_interleaves_handled_and_other_objects() -> None:
     assert objects[0].name == "025_mug"
     for o in objects:
         assert not o.labelled and 0.03 < np.ptp(o.vertices, axis=0).max() < 0.5  # metres
+
+
+def test_novel_objects_upright_and_labelled() -> None:
+    objects = get_corpus("novel").objects(20)
+    assert len({o.category for o in objects}) == 20 and all(o.labelled for o in objects)
+    # upright: the long tools (rake, shovel, broom) stand along +z, the scene's up
+    for o in objects:
+        if o.category in ("rake", "shovel", "broom"):
+            extents = np.ptp(o.vertices, axis=0)
+            assert np.argmax(extents) == 2, o.name

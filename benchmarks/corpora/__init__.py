@@ -22,12 +22,14 @@ from .base import (
     simplify,
 )
 from .folder import FolderCorpus, PSBSegCorpus, psb_seg_dir, read_cla
+from .novel import NovelCorpus
 from .synthetic import SyntheticCorpus
 from .ycb import YCB_HANDLED, YCB_OTHERS, YCBCorpus, ycb_dir
 
 __all__ = [
     "BenchObject", "Corpus", "CORPORA", "register", "get_corpus", "corpus_names",
-    "SyntheticCorpus", "YCBCorpus", "PSBSegCorpus", "FolderCorpus", "read_cla", "psb_seg_dir",
+    "SyntheticCorpus", "NovelCorpus", "YCBCorpus", "PSBSegCorpus", "FolderCorpus", "read_cla",
+    "psb_seg_dir",
     "ycb_dir", "YCB_HANDLED", "YCB_OTHERS", "CATEGORY_SIZES", "DEFAULT_SIZE", "MAX_FACES",
     "realistic_size", "rescale", "simplify",
 ]
@@ -44,7 +46,7 @@ def register(cls: type[Corpus]) -> type[Corpus]:
     return cls
 
 
-for _cls in (SyntheticCorpus, YCBCorpus, PSBSegCorpus):
+for _cls in (SyntheticCorpus, YCBCorpus, NovelCorpus, PSBSegCorpus):
     register(_cls)
 
 
