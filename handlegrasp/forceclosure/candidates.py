@@ -159,8 +159,9 @@ def _chunk(wp: np.ndarray, cp: np.ndarray, cn: np.ndarray, mu: float, edges: int
     worst = (np.min(beta, axis=1) / np.max(np.abs(beta), axis=1)).T  # (a, S)
     start = np.argmax(worst, axis=1)
     weights = gamma_weights(edges)
-    reached, basis_idx, inverse, trial, found = _walk(wp, cwa, weights, seed_idx[start],
-                                                      seed_inv[start], pool, max_pivots)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # see `sane` there
+        reached, basis_idx, inverse, trial, found = _walk(wp, cwa, weights, seed_idx[start],
+                                                          seed_inv[start], pool, max_pivots)
     if reached.size:  # certificates: first the trial each walk reached, then all trials
         basis = wp.T[basis_idx].transpose(0, 2, 1)  # (r, 6, 6)
         gamma = np.einsum("rje,re->rj", cwa[reached], weights.T[trial])[:, :, None]
@@ -235,6 +236,13 @@ def _walk(wp: np.ndarray, cw: np.ndarray, weights: np.ndarray, bidx: np.ndarray,
         rows = np.arange(cid.size)
         d = -np.einsum("rje,re->rj", cw[cid], weights.T[cur])
         bt = np.einsum("rij,rj->ri", binv, d)  # (r, 6): the target in basis coordinates
+        sane = np.all(np.isfinite(bt), axis=1)
+        if not np.all(sane):  # a near-singular pivot spoilt the inverse: that walk is over
+            cid, lam, bidx, binv, cur, d, bt = (x[sane] for x in (cid, lam, bidx, binv, cur,
+                                                                  d, bt))
+            if cid.size == 0:
+                break
+            rows = np.arange(cid.size)
         inside = np.min(bt, axis=1) >= -_REACH_TOL * np.max(np.abs(bt), axis=1)
         done_id.append(cid[inside])
         done_basis.append(bidx[inside])
