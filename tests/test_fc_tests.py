@@ -161,3 +161,24 @@ def test_bad_candidates_and_cone_input_raise() -> None:
         fc.friction_cone(TETRA, 0.0, 8)
     with pytest.raises(InputError, match="non-zero"):
         fc.epsilon_quality(TETRA, np.zeros((4, 3)), 0.5)
+
+
+def test_task_quality_prefers_a_finger_under_the_part() -> None:
+    # a bar along x held by four fingers at x = +-0.05: on top and bottom (a pinch across
+    # gravity) or on the two sides (held up by friction alone)
+    x = np.array([-0.05, 0.05, -0.05, 0.05])
+    vertical = np.column_stack([x, np.zeros(4), [0.015, 0.015, -0.015, -0.015]])
+    v_normals = np.array([[0, 0, 1], [0, 0, 1], [0, 0, -1], [0, 0, -1]], float)
+    sideways = np.column_stack([x, [0.015, 0.015, -0.015, -0.015], np.zeros(4)])
+    s_normals = np.array([[0, 1, 0], [0, 1, 0], [0, -1, 0], [0, -1, 0]], float)
+    down = np.array([0.0, 0.0, -9.81])
+    q_vertical = fc.task_quality(vertical, v_normals, 0.5, down, center=np.zeros(3))
+    q_sideways = fc.task_quality(sideways, s_normals, 0.5, down, center=np.zeros(3))
+    assert q_vertical > 1.25 * q_sideways > 0  # measured 0.447 vs 0.298 at mu 0.5
+    # with the bar turned so that gravity is along y the roles swap
+    side = np.array([0.0, -1.0, 0.0])
+    assert fc.task_quality(sideways, s_normals, 0.5, side) > fc.task_quality(
+        vertical, v_normals, 0.5, side)
+    assert fc.task_quality(TETRA[:3], TETRA[:3], 0.5, down) == 0.0
+    with pytest.raises(InputError, match="gravity"):
+        fc.task_quality(vertical, v_normals, 0.5, np.zeros(3))

@@ -13,6 +13,7 @@ Public API::
     is_force_closure(points, normals, mu, *, edges=8, method="sufficient") -> bool
     closing_candidates(points, normals, cand_points, cand_normals, mu, *, edges=8) -> (k,) bool
     epsilon_quality(points, normals, mu, *, edges=8) -> float
+    task_quality(points, normals, mu, gravity, *, edges=8, center=None) -> float
     friction_cone(normals, mu, edges=8) -> (n, edges, 3)
     synthesize(mesh, faces, fingers, mu, rng, ...) -> Grasp
 """
@@ -21,11 +22,13 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
+import numpy as np
+
 from handlegrasp.errors import InputError, choices
 
 from .candidates import closing_candidates
 from .cones import check_contacts, check_edges, check_mu, friction_cone
-from .exact import SolverError, hull_epsilon, hull_test, lp_test
+from .exact import HULL_TOL, SolverError, hull_epsilon, hull_test, lp_test
 from .sufficient import is_force_closure_sufficient
 from .wrenches import contact_wrenches, edge_wrenches, reference
 
@@ -33,7 +36,8 @@ if TYPE_CHECKING:
     from .synthesis import Grasp, synthesize
 
 __all__ = ["METHODS", "is_force_closure", "closing_candidates", "epsilon_quality",
-           "friction_cone", "contact_wrenches", "synthesize", "Grasp", "SolverError"]
+           "task_quality", "friction_cone", "contact_wrenches", "synthesize", "Grasp",
+           "SolverError"]
 
 #: the values ``is_force_closure(method=...)`` accepts.
 METHODS = ("sufficient", "hull", "lp")
@@ -109,6 +113,46 @@ def epsilon_quality(points: object, normals: object, mu: float, *, edges: int = 
     edges = check_edges(edges)
     c, length = reference(p, center, scale)
     return hull_epsilon(edge_wrenches(p, nrm, mu, edges, c, length))
+
+
+def task_quality(points: object, normals: object, mu: float, gravity: object, *,
+                 edges: int = 8, center: object = None) -> float:
+    """How much weight the grasp holds per unit of total contact force (0 if not closure).
+
+    The weight acts at ``center`` (the object's centroid; default the mean of the contacts)
+    along ``gravity``; the score is the smallest reach of the primitive wrenches' hull along
+    the task wrenches of :func:`.synthesis.task_directions` (the weight, and the weight plus a
+    shake of ``SHAKE`` g along each axis). It does not depend on the length scale. A pinch with
+    a finger under the part scores far higher than one that holds it by friction alone.
+
+    Parameters
+    ----------
+    points, normals : (n, 3) float
+    mu : float
+    gravity : (3,) float
+        Direction of gravity (any non-zero length).
+    edges : int
+    center : (3,) float or None
+
+    Returns
+    -------
+    float
+        ``>= 0``.
+    """
+    from .exact import hull_equations, ray_exits
+    from .synthesis import task_directions
+
+    p, nrm = check_contacts(points, normals)
+    mu = check_mu(mu)
+    edges = check_edges(edges)
+    g = np.asarray(gravity, dtype=float)
+    if g.shape != (3,) or not np.all(np.isfinite(g)) or not np.linalg.norm(g) > 0:
+        raise InputError(f"gravity must be a finite non-zero (3,) direction, got {gravity!r}")
+    c, length = reference(p, center, None)
+    eq = hull_equations(edge_wrenches(p, nrm, mu, edges, c, length))
+    if eq is None or not -np.max(eq[:, 6]) > HULL_TOL:
+        return 0.0
+    return float(np.min(ray_exits(eq, task_directions(g / np.linalg.norm(g)))))
 
 
 def __getattr__(name: str) -> Any:
