@@ -127,38 +127,47 @@ def _subsample(p: np.ndarray, n: int | None, gen: np.random.Generator) -> np.nda
 
 
 def _starts(p: np.ndarray, axes: np.ndarray, config: FitConfig) -> Candidates:
-    """Initial candidates: axis choice x e seed, sizes and bend from the points' spread."""
-    shapes, rots, trans = [], [], []
+    """Initial candidates: axis choice x e seed x bend seed, sizes and bend from the points.
+
+    For each choice of local frame, the points' mid-line ``x(z), y(z) ~ c0 + c1 z + c2 z^2``
+    is fitted by least squares (bending ``(u, v) ~ 2 c2``, as ``X = u z^2/2 + ...``); the
+    sizes are half the 1-99 percentile spread about it.
+    """
     sets = []
     if config.axes in ("both", "moments"):
         sets.append(axes)
     if config.axes in ("both", "normals"):
         sets.append(normal_axes(p))
-    for axes, zi in [(a, z) for a in sets for z in config.axis_choices]:
-        others = [i for i in range(3) if i != zi]
-        rot = axes[:, [others[0], others[1], zi]].copy()
+    rots = []
+    for frame, zi in [(f, z) for f in sets for z in config.axis_choices]:
+        rot = frame[:, [i for i in range(3) if i != zi] + [zi]].copy()
         if np.linalg.det(rot) < 0:
             rot[:, 0] *= -1.0
-        q = p @ rot
-        z = q[:, 2]
-        # mid-line x(z), y(z) ~ c0 + c1 z + c2 z^2; bending k ~ 2 c2 (X = k z^2 / 2 + ...)
-        basis = np.stack([np.ones_like(z), z, z * z], axis=1)
-        coef, *_ = np.linalg.lstsq(basis, q[:, :2], rcond=None)
-        straight = q.copy()
-        straight[:, :2] -= np.outer(z * z, coef[2]) + coef[0]
-        lo, hi = np.percentile(straight, [1.0, 99.0], axis=0)
-        centre = np.array([coef[0, 0], coef[0, 1], 0.5 * (lo[2] + hi[2])])
-        size = np.maximum(0.5 * (hi - lo), 1e-3)
-        size[:2] = np.maximum(size[:2], 1e-3)
-        bu, bv = 2.0 * coef[2, 0], 2.0 * coef[2, 1]
-        seeds = {"parabola": (bu, bv), "straight": (0.0, 0.0), "flip": (-bu, -bv)}
+        rots.append(rot)
+    rot = np.array(rots)  # (A, 3, 3)
+    q = np.einsum("ni,aij->anj", p, rot)
+    z = q[:, :, 2]
+    basis = np.stack([np.ones_like(z), z, z * z], axis=2)
+    coef = np.linalg.solve(
+        np.einsum("ani,anj->aij", basis, basis) + 1e-12 * np.eye(3),
+        np.einsum("ani,anj->aij", basis, q[:, :, :2]),
+    )  # (A, 3, 2): rows c0, c1, c2
+    straight = q.copy()
+    straight[:, :, :2] -= (z * z)[:, :, None] * coef[:, None, 2] + coef[:, None, 0]
+    ordered = np.sort(straight, axis=1)
+    lo, hi = ordered[:, int(0.01 * (len(p) - 1))], ordered[:, int(np.ceil(0.99 * (len(p) - 1)))]
+    centre = np.concatenate([coef[:, 0], 0.5 * (lo[:, 2:] + hi[:, 2:])], axis=1)
+    size = np.maximum(0.5 * (hi - lo), 1e-3)
+    bends = {"parabola": 2.0 * coef[:, 2], "straight": 0.0 * coef[:, 2], "flip": -2.0 * coef[:, 2]}
+    shapes, idx = [], []
+    for ai in range(len(rot)):
         for e1, e2 in config.e_seeds:
             for b in config.bend_seeds:
-                shapes.append([*size, e1, e2, 0.0, 0.0, *seeds[b]])
-                rots.append(rot)
-                trans.append(rot @ centre)
-    shape = project(np.array(shapes), _SIZE_BOUNDS)
-    return Candidates(shape, np.array(rots), np.array(trans))
+                shapes.append([*size[ai], e1, e2, 0.0, 0.0, *bends[b][ai]])
+                idx.append(ai)
+    sel = np.array(idx)
+    trans = np.einsum("aij,aj->ai", rot, centre)
+    return Candidates(project(np.array(shapes), _SIZE_BOUNDS), rot[sel].copy(), trans[sel])
 
 
 def _to_superquadric(c: Candidates, i: int, centre: np.ndarray, scale: float) -> Superquadric:

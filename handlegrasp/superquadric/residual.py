@@ -30,6 +30,16 @@ _K_EPS = 1e-12  # |k| below this is straight in atan2(k Z, w)/k
 _SERIES_T2 = 1e-3  # below this (k Z/w)**2 the d z/d(u, v) term uses its Taylor series
 
 
+def _log_add(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``log(exp(a) + exp(b))`` and the weight ``exp(a)/(exp(a) + exp(b))``, stably.
+
+    Written out because ``np.logaddexp`` is ~20x slower than these few ufuncs.
+    """
+    d = a - b
+    lse = np.maximum(a, b) + np.log1p(np.exp(-np.abs(d)))
+    return lse, 0.5 + 0.5 * np.tanh(0.5 * d)
+
+
 def residuals(
     shape: np.ndarray,
     rot: np.ndarray,
@@ -90,13 +100,11 @@ def residuals(
     ratio = np.maximum(np.abs(p3) / a, _TINY)
     logs = np.log(ratio)
     lxy = (2.0 / e2)[:, :, None] * logs[:, :2]
-    la = np.logaddexp(lxy[:, 0], lxy[:, 1])
-    wx = np.exp(lxy[:, 0] - la)  # Ax/A
+    la, wx = _log_add(lxy[:, 0], lxy[:, 1])  # ln A, Ax/A
     wy = 1.0 - wx
     lb = (e2 / e1) * la
     lc = (2.0 / e1) * logs[:, 2]
-    lf = np.logaddexp(lb, lc)
-    wb = np.exp(lb - lf)  # B/F
+    lf, wb = _log_add(lb, lc)  # ln F, B/F
     wc = 1.0 - wb
 
     rho = np.sqrt(np.einsum("skn,skn->sn", p3, p3))
@@ -155,11 +163,12 @@ def residuals(
     # d zt / d(u, v) = (u, v) * dd + Z * (X, Y) / h**2, dd = (w Z / h**2 - zt) / k**2
     t2 = k2 * z2 / np.maximum(w * w, 1e-300)
     series = (t2 < _SERIES_T2) & (w > 0)
-    if np.any(series):
+    n_series = np.count_nonzero(series)
+    if n_series:
         ratio3 = big_z * z2 / np.where(w > 0, w, 1.0) ** 3
-        dd_series = ratio3 * (-2.0 / 3.0 + t2 * (4.0 / 5.0 - t2 * (6.0 / 7.0 - t2 * (8.0 / 9.0))))
-        dd_direct = (w * zh2 - zt) / np.where(series, 1.0, k2)
-        dd = np.where(series, dd_series, dd_direct)
+        dd = ratio3 * (-2.0 / 3.0 + t2 * (4.0 / 5.0 - t2 * (6.0 / 7.0 - t2 * (8.0 / 9.0))))
+        if n_series < series.size:
+            dd = np.where(series, dd, (w * zh2 - zt) / np.where(series, 1.0, k2))
     else:
         dd = (w * zh2 - zt) / k2
     g_big = np.empty((s_count, 3, n))
