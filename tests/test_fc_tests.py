@@ -179,6 +179,7 @@ def test_task_quality_prefers_a_finger_under_the_part() -> None:
     side = np.array([0.0, -1.0, 0.0])
     assert fc.task_quality(sideways, s_normals, 0.5, side) > fc.task_quality(
         vertical, v_normals, 0.5, side)
-    assert fc.task_quality(TETRA[:3], TETRA[:3], 0.5, down) == 0.0
+    cap = _polar_ring(3, np.pi / 3)  # not force-closure at mu 0.2 (see above)
+    assert fc.task_quality(cap, cap, 0.2, down) == 0.0
     with pytest.raises(InputError, match="gravity"):
         fc.task_quality(vertical, v_normals, 0.5, np.zeros(3))
