@@ -68,6 +68,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="trials rendered to the PNG snapshot gallery (6; 0: none)")
     p.add_argument("--retry-errors", action="store_true",
                    help="re-run trials recorded as crashed or timed out")
+    p.add_argument("--report-only", action="store_true",
+                   help="write the report from the trials already in --out; run nothing")
     p.add_argument("--gates", nargs="?", const="", metavar="TOML",
                    help="check the success-rate gates (default: benchmarks/gates.toml, "
                    "section [full]) and exit 1 when one fails")
@@ -87,6 +89,7 @@ def config_from_args(args: argparse.Namespace) -> Any:
         fingers=args.fingers, mu=args.mu, sets=args.sets, timeout=args.timeout,
         perturbation=args.perturbation, harness=dict(args.harness or []),
         replays=not args.no_replays, gallery=args.gallery, retry_errors=args.retry_errors,
+        report_only=args.report_only,
     )
 
 

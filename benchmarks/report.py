@@ -94,6 +94,9 @@ def render_report(summary: dict[str, Any]) -> str:
            f"{summary['objects']} objects, wall time {summary['wall_time']:.0f} s on "
            f"{m.get('cores')} cores ({m.get('cpu')}; executor {m.get('executor')}, "
            f"{m.get('workers')} workers).", "",
+           *([f"**Incomplete run: {summary['trials_done']} of {summary['trials_expected']} "
+              "trials done** (run the same command again to finish it).", ""]
+             if summary.get("trials_done", 0) < summary.get("trials_expected", 0) else []),
            "Success is lift-and-shake (held within 3 cm and 30 degrees to the end); every "
            "trial counts, a planner that found no grasp or a trial that failed counts as a "
            "failure. Intervals are 95% Wilson score intervals.", "",
@@ -155,6 +158,7 @@ def write_outputs(out: Path, config: Any, records: Sequence[dict[str, Any]],
 
     summary: dict[str, Any] = summarize(records, config.planner_list)
     summary.update(config=config.to_dict(), machine=machine_info(executor), wall_time=wall,
+                   trials_done=len(records), trials_expected=len(tasks) or len(records),
                    objects=len(objects), generated=time.strftime("%Y-%m-%dT%H:%M:%SZ",
                                                                  time.gmtime()))
     files: dict[str, str] = {"trials": "trials.jsonl", "summary": SUMMARY_FILE,

@@ -69,6 +69,7 @@ class BenchConfig:
     replays: bool = True
     gallery: int = 6
     retry_errors: bool = False
+    report_only: bool = False  # write the report from the trials already done, run nothing
     harness: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
@@ -239,7 +240,7 @@ def run_bench(config: BenchConfig, *, progress: bool = True,
     done = read_records(out / TRIALS_FILE)
     if config.retry_errors:
         done = {k: r for k, r in done.items() if r.get("status") not in ("error", "timeout")}
-    todo = [t for t in tasks if t.key not in done]
+    todo = [] if config.report_only else [t for t in tasks if t.key not in done]
     say(f"bench: {len(objects)} objects x {len(config.planner_list)} planners x {config.trials} "
         f"trials = {len(tasks)} trials; {len(tasks) - len(todo)} already done in {out}")
     start = time.perf_counter()

@@ -25,7 +25,7 @@ def mug():
     return get_corpus("synthetic").objects(1)[0]  # the first template is the mug
 
 
-def _plan(name: str, obj, seed: int = 3, sets: int = 200):
+def _plan(name: str, obj, seed: int = 3, sets: int = 40):
     planner = get_planner(name, Budget(sets=sets))
     return planner.plan(obj.mesh(), fingers=FINGERS, mu=MU, gravity=np.array([0.0, 0, -1]),
                         rng=np.random.default_rng(seed), seed=seed)

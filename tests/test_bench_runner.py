@@ -98,6 +98,11 @@ def test_resume_skips_done_and_survives_torn_line(run, tmp_path: Path) -> None:
     # a run killed while writing its second line: one whole record and half of the next
     (copy / TRIALS_FILE).write_text(lines[0] + lines[1][: len(lines[1]) // 2])
     assert len(read_records(copy / TRIALS_FILE)) == 1
+    partial = run_bench(_config(copy, report_only=True, gallery=0), progress=False,
+                        log=lambda _: None)
+    assert partial.ran == 0 and partial.summary["trials_done"] == 1
+    assert partial.summary["trials_expected"] == OBJECTS * TRIALS
+    assert f"Incomplete run: 1 of {OBJECTS * TRIALS}" in (copy / "report.md").read_text()
     again = run_bench(_config(copy), progress=False, log=lambda _: None)
     assert again.ran == OBJECTS * TRIALS - 1 and again.skipped == 1
     assert len(read_records(copy / TRIALS_FILE)) == OBJECTS * TRIALS
