@@ -10,13 +10,15 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .cones import cross
+from handlegrasp.errors import InputError
+
+from .cones import check_mu, cross
 
 if TYPE_CHECKING:
     import trimesh
     from scipy.spatial import cKDTree
 
-__all__ = ["REACH_SLACK", "sample_contacts", "ReachFilter", "spread_seeds"]
+__all__ = ["REACH_SLACK", "sample_contacts", "ReachFilter", "spread_seeds", "check_synthesis"]
 
 #: a fingertip ball of radius r touching at p (centre p + r n) may come this fraction of r
 #: closer to the rest of the surface than r before the contact counts as unreachable: the
@@ -141,3 +143,59 @@ def spread_seeds(points: np.ndarray, normals: np.ndarray, count: int, spacing: f
         chosen.append(nxt)
         near = np.minimum(near, np.linalg.norm(points - points[nxt], axis=1))
     return np.asarray(chosen, dtype=int)
+
+
+def check_synthesis(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: float,
+           rng: np.random.Generator, gravity: object, center: object,
+           fingertip_radius: float | None, budget: int) -> tuple:
+    """Validate :func:`.synthesis.synthesize`'s arguments.
+
+    Returns
+    -------
+    tuple
+        The part's triangles ``(m, 3, 3)`` and unit normals ``(m, 3)``, the face indices
+        ``(m,)``, the centre ``(3,)``, the unit gravity ``(3,)`` or None, the fingertip radius
+        or None, and the budget.
+    """
+    import trimesh
+
+    if not isinstance(mesh, trimesh.Trimesh):
+        raise InputError(f"mesh must be a trimesh.Trimesh, got {type(mesh).__name__}")
+    if isinstance(fingers, bool) or int(fingers) != fingers or fingers < 4:
+        raise InputError(f"fingers must be an integer >= 4 (Proposition 3 needs three "
+                         f"contacts besides the n-th), got {fingers!r}")
+    check_mu(mu)
+    if not isinstance(rng, np.random.Generator):
+        raise InputError(f"rng must be a numpy.random.Generator, got {type(rng).__name__}")
+    face_ids = np.asarray(faces)
+    if face_ids.ndim != 1 or face_ids.size == 0 or not np.issubdtype(face_ids.dtype, np.integer):
+        raise InputError(f"faces must be a non-empty (m,) integer array, got shape "
+                         f"{face_ids.shape} of {face_ids.dtype}")
+    if face_ids.min() < 0 or face_ids.max() >= len(mesh.faces):
+        raise InputError(f"faces must index the mesh's {len(mesh.faces)} faces, got values in "
+                         f"[{face_ids.min()}, {face_ids.max()}]")
+    tri = np.asarray(mesh.triangles, dtype=float)[face_ids]
+    fn = np.asarray(mesh.face_normals, dtype=float)[face_ids]
+    if not np.asarray(mesh.area_faces, dtype=float)[face_ids].sum() > 0:
+        raise InputError(f"the {face_ids.size} faces have no area to place contacts on")
+    g_hat = None
+    if gravity is not None:
+        g = np.asarray(gravity, dtype=float)
+        if g.shape != (3,) or not np.all(np.isfinite(g)) or not np.linalg.norm(g) > 0:
+            raise InputError(f"gravity must be a finite non-zero (3,) direction, got {gravity!r}")
+        g_hat = g / np.linalg.norm(g)
+    if center is None:
+        c = np.asarray(mesh.centroid, dtype=float)
+    else:
+        c = np.asarray(center, dtype=float)
+        if c.shape != (3,) or not np.all(np.isfinite(c)):
+            raise InputError(f"center must be a finite (3,) point, got {center!r}")
+    radius = None
+    if fingertip_radius is not None:
+        radius = float(fingertip_radius)
+        if not np.isfinite(radius) or radius <= 0:
+            raise InputError(f"fingertip_radius must be a length > 0 or None, got "
+                             f"{fingertip_radius!r}")
+    if isinstance(budget, bool) or int(budget) != budget or budget < 1:
+        raise InputError(f"budget must be an integer >= 1 (tries), got {budget!r}")
+    return tri, fn, face_ids, c, g_hat, radius, int(budget)

@@ -29,12 +29,12 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from handlegrasp.errors import GraspError, InputError
+from handlegrasp.errors import GraspError
 
 from .candidates import closing_candidates
 from .cones import check_edges, check_mu, cross
 from .exact import HULL_TOL, hull_epsilon, hull_equations, ray_exits
-from .surface import ReachFilter, sample_contacts, spread_seeds
+from .surface import ReachFilter, check_synthesis, sample_contacts, spread_seeds
 from .wrenches import edge_wrenches
 
 if TYPE_CHECKING:
@@ -156,8 +156,8 @@ def synthesize(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: float,
     GraspError
         Nothing closed within the budget; the message says what was tried.
     """
-    tri, fn, face_ids, c, g_hat, radius, budget = _check(mesh, faces, fingers, mu, rng, gravity,
-                                                         center, fingertip_radius, budget)
+    tri, fn, face_ids, c, g_hat, radius, budget = check_synthesis(
+        mesh, faces, fingers, mu, rng, gravity, center, fingertip_radius, budget)
     mu, edges = check_mu(mu), check_edges(edges)
     part_vertices = tri.reshape(-1, 3)
     scale = float(np.max(np.linalg.norm(part_vertices - c, axis=1))) or 1.0
@@ -214,54 +214,6 @@ def synthesize(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: float,
     quality, contacts, normals, hit_faces = best
     return Grasp(contacts, normals, hit_faces, float(quality), g_hat is not None, tries, closing,
                  mu, edges, c, scale)
-
-
-def _check(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: float,
-           rng: np.random.Generator, gravity: object, center: object,
-           fingertip_radius: float | None, budget: int) -> tuple:
-    """Validate :func:`synthesize`'s arguments; return the part's triangles, normals etc."""
-    import trimesh
-
-    if not isinstance(mesh, trimesh.Trimesh):
-        raise InputError(f"mesh must be a trimesh.Trimesh, got {type(mesh).__name__}")
-    if isinstance(fingers, bool) or int(fingers) != fingers or fingers < 4:
-        raise InputError(f"fingers must be an integer >= 4 (Proposition 3 needs three "
-                         f"contacts besides the n-th), got {fingers!r}")
-    check_mu(mu)
-    if not isinstance(rng, np.random.Generator):
-        raise InputError(f"rng must be a numpy.random.Generator, got {type(rng).__name__}")
-    face_ids = np.asarray(faces)
-    if face_ids.ndim != 1 or face_ids.size == 0 or not np.issubdtype(face_ids.dtype, np.integer):
-        raise InputError(f"faces must be a non-empty (m,) integer array, got shape "
-                         f"{face_ids.shape} of {face_ids.dtype}")
-    if face_ids.min() < 0 or face_ids.max() >= len(mesh.faces):
-        raise InputError(f"faces must index the mesh's {len(mesh.faces)} faces, got values in "
-                         f"[{face_ids.min()}, {face_ids.max()}]")
-    tri = np.asarray(mesh.triangles, dtype=float)[face_ids]
-    fn = np.asarray(mesh.face_normals, dtype=float)[face_ids]
-    if not np.asarray(mesh.area_faces, dtype=float)[face_ids].sum() > 0:
-        raise InputError(f"the {face_ids.size} faces have no area to place contacts on")
-    g_hat = None
-    if gravity is not None:
-        g = np.asarray(gravity, dtype=float)
-        if g.shape != (3,) or not np.all(np.isfinite(g)) or not np.linalg.norm(g) > 0:
-            raise InputError(f"gravity must be a finite non-zero (3,) direction, got {gravity!r}")
-        g_hat = g / np.linalg.norm(g)
-    if center is None:
-        c = np.asarray(mesh.centroid, dtype=float)
-    else:
-        c = np.asarray(center, dtype=float)
-        if c.shape != (3,) or not np.all(np.isfinite(c)):
-            raise InputError(f"center must be a finite (3,) point, got {center!r}")
-    radius = None
-    if fingertip_radius is not None:
-        radius = float(fingertip_radius)
-        if not np.isfinite(radius) or radius <= 0:
-            raise InputError(f"fingertip_radius must be a length > 0 or None, got "
-                             f"{fingertip_radius!r}")
-    if isinstance(budget, bool) or int(budget) != budget or budget < 1:
-        raise InputError(f"budget must be an integer >= 1 (tries), got {budget!r}")
-    return tri, fn, face_ids, c, g_hat, radius, int(budget)
 
 
 def _balance(points: np.ndarray, normals: np.ndarray, cand_points: np.ndarray,
