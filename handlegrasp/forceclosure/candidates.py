@@ -25,9 +25,13 @@ Python loop over candidates):
    every candidate, and the blocked candidate moves to its best unrefuted trial. The walk ends
    when ``beta >= 0``: the cone of ``B`` holds ``-gamma_s``.
 4. Certificate: for every walk that reached a target, ``B`` is rebuilt from its columns and
-   :func:`.sufficient.certify` checks ``B^-1 gamma < 0`` (Proposition 3) for all the trials,
-   with a round-off bound. Only this says True, so the answer is sound whatever the walk did;
-   a walk that ran out of pivots says False.
+   :func:`.sufficient.certify` checks ``B^-1 gamma < 0`` (Proposition 3) for the trial reached
+   (then, if that fails, for all trials), with a bound on round-off and on the drift of the
+   pivoted inverse. Only this says True, so the answer is sound whatever the walk did; a walk
+   that ran out of pivots says False.
+
+Candidates go through in chunks of ``CHUNK`` (arrays that stay in cache; no Python loop over
+single candidates), and facets proved by one chunk's walks reject later candidates upfront.
 """
 
 from __future__ import annotations
@@ -84,7 +88,7 @@ def closing_candidates(points: object, normals: object, cand_points: object,
     """Which candidate n-th contacts close the grasp of the ``n - 1`` given ones.
 
     Sound: True only with a Proposition 3 certificate (see the module docstring for the walk
-    that finds each candidate's basis). No Python loop runs over the candidates.
+    that finds each candidate's basis). No Python loop runs over single candidates.
 
     Parameters
     ----------
