@@ -119,3 +119,16 @@ def test_novel_objects_upright_and_labelled() -> None:
         if o.category in ("rake", "shovel", "broom"):
             extents = np.ptp(o.vertices, axis=0)
             assert np.argmax(extents) == 2, o.name
+
+
+def test_psb_seg_scaled_by_category(psb_seg: Path) -> None:
+    from benchmarks.corpora import PSBSegCorpus
+
+    objects = PSBSegCorpus(psb_seg).objects(limit=3)  # round-robin: Cup, Plier, Vase
+    assert sorted(o.category for o in objects) == ["cup", "plier", "vase"]
+    for o in objects:
+        assert np.ptp(o.vertices, axis=0).max() == pytest.approx(realistic_size(o.category),
+                                                                 rel=SIZE_TOL)
+        assert len(o.faces) <= 2 * 6000  # simplified towards MAX_FACES
+    handled = {o.category: o.has_handle for o in objects}
+    assert handled["plier"] is True and handled["vase"] is False
