@@ -127,3 +127,13 @@ def test_bad_meshes_are_refused(vertices, faces, match: str) -> None:
 def test_not_a_mesh_is_refused() -> None:
     with pytest.raises(InputError, match="expected a mesh"):
         segment("mug.obj")
+
+
+def test_public_names_import_cleanly() -> None:
+    import handlegrasp
+    import handlegrasp.segmentation as seg
+
+    namespace: dict[str, object] = {}
+    exec("from handlegrasp.segmentation import *", namespace)
+    assert [name for name in seg.__all__ if name not in namespace] == []
+    assert handlegrasp.segment is seg.segment

@@ -28,6 +28,7 @@ __all__ = [
     "segmenter",
     "segment",
     "boundary_height",
+    "merge_on_height",
 ]
 
 SEGMENTERS: dict[str, type[Segmenter]] = {}
@@ -83,6 +84,37 @@ def boundary_height(c: Curvature) -> NDArray[np.float64]:
     return np.maximum(-kmin, 0.0) * c.radius
 
 
+def merge_on_height(
+    graph: MeshGraph,
+    labels: NDArray[np.int64],
+    height: NDArray[np.float64],
+    *,
+    min_strength: float,
+    min_area: float,
+    max_parts: int | None,
+    contrast: float,
+) -> NDArray[np.int64]:
+    """Merge the regions of a face labelling (m,) on the boundary height (n,) along their cuts.
+
+    A shared edge's strength is the mean height of its two vertices; see
+    :func:`handlegrasp.segmentation.merge.merge_regions` for the criteria. Returns (m,) labels.
+    """
+    pairs, edges = face_adjacency(graph.faces)
+    v = graph.vertices
+    return merge_regions(
+        labels,
+        graph.face_areas,
+        pairs,
+        np.linalg.norm(v[edges[:, 0]] - v[edges[:, 1]], axis=1),
+        0.5 * (height[edges[:, 0]] + height[edges[:, 1]]),
+        min_strength=min_strength,
+        min_area=min_area,
+        max_parts=max_parts,
+        face_level=height[graph.faces].mean(axis=1),
+        contrast=contrast,
+    )
+
+
 @register("watershed")
 @dataclass(frozen=True)
 class WatershedSegmenter(Segmenter):
@@ -134,20 +166,13 @@ class WatershedSegmenter(Segmenter):
         height = boundary_height(curvature(graph, smoother))
         vertex_labels = watershed(graph, height, self.threshold, self.slope)
         labels = vertex_to_face_labels(graph.faces, vertex_labels)
-        pairs, edges = face_adjacency(graph.faces)
-        v = graph.vertices
-        length = np.linalg.norm(v[edges[:, 0]] - v[edges[:, 1]], axis=1)
-        strength = 0.5 * (height[edges[:, 0]] + height[edges[:, 1]])
-        return merge_regions(
+        return merge_on_height(
+            graph,
             labels,
-            graph.face_areas,
-            pairs,
-            length,
-            strength,
+            height,
             min_strength=self.min_strength,
             min_area=self.min_area,
             max_parts=self.max_parts,
-            face_level=height[graph.faces].mean(axis=1),
             contrast=self.contrast,
         )
 

@@ -24,10 +24,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from handlegrasp.errors import DecompositionError, InputError, MissingExtraError
-from handlegrasp.segmentation.adjacency import MeshGraph, face_adjacency
-from handlegrasp.segmentation.api import Segmenter, boundary_height, register
+from handlegrasp.segmentation.adjacency import MeshGraph
+from handlegrasp.segmentation.api import Segmenter, boundary_height, merge_on_height, register
 from handlegrasp.segmentation.curvature import HeatSmoother, curvature
-from handlegrasp.segmentation.merge import merge_regions
 
 __all__ = ["CoacdSegmenter", "cluster_simplify", "run_coacd", "assign_to_hulls"]
 
@@ -214,18 +213,12 @@ class CoacdSegmenter(Segmenter):
         labels = assign_to_hulls(centroids, hulls)
         smoother = HeatSmoother(graph, self.radius * graph.diagonal)
         height = boundary_height(curvature(graph, smoother))
-        pairs, edges = face_adjacency(graph.faces)
-        gv = graph.vertices
-        length = np.linalg.norm(gv[edges[:, 0]] - gv[edges[:, 1]], axis=1)
-        return merge_regions(
+        return merge_on_height(
+            graph,
             labels,
-            graph.face_areas,
-            pairs,
-            length,
-            0.5 * (height[edges[:, 0]] + height[edges[:, 1]]),
+            height,
             min_strength=self.min_strength,
             min_area=self.min_area,
             max_parts=self.max_parts,
-            face_level=height[graph.faces].mean(axis=1),
             contrast=self.contrast,
         )
