@@ -181,3 +181,15 @@ def test_no_closing_grasp_raises_plan_error_saying_what_was_tried() -> None:
 def test_bad_arguments_raise_input_error(kwargs: dict, match: str) -> None:
     with pytest.raises(InputError, match=match):
         plan_grasp(trimesh.creation.icosphere(1), **kwargs)
+
+
+def test_gravity_is_taken_in_the_input_coordinates(mug, mug_plan) -> None:
+    gravity = np.array([0.0, 0.0, -1.0])
+    plan = plan_grasp(mug.mesh, seed=0, gravity=gravity)
+    assert not np.allclose(plan.contacts, mug_plan.contacts)  # the weight changed the grasp
+    moved, rotation, translation, scale = _moved(mug.mesh, 3)
+    moved_plan = plan_grasp(moved, seed=0, gravity=rotation @ gravity * 9.81)
+    size = scale * float(np.linalg.norm(mug.mesh.extents))
+    expected = scale * plan.contacts @ rotation.T + translation
+    np.testing.assert_allclose(moved_plan.contacts, expected, atol=POSE_RTOL * size)
+    assert plan.force_closure["hull"]

@@ -54,10 +54,13 @@ def recovered_codes(obj: SynthObject, seed: int = 0, n_points: int = FIT_POINTS)
     return _part_codes(fitted)
 
 
-def object_codes(items: Sequence[SynthSpec | SynthObject], source: str = "ideal", seed: int = 0):
+def object_codes(
+    items: Sequence[SynthSpec | SynthObject], source: str = "ideal", seed: int = 0
+) -> list[np.ndarray | None]:
     """Codes of many objects: a list of (S, 8) arrays, in order.
 
-    ``"recovered"`` needs :class:`SynthObject` items (meshes); specs are welded on the fly.
+    ``"recovered"`` welds specs on the fly; an object with a part that cannot be fitted gets
+    None (and is left out of :func:`pairs` and of the accuracy).
     """
     if source == "ideal":
         return [ideal_codes(item) for item in items]
@@ -65,15 +68,21 @@ def object_codes(items: Sequence[SynthSpec | SynthObject], source: str = "ideal"
         out = []
         for item in items:
             obj = item.build() if isinstance(item, SynthSpec) else item
-            out.append(recovered_codes(obj, seed))
+            try:
+                out.append(recovered_codes(obj, seed))
+            except FitError:
+                out.append(None)
         return out
     raise InputError(f"unknown code source {source!r}; valid: {choices(SOURCES)}")
 
 
-def pairs(codes: Sequence[np.ndarray], handles: Sequence[int]) -> tuple[np.ndarray, np.ndarray]:
+def pairs(
+    codes: Sequence[np.ndarray | None], handles: Sequence[int]
+) -> tuple[np.ndarray, np.ndarray]:
     """Both orders of every two-part object as network inputs and targets.
 
-    For objects with more than two parts, every (handle, other) pair is used.
+    For objects with more than two parts, every (handle, other) pair is used; None codes
+    (objects that could not be fitted) are skipped.
 
     Returns
     -------
@@ -83,6 +92,8 @@ def pairs(codes: Sequence[np.ndarray], handles: Sequence[int]) -> tuple[np.ndarr
     """
     xs, ys = [], []
     for c, h in zip(codes, handles, strict=True):
+        if c is None:
+            continue
         for other in range(len(c)):
             if other == h:
                 continue

@@ -29,6 +29,11 @@ __all__ = ["Analysis", "find_handle", "normalised", "sample_faces", "fit_parts",
 
 FIT_POINTS = 1500  # points sampled on each part's surface for the superquadric fit
 MIN_CHOICE_AREA = 0.02  # parts under this share of the surface area are never the handle
+# A fit whose surface spans more than this many times its points' bounding box is no model of
+# them (an open shell, one wall of a scan, fitted by a huge superquadric): it is dropped, so
+# its sizes neither enter the choice nor rescale every other part's code.
+MAX_MODEL_SPAN = 2.0
+_SPAN_SAMPLES = 256
 
 
 def sample_faces(triangles: np.ndarray, n: int, rng: np.random.Generator) -> np.ndarray:
@@ -58,7 +63,10 @@ def sample_faces(triangles: np.ndarray, n: int, rng: np.random.Generator) -> np.
 
 def fit_parts(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray], rng: np.random.Generator,
               n_points: int = FIT_POINTS) -> list[Any]:
-    """One superquadric per part, fitted to points sampled on its faces; None where it failed.
+    """One superquadric per part, fitted to points sampled on its faces.
+
+    None where the fit failed or is implausible: its surface spans more than
+    :data:`MAX_MODEL_SPAN` times the bounding-box diagonal of the part's points.
 
     Parameters
     ----------
@@ -76,10 +84,17 @@ def fit_parts(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray], rng: np.r
     for faces in part_faces:
         try:
             points = sample_faces(triangles[faces], n_points, rng)
-            fitted.append(fit(points, rng=rng))
+            sq = fit(points, rng=rng)
         except FitError:
             fitted.append(None)
+            continue
+        fitted.append(sq if _span(sq.sample_surface(_SPAN_SAMPLES, np.random.default_rng(0)))
+                      <= MAX_MODEL_SPAN * _span(points) else None)
     return fitted
+
+
+def _span(points: np.ndarray) -> float:
+    return float(np.linalg.norm(np.ptp(points, axis=0)))
 
 
 def normalised(mesh: trimesh.Trimesh) -> tuple[ObjectFrame, float, trimesh.Trimesh]:

@@ -33,7 +33,7 @@ __all__ = [
 
 EPOCHS = 3000
 LEARNING_RATE = 0.02
-WEIGHT_DECAY = 1e-4  # keeps the weights small so the tanh units do not saturate on odd codes
+WEIGHT_DECAY = 3e-3  # small weights: tanh units that do not saturate, steadier on novel shapes
 DATA_SEED = 0  # the seed of the synthetic objects (the network's seed is train's `seed`)
 # Fitted ("recovered") codes come from every RECOVERED_EVERY-th training variation of each
 # template: fitting costs about 0.3 s per object, and a third of the 432 keeps `handlegrasp
@@ -74,9 +74,12 @@ def fit_network(x: np.ndarray, y: np.ndarray, seed: int = 0, epochs: int = EPOCH
     return from_torch(module, mean, scale)
 
 
-def accuracy(net: HandleNet, codes: Sequence[np.ndarray], handles: Sequence[int]) -> float:
-    """Share of objects whose chosen handle is the labelled one."""
-    hits = [choose_handle(c, net)[0] == h for c, h in zip(codes, handles, strict=True)]
+def accuracy(
+    net: HandleNet, codes: Sequence[np.ndarray | None], handles: Sequence[int]
+) -> float:
+    """Share of objects whose chosen handle is the labelled one (None codes left out)."""
+    hits = [choose_handle(c, net)[0] == h for c, h in zip(codes, handles, strict=True)
+            if c is not None]
     return float(np.mean(hits)) if hits else float("nan")
 
 
@@ -104,15 +107,15 @@ def train(
     Returns
     -------
     dict
-        ``path``, ``seed``, ``epochs``, ``sources``, ``seconds`` and ``metrics`` (training and
-        test accuracy on ideal codes, training accuracy on each source).
+        ``path``, ``seed``, ``epochs``, ``sources``, ``seconds`` (wall), ``cpu_seconds`` and
+        ``metrics`` (training accuracy on each source, test accuracy on ideal codes).
     """
     from handlegrasp.synth import specs
 
     sources = tuple(sources)
     if not sources or any(s not in SOURCES for s in sources):
         raise InputError(f"sources must be a non-empty subset of {choices(SOURCES)}, got {sources}")
-    start = time.perf_counter()
+    start, cpu_start = time.perf_counter(), time.process_time()
     train_specs = specs("train", DATA_SEED)
     subsets = {"ideal": train_specs, "recovered": train_specs[::RECOVERED_EVERY]}
     codes = {s: object_codes(subsets[s], s, DATA_SEED) for s in sources}
@@ -130,7 +133,9 @@ def train(
         "sources": list(sources),
         "data_seed": DATA_SEED,
         "recovered_every": RECOVERED_EVERY,
+        "unfitted": {s: sum(c is None for c in codes[s]) for s in sources},
         "metrics": metrics,
     }
     path = save_weights(Path(DEFAULT_OUT) if out is None else Path(out), net, meta)
-    return {"path": str(path), **meta, "seconds": round(time.perf_counter() - start, 2)}
+    return {"path": str(path), **meta, "seconds": round(time.perf_counter() - start, 2),
+            "cpu_seconds": round(time.process_time() - cpu_start, 2)}

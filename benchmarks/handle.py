@@ -1,0 +1,178 @@
+"""Handle-choice benchmark: HandleNet on the synthetic set, on fitted and segmented parts, on
+novel objects, on YCB scans; plan_grasp time on a 20k-face mesh; training time.
+
+Each accuracy row is the share of objects whose chosen part is the labelled one; a segment
+counts as the labelled part when most of its area lies on it. "net" is HandleNet alone, "net +
+rule" adds the thin-part rule (the default of ``choose_handle`` and ``plan_grasp``).
+
+    python -m benchmarks.handle [--every N] [--per-object N] [--no-train] [--out results/handle.md]
+"""
+
+from __future__ import annotations
+
+import argparse
+import tempfile
+import time
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+import numpy as np
+
+from benchmarks.handle_ycb import plan_times, ycb_rows, ycb_table
+from handlegrasp.handle import choose_handle, find_handle, load_weights, weights_meta
+from handlegrasp.handle.data import ideal_codes, object_codes, pairs, recovered_codes
+from handlegrasp.synth import specs
+from handlegrasp.synth.novel import novel_specs
+
+MODES = {"net": False, "net + rule": True}
+SEEDS = (1, 2, 3)  # networks retrained from other seeds, to show the spread of novel accuracy
+
+
+def _score(items: Sequence, choose: Callable, weights) -> dict:
+    """choose(item, weights, geometry) -> chosen part's true index; accuracy per mode."""
+    out: dict = {"n": len(items)}
+    start = time.perf_counter()
+    for mode, geometry in MODES.items():
+        misses: dict[str, int] = {}
+        hits = 0
+        for item in items:
+            ok = choose(item, weights, geometry) == item.handle
+            hits += ok
+            if not ok:
+                misses[item.name] = misses.get(item.name, 0) + 1
+        out[mode], out[mode + " misses"] = hits / max(len(items), 1), misses
+    out["seconds"] = time.perf_counter() - start
+    return out
+
+
+class _Codes:
+    """Choosers that compute an item's codes once and cache them (both modes reuse them)."""
+
+    def __init__(self, source: str) -> None:
+        self.source, self.cache = source, {}
+
+    def __call__(self, item, weights, geometry: bool) -> int:
+        key = (item.name, item.variation, item.category)
+        if key not in self.cache:
+            self.cache[key] = self._compute(item)
+        codes, to_true = self.cache[key]
+        return to_true[choose_handle(codes, weights, geometry=geometry)[0]]
+
+    def _compute(self, item):
+        if self.source == "ideal":
+            codes = ideal_codes(item)
+            return codes, list(range(len(codes)))
+        obj = item.build()
+        if self.source == "fitted":
+            codes = recovered_codes(obj)
+            return codes, list(range(len(codes)))
+        found = find_handle(obj.mesh, seed=0)  # segmented: the pipeline's own parts
+        truth = [int(np.argmax(np.bincount(obj.face_labels[f], weights=found.unit.area_faces[f],
+                                           minlength=len(obj.params)))) for f in found.part_faces]
+        return found.codes[found.candidates], [truth[i] for i in found.candidates]
+
+
+def accuracy_rows(every: int, per_object: int, weights) -> list[dict]:
+    train, test = specs("train"), specs("test")
+    novel, holdout = novel_specs(per_object), novel_specs(per_object, group="holdout")
+    ideal, fitted, segmented = _Codes("ideal"), _Codes("fitted"), _Codes("segmented")
+    plan = [
+        ("synthetic train", "ideal", train, ideal),
+        ("synthetic test", "ideal", test, ideal),
+        ("synthetic test", "fitted to true parts", test[::every], fitted),
+        ("synthetic test", "segmented + fitted", test[::every], segmented),
+        ("novel (20 kinds)", "ideal", novel, ideal),
+        ("novel (20 kinds)", "fitted to true parts", novel, fitted),
+        ("novel (20 kinds)", "segmented + fitted", novel, segmented),
+        ("held-out novel (8 kinds)", "ideal", holdout, ideal),
+        ("held-out novel (8 kinds)", "segmented + fitted", holdout, segmented),
+    ]
+    rows = []
+    for name, source, items, choose in plan:
+        rows.append({"set": name, "codes": source, **_score(items, choose, weights)})
+        print(f"  {name:26s} {source:22s} {rows[-1]['seconds']:6.1f} s", flush=True)
+    return rows
+
+
+def seed_rows(per_object: int) -> list[dict]:
+    """Novel accuracy (segmented) of networks trained from other seeds on the same data."""
+    from handlegrasp.handle.train import RECOVERED_EVERY, fit_network
+
+    train = specs("train")
+    sub = train[::RECOVERED_EVERY]
+    x1, y1 = pairs(object_codes(train, "ideal"), [s.handle for s in train])
+    x2, y2 = pairs(object_codes(sub, "recovered"), [s.handle for s in sub])
+    x, y = np.concatenate([x1, x2]), np.concatenate([y1, y2])
+    novel, segmented = novel_specs(per_object), _Codes("segmented")
+    rows = []
+    for seed in SEEDS:
+        net = fit_network(x, y, seed)
+        rows.append({"set": "novel (20 kinds)", "codes": f"segmented, net seed {seed}",
+                     **_score(novel, segmented, net)})
+    return rows
+
+
+def train_row() -> dict:
+    from handlegrasp.handle import train
+
+    with tempfile.TemporaryDirectory() as tmp:
+        result = train(Path(tmp) / "w.npz", seed=0)
+        again, shipped = load_weights(result["path"]), load_weights()
+        same = all(np.array_equal(getattr(again, k), v) for k, v in shipped.arrays().items())
+    return {"seconds": result["seconds"], "cpu": result["cpu_seconds"], "identical": same,
+            "metrics": result["metrics"]}
+
+
+def table(rows: list[dict]) -> str:
+    lines = ["| set | codes | objects | net | net + rule | misses (net + rule) |",
+             "|---|---|---|---|---|---|"]
+    for r in rows:
+        misses = ", ".join(f"{k} {v}" for k, v in r["net + rule misses"].items()) or "-"
+        lines.append(f"| {r['set']} | {r['codes']} | {r['n']} | {100 * r['net']:.1f}% | "
+                     f"{100 * r['net + rule']:.1f}% | {misses} |")
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--every", type=int, default=2,
+                        help="fitted/segmented synthetic rows use every N-th test object")
+    parser.add_argument("--per-object", type=int, default=5, help="posed variations per novel kind")
+    parser.add_argument("--weights", default=None, help="weights file (default: shipped)")
+    parser.add_argument("--no-train", action="store_true", help="skip the training-time row")
+    parser.add_argument("--no-seeds", action="store_true", help="skip the other-seed rows")
+    parser.add_argument("--out", default="results/handle.md")
+    args = parser.parse_args(argv)
+    start = time.perf_counter()
+    meta = weights_meta(args.weights)
+    rows = accuracy_rows(args.every, args.per_object, args.weights)
+    if not args.no_seeds:
+        rows += seed_rows(args.per_object)
+    ycb = ycb_rows(args.weights)
+    times = plan_times()
+    parts = [
+        "# Handle choice (benchmarks/handle.py)", "",
+        f"Weights: {args.weights or 'shipped'} (seed {meta.get('seed')}, {meta.get('epochs')} "
+        f"epochs, trained on {' + '.join(meta.get('sources', []))} codes). Fitted and segmented "
+        f"synthetic rows use every {args.every}-th test object; novel objects: {args.per_object} "
+        "random poses (rotation, translation, scale 0.5-2) of each kind. Misses: kind count.", "",
+        table(rows), "", "## YCB scans (segmented + fitted, through find_handle)", "",
+        ycb_table(ycb), "", "## plan_grasp time (one process, CoACD not used)", "", times, "",
+    ]
+    if not args.no_train:
+        t = train_row()
+        parts += ["## Training", "",
+                  f"`handlegrasp train` (seed 0): {t['seconds']:.1f} s wall, {t['cpu']:.1f} s CPU; "
+                  "weights bit-identical to "
+                  f"the shipped file: {'yes' if t['identical'] else 'NO'}; {t['metrics']}", ""]
+    parts.append(f"Total benchmark time {time.perf_counter() - start:.0f} s.")
+    text = "\n".join(parts) + "\n"
+    print(text)
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(text)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
