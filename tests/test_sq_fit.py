@@ -128,6 +128,15 @@ def test_fit_moves_with_a_rigid_motion_of_the_points() -> None:
     assert error(direct, carried) < MOTION_TOL
 
 
+@pytest.mark.parametrize("factor", [1e-4, 1e4])
+def test_fit_scales_with_the_points(factor: float) -> None:
+    truth = KNOWN["tapered"].replace(**POSE)
+    points = noisy_points(truth, 12)
+    direct = fit(points * factor, rng=0)
+    carried = fit(points, rng=0).scaled(factor)
+    assert error(direct, carried) < MOTION_TOL
+
+
 def test_fit_is_deterministic_given_the_rng() -> None:
     points = KNOWN["tapered"].sample_surface(N_POINTS, np.random.default_rng(5))
     np.testing.assert_array_equal(fit(points, rng=7).params, fit(points, rng=7).params)

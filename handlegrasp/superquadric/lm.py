@@ -23,6 +23,7 @@ __all__ = ["Candidates", "levenberg_marquardt", "project"]
 BEND_MARGIN = 0.95  # fitted |k| stays below this fraction of the no-fold-over limit
 _LAMBDA_UP, _LAMBDA_DOWN = 4.0, 3.0
 _LAMBDA_MAX = 1e8  # a candidate whose damping reaches this is stuck and stops
+ATOL = 1e-14  # cost per point (residual ~1e-7 of the points' RMS radius): an exact fit
 _DIAG_FLOOR = 1e-9  # relative floor on the Marquardt scaling diag(J^T J)
 
 
@@ -90,6 +91,7 @@ def levenberg_marquardt(
     max_iter: int,
     size_bounds: tuple[float, float],
     ftol: float = 1e-6,
+    atol: float = ATOL,
     lambda0: float = 1e-2,
 ) -> tuple[Candidates, np.ndarray, np.ndarray]:
     """Iterate every candidate to convergence (or ``max_iter`` residual evaluations).
@@ -101,6 +103,8 @@ def levenberg_marquardt(
     cost : residual name (see :mod:`residual`)
     f_scale : soft-L1 scale in the points' units, or None for plain least squares
     ftol : a candidate stops when an accepted step lowers its cost by less than this fraction
+    atol : ... or when its cost per point is below this (exact data: the cost keeps falling
+        by large fractions long after the surface has converged)
 
     Returns
     -------
@@ -143,7 +147,8 @@ def levenberg_marquardt(
                 cands.put(acc, trial.take(ok))
                 r[acc], jac[acc], sw[acc], cur_cost[acc] = r_t[ok], jac_t[ok], sw_t[ok], cost_t[ok]
             lam[acc] = np.maximum(lam[acc] / _LAMBDA_DOWN, 1e-9)
-            active[acc[gain < ftol]] = False
+            exact = cost_t[ok] < atol * points.shape[0]
+            active[acc[(gain < ftol) | exact]] = False
         rej = idx[~ok]
         if rej.size:
             lam[rej] *= _LAMBDA_UP
