@@ -75,7 +75,7 @@ class FitConfig:
     e_seeds: tuple[tuple[float, float], ...] = ((0.5, 0.5), (1.0, 1.0), (0.2, 0.2))
     axis_choices: tuple[int, ...] = (0, 1, 2)
     bend_seeds: tuple[str, ...] = ("parabola",)
-    stages: tuple[tuple[int, int, int], ...] = ((128, 6, 2),)
+    stages: tuple[tuple[int, int, int], ...] = ((128, 5, 2),)
     refine_points: int | None = 600
     refine_iter: int = 15
     ftol: float = 1e-4
