@@ -130,17 +130,21 @@ def plan_times(repeats: int = 3) -> str:
     mug = ycb_dir() / "025_mug.stl"
     if mug.is_file():
         meshes["YCB 025_mug"] = str(mug)
-    lines = [f"| mesh | faces | total s (median of {repeats}) | stages (s) |", "|---|---|---|---|"]
+    lines = [f"| mesh | faces | total s (median of {repeats}) | CPU s | stages (s) |",
+             "|---|---|---|---|---|"]
     for name, mesh in meshes.items():
-        runs = []
+        runs, cpu = [], []
         try:
             for seed in range(repeats):
+                start = time.process_time()
                 runs.append(plan_grasp(mesh, seed=seed).timings)
+                cpu.append(time.process_time() - start)
         except (HandleGraspError, ImportError) as exc:
-            lines.append(f"| {name} | | failed: {str(exc).splitlines()[0][:120]} | |")
+            lines.append(f"| {name} | | failed: {str(exc).splitlines()[0][:120]} | | |")
             continue
         faces = len(load_mesh(mesh).faces)
         median = {k: float(np.median([r[k] for r in runs])) for k in runs[0]}
         stages = ", ".join(f"{k} {v:.2f}" for k, v in median.items() if k != "total")
-        lines.append(f"| {name} | {faces} | {median['total']:.2f} | {stages} |")
+        lines.append(f"| {name} | {faces} | {median['total']:.2f} | {np.median(cpu):.2f} | "
+                     f"{stages} |")
     return "\n".join(lines)

@@ -117,11 +117,15 @@ class ObjectFrame:
         s = c.sum(axis=1)
         second = (np.einsum("f,fvi,fvj->ij", w, c, c) + np.einsum("f,fi,fj->ij", w, s, s)) / denom_second
 
+        # The cubic moment along d is a cubic form in d: T[i,j,k] d_i d_j d_k. With u_v = c_v . d,
+        # h3 = (p1^3 + 3 p1 p2 + 2 p3) / 6 (complete homogeneous polynomial of the u_v), so T is
+        # summed once over the faces and any number of directions cost 27 products each.
+        t = (np.einsum("f,fi,fj,fk->ijk", w, s, s, s)
+             + 3 * np.einsum("f,fi,fvj,fvk->ijk", w, s, c, c)
+             + 2 * np.einsum("f,fvi,fvj,fvk->ijk", w, c, c, c)) / (6.0 * denom_third)
+
         def cubic(d: np.ndarray) -> np.ndarray:
-            u = c @ d.T  # (f, 3 vertices, k directions)
-            p1, p2, p3 = u.sum(axis=1), (u**2).sum(axis=1), (u**3).sum(axis=1)
-            h3 = (p1**3 + 3 * p1 * p2 + 2 * p3) / 6.0  # complete homogeneous polynomial
-            return (w[:, None] * h3).sum(axis=0) / denom_third
+            return np.einsum("ijk,ni,nj,nk->n", t, d, d, d)
 
         return cls._from_moments(origin, second, cubic, method)
 
