@@ -28,7 +28,12 @@ __all__ = [
     "thin_part_veto",
 ]
 
-THIN_RATIO = 0.25  # a blade or shaft: under a quarter of the grip (a few mm beside 3 cm)
+# A blade or shaft is under 0.3 of the grip's thickness. Real ones are thinner (a 6 mm
+# screwdriver shaft beside a 34 mm grip: 0.18), but fitted sizes blur the ratio: a tapered
+# grip's a1, a2 are its mean section and a thin shaft's fit is a little thick (YCB's Phillips
+# screwdriver codes at 0.26). Against 0.25: training labels and held-out scores unchanged, one
+# more novel object right.
+THIN_RATIO = 0.3
 GRIP_ELONGATION = 2.0  # a grip is at least twice as long as it is wide
 GRIP_ROUNDNESS = 0.6  # ... and at least 0.6 as thick as it is wide (a hand closes around it)
 STRAIGHT_BEND = 0.5  # |bend| (radians, the code's dimensionless bending) below this is straight
