@@ -188,8 +188,12 @@ def table(rows: list[dict], synth: dict, method: str, opts: dict) -> str:
         total, found = 0, 0
         for kind, (n, hits, segs) in synth.items():
             lines.append(f"| {kind} | {n} | {hits} | {hits / n:.1%} | {segs:.1f} |")
-            total, found = total + n, found + hits
-        lines.append(f"| all | {total} | {found} | {found / total:.1%} | |")
+            if "noise" not in kind:  # the goal is on the clean assemblies
+                total, found = total + n, found + hits
+        if total:
+            lines.append(
+                f"| clean assemblies (goal >= 95%) | {total} | {found} | {found / total:.1%} | |"
+            )
     return "\n".join(lines) + "\n"
 
 
