@@ -11,6 +11,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from .summary import summarize
 
 __all__ = ["write_outputs", "machine_info", "summary_table", "render_report", "list_replays",
@@ -135,6 +137,16 @@ def render_report(summary: dict[str, Any]) -> str:
     for name, b in summary["planners"].items():
         out.append(f"| {name} | " + " | ".join(str(b["reasons"].get(r, 0)) for r in reasons)
                    + " |")
+    dec = summary.get("decompositions") or {}
+    if dec:
+        fallback = sorted(k for k, v in dec.items() if v.get("fallback"))
+        hulls = [v["n_hulls"] for v in dec.values() if v.get("n_hulls")]
+        out += ["", "## Harness decompositions", "",
+                f"{len(dec)} objects simulated, {int(np.median(hulls)) if hulls else 0} CoACD "
+                f"hulls (median). " + (f"{len(fallback)} fell back to one convex hull (CoACD "
+                                       f"failed or timed out), so their concavities (a mug's "
+                                       f"handle loop) are filled: {', '.join(fallback)}."
+                                       if fallback else "None fell back to a single hull.")]
     if summary.get("files"):
         out += ["", "## Files", ""]
         for label, path in summary["files"].items():
@@ -161,6 +173,10 @@ def write_outputs(out: Path, config: Any, records: Sequence[dict[str, Any]],
                    trials_done=len(records), trials_expected=len(tasks) or len(records),
                    objects=len(objects), generated=time.strftime("%Y-%m-%dT%H:%M:%SZ",
                                                                  time.gmtime()))
+    summary["decompositions"] = {
+        f"{r['corpus']}/{r['object']}": {"n_hulls": r["sim"].get("n_hulls"),
+                                         "fallback": bool(r["sim"].get("fallback"))}
+        for r in records if r.get("sim")}
     files: dict[str, str] = {"trials": "trials.jsonl", "summary": SUMMARY_FILE,
                              "report": REPORT_FILE, "objects": "objects.json"}
     (out / "objects.json").write_text(json.dumps(list(objects), indent=1, default=str) + "\n")
