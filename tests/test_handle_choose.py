@@ -9,6 +9,7 @@ from hypothesis import strategies as st
 
 from handlegrasp.errors import InputError
 from handlegrasp.handle import HandleNet, choose_handle, pair_scores
+from handlegrasp.handle.choose import pair_wins
 from handlegrasp.handle.geometry import thin_part_veto
 
 # Pair scores are averages of two float64 sigmoids: symmetry holds to rounding.
@@ -50,7 +51,35 @@ def test_tournament_does_not_depend_on_part_order(seed: int, parts: int) -> None
     index2, scores2 = choose_handle(codes[order], net)
     assert order[index2] == index
     np.testing.assert_allclose(scores2, scores[order], atol=SYMMETRY_ATOL)
-    assert scores[index] == scores.max()
+    wins = pair_wins(pair_scores(codes, net))
+    best = np.flatnonzero(wins == wins.max())
+    assert index in best and scores[index] == scores[best].max()
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 2**16), parts=st.integers(3, 6))
+def test_a_part_that_beats_every_other_is_chosen(seed: int, parts: int) -> None:
+    rng = np.random.default_rng(seed)
+    codes, net = random_codes(rng, parts), random_net(seed)
+    p = pair_scores(codes, net)
+    off = ~np.eye(parts, dtype=bool)
+    winners = [i for i in range(parts) if (p[i][off[i]] > 0.5).all()]
+    index, _ = choose_handle(codes, net)
+    if winners:
+        assert index == winners[0]
+
+
+def test_wins_count_ties_as_half_and_outrank_the_mean() -> None:
+    # part 0 beats part 1 narrowly; part 1 crushes the small fragments 2 and 3; part 0 ties them
+    p = np.array([
+        [0.5, 0.6, 0.5, 0.5],
+        [0.4, 0.5, 1.0, 1.0],
+        [0.5, 0.0, 0.5, 0.5],
+        [0.5, 0.0, 0.5, 0.5],
+    ])
+    np.testing.assert_allclose(pair_wins(p), [2.0, 2.0, 1.0, 1.0])
+    p[0, 2], p[2, 0] = 0.55, 0.45  # now part 0 beats everyone, though part 1's mean is higher
+    assert pair_wins(p).argmax() == 0 and p[1].sum() > p[0].sum()
 
 
 def test_two_parts_follow_the_symmetric_pair_score() -> None:

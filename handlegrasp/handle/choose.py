@@ -3,9 +3,12 @@
 For two parts a, b the network gives p(a, b), the probability that the first is the handle.
 The pair score ``s(a, b) = (p(a, b) + 1 - p(b, a)) / 2`` uses both orders, so
 ``s(b, a) = 1 - s(a, b)`` exactly and the answer never depends on the order the parts come in.
-With more than two parts every pair is played (a round-robin tournament) and the part with the
-largest mean score wins: unlike the paper's sequential knockout (IV.B), whose winner can depend
-on the order of a non-transitive comparison, the winner here depends only on the set of parts.
+With more than two parts every pair is played (a round-robin tournament): the part that wins
+the most pairs (score above 1/2; a tie counts half) is chosen, ties broken by the mean pair
+score. A part that beats every other part is therefore always chosen, as the paper's sequential
+knockout (IV.B) would choose it in any order; where the comparison is not transitive the
+knockout's winner depends on the order, this one only on the set of parts. (Ranking by the mean
+score alone lets a big body that beats many small fragments outrank a handle that beats it.)
 One part is its own handle.
 
 With ``geometry=True`` (the default) the pairs that :func:`~handlegrasp.handle.geometry.
@@ -24,7 +27,9 @@ from handlegrasp.handle.geometry import thin_part_veto
 from handlegrasp.handle.net import CODE_SIZE, HandleNet
 from handlegrasp.handle.weights import load_weights
 
-__all__ = ["pair_scores", "choose_handle"]
+__all__ = ["pair_scores", "pair_wins", "choose_handle", "TIE_ATOL"]
+
+TIE_ATOL = 1e-9  # pair scores this close to 1/2 are a tie (both orders gave the same answer)
 
 WeightsSource = str | os.PathLike | HandleNet | None
 
@@ -89,12 +94,19 @@ def choose_handle(
     index : int
         The chosen part.
     scores : (S,) float
-        Each part's mean pair score against the others (1.0 for a single part); the chosen
-        part has the largest.
+        Each part's mean pair score against the others (1.0 for a single part). The chosen
+        part wins the most pairs (:func:`pair_wins`); among those, it has the largest score.
     """
     c = _check_codes(codes)
     if len(c) == 1:
         return 0, np.ones(1)
     p = pair_scores(c, weights, geometry=geometry)
     scores = (p.sum(axis=1) - 0.5) / (len(c) - 1)
-    return int(np.argmax(scores)), scores
+    return int(np.lexsort((-scores, -pair_wins(p)))[0]), scores
+
+
+def pair_wins(p: np.ndarray) -> np.ndarray:
+    """(S,) float: pairs each part wins in the (S, S) pair-score matrix, a tie counting half."""
+    off = ~np.eye(len(p), dtype=bool)
+    tie = np.abs(p - 0.5) <= TIE_ATOL
+    return ((p > 0.5) & ~tie & off).sum(axis=1) + 0.5 * (tie & off).sum(axis=1)
