@@ -13,11 +13,14 @@ analytic, vectorised Jacobian (:mod:`residual`) and a batched, bounded LM (:mod:
 3. Refine the winner on a larger subsample (``FitConfig.refine_points``).
 
 Accuracy is measured on all points and on the true surface by ``benchmarks/superquadric.py``.
-The default residual is the radial distance with a soft-L1 loss (:mod:`residual`). The
-paper's Solina cost was measured against it on the same shapes: it is as exact on clean
-points but worse with noise (its residual weights points by ``F**e1``, i.e. by how far along
-the ray they sit, not by their distance) and much worse with outliers even with the same
-robust loss; the numbers are in the module docstring of ``benchmarks/superquadric.py``.
+The residual is the radial distance with a soft-L1 loss (:mod:`residual`), chosen over the
+paper's Solina cost by that benchmark (40 random deformed parts, 2,000 points; Chamfer over
+the diagonal, median / p90): with 0.5% noise radial 0.08% / 0.12% against Solina 0.12% /
+0.82% (plain L2, as in the paper) and 0.10% / 0.26% (same soft-L1 loss); with 1% noise
+0.19% / 0.33% against 0.36% / 1.33% and 0.29% / 0.96%; with 10% outliers 0.15% / 1.6%
+against 3.9% / 7.0% and 1.7% / 4.8%. Both are exact on clean points. Solina's residual
+``F**e1 - 1`` grows with the power of F, not with distance, so points are weighted by where
+they sit along their ray and by the exponent: noise and outliers pull the fit unevenly.
 """
 
 from __future__ import annotations
@@ -64,7 +67,8 @@ class FitConfig:
     axes : principal axes of the points' ``"moments"``, of their estimated ``"normals"``
         (robust to an unseen side), or ``"both"`` (twice the starts)
     bend_seeds : per start, ``"parabola"`` (mid-line curvature), ``"straight"``, ``"flip"``
-    stages : (points, LM iterations, starts kept) of each multi-start stage
+    stages : (points, LM iterations, starts kept) of each multi-start stage; the best start
+        of the last stage goes on to the refinement
     refine_points : points of the final refinement of the winner (None: all)
     refine_iter : LM iterations of the refinement
     ftol : a start stops when an accepted step lowers its cost by less than this fraction
@@ -252,8 +256,8 @@ def fit(
     ----------
     points : (n, 3) float
         Points on (or near) the part's surface, n >= 20, spread in 3-D.
-    rng : generator or seed used for the multi-start subsample
-    config : FitConfig, optional
+    rng : generator or seed for the subsamples (None: seed 0); deterministic given it
+    config : FitConfig, optional (the defaults are what the benchmark measures)
 
     Returns
     -------
