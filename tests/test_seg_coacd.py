@@ -8,7 +8,7 @@ import trimesh
 
 from handlegrasp.errors import DecompositionError, InputError
 from handlegrasp.segmentation import handle_iou, segment
-from handlegrasp.segmentation.coacd_parts import assign_to_hulls, cluster_simplify
+from handlegrasp.segmentation.coacd_parts import assign_to_hulls, cluster_simplify, simplify
 from handlegrasp.synth import make_object
 
 # Same goal as the watershed: the handle is one segment with area IoU >= 0.8.
@@ -45,6 +45,18 @@ def test_cluster_simplify_reduces_and_keeps_the_shape() -> None:
     assert np.allclose(v.max(axis=0), mesh.bounds[1], atol=SIMPLIFY_BOX_TOL * 2)
     same_v, same_f = cluster_simplify(mesh.vertices, mesh.faces, 10**6)
     assert same_f is mesh.faces or np.array_equal(same_f, mesh.faces)
+
+
+def test_simplify_keeps_a_closed_mesh_closed() -> None:
+    mesh = trimesh.creation.icosphere(5)
+    v, f = simplify(mesh.vertices, mesh.faces, 2000)
+    small = trimesh.Trimesh(v, f, process=False)
+    assert 100 < len(f) <= 2000 and small.is_watertight
+    assert small.volume == pytest.approx(mesh.volume, rel=SIMPLIFY_BOX_TOL)
+    # An open mesh cannot go through manifold3d: vertex clustering takes it.
+    half = mesh.submesh([np.flatnonzero(mesh.triangles_center[:, 2] > 0)], append=True)
+    v, f = simplify(half.vertices, half.faces, 1000)
+    assert 50 < len(f) <= 1000
 
 
 def test_points_go_to_the_hull_they_are_inside() -> None:

@@ -7,8 +7,8 @@ the watershed (:mod:`handlegrasp.segmentation.merge`), or down to ``max_parts``.
 
 CoACD can abort the whole process with a C++ assertion on some meshes and its time grows
 steeply with face count, so it runs in a child process (``python -m
-handlegrasp.segmentation._coacd_child``) with a time limit, on a copy simplified
-by vertex clustering to about ``max_faces`` faces.
+handlegrasp.segmentation._coacd_child``) with a time limit, on a copy simplified to about
+``max_faces`` faces (by manifold3d for a closed manifold, else by vertex clustering).
 """
 
 from __future__ import annotations
@@ -28,7 +28,44 @@ from handlegrasp.segmentation.adjacency import MeshGraph
 from handlegrasp.segmentation.api import Segmenter, boundary_height, merge_on_height, register
 from handlegrasp.segmentation.curvature import HeatSmoother, curvature
 
-__all__ = ["CoacdSegmenter", "cluster_simplify", "run_coacd", "assign_to_hulls"]
+__all__ = ["CoacdSegmenter", "simplify", "cluster_simplify", "run_coacd", "assign_to_hulls"]
+
+
+def simplify(
+    vertices: NDArray[np.float64], faces: NDArray[np.int64], max_faces: int
+) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+    """A copy with about ``max_faces`` faces (at most twice) that stays watertight where it was.
+
+    A closed manifold is simplified by manifold3d with a growing tolerance (the result stays a
+    closed manifold, which CoACD takes without its slow remeshing step); anything else, or a
+    mesh manifold3d cannot bring down far enough, by :func:`cluster_simplify`.
+    Returns ``(vertices (n', 3), faces (m', 3))``; the input itself when already small enough.
+    """
+    if len(faces) <= max_faces:
+        return vertices, faces
+    import manifold3d
+
+    mesh = manifold3d.Mesh(
+        vert_properties=np.asarray(vertices, dtype=np.float32),
+        tri_verts=np.asarray(faces, dtype=np.uint32),
+    )
+    solid = manifold3d.Manifold(mesh)
+    if solid.status() == manifold3d.Error.NoError and solid.num_tri() > 0:
+        # One large tolerance is not the way down (manifold3d then refuses many collapses and
+        # keeps more triangles); repeated passes at a moderate, slowly growing one are.
+        tolerance = 0.003 * float(np.linalg.norm(np.ptp(vertices, axis=0)))
+        for _ in range(12):
+            before = solid.num_tri()
+            solid = solid.simplify(tolerance)
+            if solid.num_tri() <= max_faces:
+                break
+            if solid.num_tri() > 0.98 * before:
+                tolerance *= 1.3
+        if 4 <= solid.num_tri() <= 2 * max_faces:
+            small = solid.to_mesh()
+            v = np.asarray(small.vert_properties[:, :3], dtype=np.float64)
+            return v, np.asarray(small.tri_verts, dtype=np.int64)
+    return cluster_simplify(vertices, faces, max_faces)
 
 
 def cluster_simplify(
@@ -200,7 +237,7 @@ class CoacdSegmenter(Segmenter):
 
     def segment_graph(self, graph: MeshGraph) -> NDArray[np.int64]:
         """Face labels (m,) for a welded mesh graph."""
-        v, f = cluster_simplify(graph.vertices, graph.faces, self.max_faces)
+        v, f = simplify(graph.vertices, graph.faces, self.max_faces)
         hulls = run_coacd(
             v,
             f,
