@@ -166,8 +166,10 @@ def build_parser() -> argparse.ArgumentParser:
     grasp.set_defaults(handler=_cmd_grasp)
 
     train = sub.add_parser("train", help="train the handle network (reproduces the shipped weights)")
-    train.add_argument("--out", metavar="WEIGHTS", help="where to write the weights")
-    train.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    train.add_argument("--out", metavar="WEIGHTS",
+                       help="where to write the weights (default handlenet.npz here; seed 0 "
+                            "reproduces the shipped handlegrasp/handle/weights.npz)")
+    train.add_argument("--seed", type=int, default=0, help="network seed (default 0)")
     train.set_defaults(handler=_cmd_train)
 
     replay = sub.add_parser("replay", help="open a trial's rerun recording, or list a run's")
