@@ -1,20 +1,60 @@
 """MuJoCo harness for handlegrasp: a CoACD scene, a free-floating n-fingertip hand, and the
-lift-and-shake trial that proves a grasp in physics (DESIGN §4)."""
+lift-and-shake trial that proves a grasp in physics (DESIGN §4).
 
-from envs.config import Phases, TrialConfig
-from envs.decompose import Decomposition, cache_dir, decompose
-from envs.env import GraspEnv
-from envs.replay import open_replay, snapshot
-from envs.scene import Scene, build_scene, check_grasp
-from envs.trial import REASONS, ScriptedPolicy, TrialResult, run_trial
+``import envs`` is cheap: every public name is imported from its module on first use (MuJoCo,
+dm_control and rerun are loaded only when a scene, an environment or a replay is made).
+
+Main entry points::
+
+    envs.run_trial(mesh_or_path, contacts, normals, *, mu=0.5, seed=0, config=None, rrd=None)
+        -> envs.TrialResult
+    envs.GraspEnv(mesh, contacts, normals, mu=0.5, config=None)   # a dm_env.Environment
+    envs.TrialConfig(...)                                         # every number of the trial
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:  # pragma: no cover
+    from envs.config import Phases, TrialConfig
+    from envs.decompose import Decomposition, cache_dir, decompose
+    from envs.env import GraspEnv
+    from envs.geometry import closest_point, signed_distance, surface_normals, winding_number
+    from envs.replay import open_replay, snapshot
+    from envs.scene import Scene, build_scene, check_grasp
+    from envs.trial import REASONS, ScriptedPolicy, TrialResult, run_trial
+
+_WHERE = {
+    "run_trial": "envs.trial",
+    "TrialResult": "envs.trial",
+    "REASONS": "envs.trial",
+    "ScriptedPolicy": "envs.trial",
+    "TrialConfig": "envs.config",
+    "Phases": "envs.config",
+    "GraspEnv": "envs.env",
+    "Scene": "envs.scene",
+    "build_scene": "envs.scene",
+    "check_grasp": "envs.scene",
+    "decompose": "envs.decompose",
+    "Decomposition": "envs.decompose",
+    "cache_dir": "envs.decompose",
+    "open_replay": "envs.replay",
+    "snapshot": "envs.replay",
+    "closest_point": "envs.geometry",
+    "signed_distance": "envs.geometry",
+    "surface_normals": "envs.geometry",
+    "winding_number": "envs.geometry",
+}
 
 __all__ = [
     "run_trial",
     "TrialResult",
-    "TrialConfig",
-    "Phases",
     "REASONS",
     "ScriptedPolicy",
+    "TrialConfig",
+    "Phases",
     "GraspEnv",
     "Scene",
     "build_scene",
@@ -24,4 +64,21 @@ __all__ = [
     "cache_dir",
     "open_replay",
     "snapshot",
+    "closest_point",
+    "signed_distance",
+    "surface_normals",
+    "winding_number",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    module = _WHERE.get(name)
+    if module is None:
+        raise AttributeError(f"module 'envs' has no attribute {name!r}")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted([*globals(), *__all__])

@@ -88,6 +88,7 @@ class TrialConfig:
     fingertip_radius: float | None = None  # None: radius_fraction of the object's extent, clipped
     radius_fraction: float = 0.08
     radius_range: tuple[float, float] = (0.004, 0.012)
+    adapt_radius: bool = True  # a finger that cannot start clear is made thinner (radius_range[0])
     fingertip_mass: float = 0.02
     base_mass: float = 0.5
     standoff: float = 0.004  # gap between fingertip surface and object surface at the start
@@ -95,9 +96,21 @@ class TrialConfig:
     force_min: float = 15.0  # N; the finger force limit is max(force_min, force_weight * m g)
     force_weight: float = 4.0
     finger_stiffness_gap: float = 0.004  # m of position error at which the finger saturates
-    squeeze_depth: float = 0.005  # each finger's target lies this far past its contact point
+    # Each finger's target lies squeeze_depth past its contact point, so it presses with
+    # force_limit * squeeze_depth / finger_stiffness_gap (60 % of the limit by default): a spring,
+    # not saturated, so a grasp whose equal squeezes do not balance finds an equilibrium a
+    # millimetre or two away instead of being pushed out.
+    squeeze_depth: float = 0.0024
+    hold_object: bool = True  # the object is welded in place until gravity comes on (a fixture)
+    hold_solref: tuple[float, float] = (0.005, 1.0)
     finger_damping: float = 2.0  # N s/m on each prismatic joint
-    finger_kv: float = 5.0  # N s/m velocity gain of the position actuator
+    finger_kv: float = 5.0  # N s/m, least velocity gain of the position actuator
+    # The position gain kp = force_limit / finger_stiffness_gap grows with the object's weight;
+    # MuJoCo integrates kp explicitly, so each finger's reflected inertia (armature) grows with it
+    # to keep sqrt(kp / inertia) * timestep at most this (explicit stability needs < 2), and kv
+    # damps the finger at this ratio of critical. Without it a 7 kg object's fingers blow up.
+    finger_omega_dt: float = 0.4
+    finger_damping_ratio: float = 1.0
     weld_solref: tuple[float, float] = (0.02, 1.0)  # soft weld of the hand to its mocap target
     # --- input checks -----------------------------------------------------------------------
     surface_tolerance: float = 0.01  # contacts farther than this from the surface are refused
@@ -124,7 +137,8 @@ class TrialConfig:
     def __post_init__(self) -> None:
         positive = (
             "timestep", "control_dt", "density", "fingertip_mass", "base_mass", "standoff",
-            "overtravel", "force_min", "finger_stiffness_gap", "squeeze_depth", "close_time",
+            "overtravel", "force_min", "finger_stiffness_gap", "finger_omega_dt", "squeeze_depth",
+            "close_time",
             "squeeze_time",
             "lift_time", "shake_frequency", "max_displacement", "max_rotation", "scale",
             "surface_tolerance", "coacd_threshold", "coacd_timeout",
@@ -136,7 +150,8 @@ class TrialConfig:
         non_negative = (
             "settle_time", "shake_time", "shake_ramp", "hold_time", "shake_amplitude",
             "shake_rotation", "lift_height", "torsional_friction", "rolling_friction",
-            "force_weight", "finger_damping", "finger_kv", "penetration_tolerance",
+            "force_weight", "finger_damping", "finger_kv", "finger_damping_ratio",
+            "penetration_tolerance",
             "seed_perturbation", "lost_time",
         )
         for name in non_negative:

@@ -7,10 +7,12 @@ Actions, one vector of ``n + 6`` numbers (see :meth:`GraspEnv.action_spec`):
 - ``[n:n+3]`` hand target position offset from its start (world frame, metres);
 - ``[n+3:n+6]`` hand target rotation vector (world frame, radians, about the start position).
 
-Gravity follows the trial's timeline: off until ``config.phases.gravity_on``, then on, so the
-fingers close on a floating object as in DESIGN §4. An episode ends at ``config.duration`` or
-when MuJoCo reports an instability (then with discount 0). The reward is 1 while at least two
-fingertips touch the object, else 0.
+Gravity follows the trial's timeline: off until ``config.phases.gravity_on``, then on, as in
+DESIGN §4. Until then the object is also welded in place (``config.hold_object``, a fixture such
+as a table would give), so the fingers settle on it instead of kicking a light object away; the
+weld is released when gravity comes on, and from then only the fingers hold it. An episode ends
+at ``config.duration`` or when MuJoCo reports an instability (then with discount 0). The reward
+is 1 while at least two fingertips touch the object, else 0.
 """
 
 from __future__ import annotations
@@ -125,6 +127,8 @@ class GraspEnv(dm_env.Environment):
         model, data = self.model, self.data
         mujoco.mj_resetData(model, data)
         model.opt.gravity[:] = 0.0
+        if self.scene.hold >= 0:
+            data.eq_active[self.scene.hold] = 1
         data.mocap_pos[self.scene.mocap] = self.scene.hand_start
         data.mocap_quat[self.scene.mocap] = [1.0, 0.0, 0.0, 0.0]
         mujoco.mj_forward(model, data)
@@ -165,6 +169,8 @@ class GraspEnv(dm_env.Environment):
         data.mocap_quat[scene.mocap] = quat
         if self._time >= self.config.phases.gravity_on - 1e-9:
             model.opt.gravity[:] = (0.0, 0.0, -GRAVITY)
+            if scene.hold >= 0:
+                data.eq_active[scene.hold] = 0
         steps = self.config.steps_per_control
         mujoco.mj_step(model, data, steps)
         self._time += steps * model.opt.timestep

@@ -15,6 +15,7 @@ __all__ = [
     "box_one_face",
     "mug",
     "mug_handle_grasp",
+    "pinch_grasp",
     "MUG_RADIUS",
     "MUG_HEIGHT",
     "HANDLE_RADIUS",
@@ -69,12 +70,12 @@ def mug(sections: int = 32) -> trimesh.Trimesh:
 
 
 def mug_handle_grasp(
-    mesh: trimesh.Trimesh | None = None, angle: float = np.radians(35.0)
+    mesh: trimesh.Trimesh | None = None, angle: float = np.radians(50.0)
 ) -> tuple[np.ndarray, np.ndarray]:
     """Four contacts pinching the handle from both sides (+-y), at ring angles +-``angle``.
 
-    Computed on ``mesh`` (default :func:`mug`): the surface points closest to the targets on the
-    handle's sides, with the normals of the faces they lie on.
+    Computed on ``mesh`` (default :func:`mug`; the bundled ``mug.off`` has the same layout): the
+    centres of the facets nearest to the targets on the handle's sides, with their normals.
     """
     mesh = mesh if mesh is not None else mug()
     targets = np.array([
@@ -82,7 +83,64 @@ def mug_handle_grasp(
         for side in (1.0, -1.0)
         for a in (angle, -angle)
     ])
-    from envs.geometry import closest_point
+    # the centre of the nearest facet, with that facet's normal: a point inside one facet has a
+    # well-defined normal (on a facet's edge or corner, the normal is ambiguous by its width)
+    centres = np.asarray(mesh.triangles_center)
+    faces = np.argmin(np.linalg.norm(centres[None] - targets[:, None], axis=2), axis=1)
+    return centres[faces].astype(float), np.asarray(mesh.face_normals[faces], float)
 
-    points, _, faces = closest_point(mesh, targets)
-    return np.asarray(points, float), np.asarray(mesh.face_normals[faces], float)
+
+def pinch_grasp(
+    mesh: trimesh.Trimesh,
+    *,
+    mu: float = 0.5,
+    spread: float = 0.025,
+    max_width: float = 0.08,
+    samples: int = 1500,
+    seed: int = 0,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Four contacts computed on any closed mesh: two antipodal pinches ``spread`` apart.
+
+    Surface points are sampled (area-weighted, ``seed``); a pair (a, b) is antipodal when the
+    segment a->b lies inside both friction cones (half-angle ``atan(mu) / 2``, a margin), is at
+    most ``max_width`` long and its midpoint is inside the mesh. The pair whose midpoint is
+    nearest the centre of mass is taken, then the parallel pair nearest it at ``spread`` from it.
+
+    Returns
+    -------
+    contacts, normals : (4, 3) float
+        Ordered a1, b1, a2, b2. Raises ValueError when the mesh has no such pairs.
+    """
+    from envs.geometry import winding_number
+
+    rng = np.random.default_rng(seed)
+    points, faces = trimesh.sample.sample_surface(mesh, samples, seed=rng)
+    normals = np.asarray(mesh.face_normals[faces], float)
+    d = points[None, :, :] - points[:, None, :]  # (k, k, 3): a -> b
+    width = np.linalg.norm(d, axis=2)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        u = d / width[..., None]
+    cos = np.cos(np.arctan(mu) / 2)
+    ok = (width > 1e-3) & (width < max_width)
+    ok &= (np.einsum("abk,ak->ab", u, -normals) > cos) & (np.einsum("abk,bk->ab", u, normals) > cos)
+    a, b = np.nonzero(np.triu(ok))
+    if len(a) == 0:
+        raise ValueError("no antipodal pair on this mesh; try a larger max_width or mu")
+    mid = (points[a] + points[b]) / 2
+    com = mesh.center_mass if mesh.is_watertight else mesh.centroid
+
+    def first_inside(order: np.ndarray) -> int:
+        for chunk in np.array_split(order[:256], 4):  # nearest candidates first
+            if len(chunk) and (hit := np.flatnonzero(winding_number(mesh, mid[chunk]) > 0.5)).size:
+                return int(chunk[hit[0]])
+        raise ValueError("no antipodal pair with its midpoint inside the mesh")
+
+    first = first_inside(np.argsort(np.linalg.norm(mid - com, axis=1)))
+    axis = u[a[first], b[first]]
+    parallel = np.abs(np.einsum("ik,k->i", u[a, b], axis)) > cos
+    apart = np.linalg.norm(mid - mid[first], axis=1)
+    miss = np.where(parallel & (apart > 0.4 * spread), np.abs(apart - spread), np.inf)
+    order = np.argsort(miss)
+    second = first_inside(order[: int(np.isfinite(miss).sum())])
+    idx = np.array([a[first], b[first], a[second], b[second]])
+    return np.asarray(points[idx], float), normals[idx]

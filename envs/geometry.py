@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 import trimesh
 
-__all__ = ["closest_point", "winding_number", "signed_distance"]
+__all__ = ["closest_point", "winding_number", "signed_distance", "surface_normals"]
 
 _CHUNK = 2_000_000  # point-triangle pairs per block (about 150 MB of temporaries at most)
 
@@ -116,3 +116,19 @@ def signed_distance(mesh: trimesh.Trimesh, points: np.ndarray) -> np.ndarray:
     _, d, _ = closest_point(mesh, points)
     inside = winding_number(mesh, points) > 0.5
     return np.where(inside, -d, d)
+
+
+def surface_normals(mesh: trimesh.Trimesh, points: np.ndarray, tol: float = 1e-7) -> np.ndarray:
+    """(k, 3) outward unit normals at surface points: the angle-free average of the normals of
+    every face within ``tol`` of the point (one face inside a facet; two on an edge, several at a
+    vertex, where one face's normal alone can be tilted by a facet's width)."""
+    p = np.asarray(points, dtype=float).reshape(-1, 3)
+    tri = np.asarray(mesh.triangles, dtype=float)
+    fn = np.asarray(mesh.face_normals, dtype=float)
+    out = np.zeros((len(p), 3))
+    for i, q in enumerate(p):
+        d = np.linalg.norm(_closest_on_triangles(q[None], tri)[0] - q, axis=1)
+        near = d <= d.min() + tol
+        n = (fn[near] * mesh.area_faces[near][:, None]).sum(axis=0)
+        out[i] = n / np.linalg.norm(n)
+    return out

@@ -11,12 +11,16 @@ slip, DESIGN §4).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from handlegrasp.errors import TrialError
 
-__all__ = ["FingertipHand", "HandSpec"]
+if TYPE_CHECKING:
+    from envs.config import TrialConfig
+
+__all__ = ["FingertipHand", "HandSpec", "clearances", "finger_drive"]
 
 # Collision bits: fingertips collide with the object (bit 0) and never with each other.
 TIP_CONTYPE = 2
@@ -36,7 +40,7 @@ class HandSpec:
     travel : (n,) float
         Joint range of each finger along its direction (start gap plus over-travel).
     radius : float
-        Fingertip sphere radius.
+        Nominal fingertip sphere radius.
     force_limit : float
         Actuator force limit of every finger.
     """
@@ -53,6 +57,8 @@ class HandSpec:
     base_mass: float = 0.5
     friction: tuple[float, float, float] = (0.5, 0.002, 0.0)
     solref: tuple[float, float] = (0.004, 1.0)
+    armature: float = 1e-4
+    radii: np.ndarray | None = None  # (n,) per-finger radius; None: all ``radius``
 
     def __post_init__(self) -> None:
         starts = np.asarray(self.starts, dtype=float)
@@ -68,10 +74,16 @@ class HandSpec:
             raise TrialError("HandSpec arrays must be finite, with travel > 0")
         if not np.allclose(np.linalg.norm(dirs, axis=1), 1.0, atol=1e-6):
             raise TrialError("HandSpec.directions must be unit vectors")
-        if not (self.radius > 0 and self.force_limit > 0):
+        if not (self.radius > 0 and self.force_limit > 0 and self.armature > 0):
             raise TrialError(
-                f"radius and force_limit must be > 0, got {self.radius}, {self.force_limit}"
+                "radius, force_limit and armature must be > 0, got "
+                f"{self.radius}, {self.force_limit}, {self.armature}"
             )
+        radii = np.full(n, float(self.radius)) if self.radii is None else np.asarray(
+            self.radii, dtype=float).reshape(-1)
+        if radii.shape != (n,) or not (radii > 0).all():
+            raise TrialError(f"HandSpec.radii must be (n,) = ({n},) positive, got {radii}")
+        object.__setattr__(self, "radii", radii)
         object.__setattr__(self, "starts", starts)
         object.__setattr__(self, "directions", dirs)
         object.__setattr__(self, "travel", travel)
@@ -104,9 +116,10 @@ class FingertipHand:
             "geom", name="palm", type="sphere", size=[spec.radius * 0.6], contype=0,
             conaffinity=0, group=1, rgba=[0.3, 0.3, 0.35, 0.6],
         )
-        tip_inertia = 0.4 * spec.tip_mass * spec.radius**2
         self.joints, self.geoms, self.actuators, self.sites = [], [], [], []
         for i in range(spec.n_fingers):
+            r = float(spec.radii[i])
+            tip_inertia = 0.4 * spec.tip_mass * r**2
             body = base.add("body", name=f"finger_{i}", pos=spec.starts[i], gravcomp=1)
             body.add(
                 "inertial", pos=[0, 0, 0], mass=spec.tip_mass, diaginertia=[tip_inertia] * 3
@@ -114,15 +127,15 @@ class FingertipHand:
             joint = body.add(
                 "joint", name=f"slide_{i}", type="slide", axis=spec.directions[i],
                 range=[0.0, float(spec.travel[i])], limited=True, damping=spec.damping,
-                armature=1e-4,
+                armature=spec.armature,
             )
             geom = body.add(
-                "geom", name=f"tip_{i}", type="sphere", size=[spec.radius],
+                "geom", name=f"tip_{i}", type="sphere", size=[r],
                 friction=list(spec.friction), condim=4 if spec.friction[2] == 0 else 6,
                 solref=list(spec.solref), contype=TIP_CONTYPE, conaffinity=TIP_CONAFFINITY,
                 rgba=[0.9, 0.5, 0.1, 1.0],
             )
-            site = body.add("site", name=f"tip_site_{i}", size=[spec.radius * 0.2])
+            site = body.add("site", name=f"tip_site_{i}", size=[r * 0.2])
             act = self._model.actuator.add(
                 "position", name=f"finger_{i}", joint=joint, kp=spec.kp, kv=spec.kv,
                 ctrlrange=[0.0, float(spec.travel[i])], ctrllimited=True,
@@ -137,3 +150,46 @@ class FingertipHand:
     @property
     def mjcf_model(self):  # noqa: ANN201 (dm_control's RootElement)
         return self._model
+
+
+def finger_drive(force_limit: float, config: TrialConfig) -> tuple[float, float]:
+    """Armature (kg) and velocity gain kv (N s/m) of a finger whose force limit is given.
+
+    kp = force_limit / finger_stiffness_gap; the finger's inertia (tip mass plus armature) is
+    raised until sqrt(kp / inertia) * timestep <= finger_omega_dt, and kv damps it at
+    finger_damping_ratio of critical (at least finger_kv).
+    """
+    kp = force_limit / config.finger_stiffness_gap
+    least = kp * (config.timestep / config.finger_omega_dt) ** 2
+    inertia = max(config.fingertip_mass + 1e-4, least)
+    kv = max(config.finger_kv, 2.0 * config.finger_damping_ratio * float(np.sqrt(kp * inertia)))
+    return inertia - config.fingertip_mass, kv
+
+
+def clearances(
+    hulls: tuple[np.ndarray, ...], contacts: np.ndarray, normals: np.ndarray, radii: np.ndarray,
+    standoff: float, search: float = 0.03, samples: int = 61,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Gap (n,) between each fingertip's surface and its contact along the normal, and whether
+    a clear start was found (n,) bool.
+
+    The gap is the smallest one >= ``standoff`` for which the fingertip sphere (radius ``radii``)
+    is clear of every hull by ``standoff`` (plane distances, a lower bound on the true distance,
+    so the test is conservative); ``standoff`` itself where no gap in ``search`` clears (the
+    trial's own penetration check then reports it).
+    """
+    from scipy.spatial import ConvexHull
+
+    radii = np.asarray(radii, dtype=float).reshape(-1, 1)  # (n, 1)
+    eqs = [ConvexHull(v).equations for v in hulls]  # a . x + d <= 0 inside, |a| = 1
+    planes = np.concatenate(eqs)
+    starts = np.r_[0, np.cumsum([len(e) for e in eqs])[:-1]]
+    gaps = standoff + np.linspace(0.0, search, samples)  # (S,)
+    # centres (n, S, 3)
+    centres = contacts[:, None, :] + (radii + gaps[None, :])[:, :, None] * normals[:, None, :]
+    signed = centres @ planes[:, :3].T + planes[:, 3]  # (n, S, P)
+    per_hull = np.maximum.reduceat(signed, starts, axis=2)  # (n, S, H)
+    clear = (per_hull >= radii[:, :, None] + standoff - 1e-9).all(axis=2)  # (n, S)
+    first = np.argmax(clear, axis=1)
+    ok = clear[np.arange(len(contacts)), first]
+    return np.where(ok, gaps[first], standoff), ok

@@ -111,7 +111,7 @@ class TrialRecorder:
         )
         rec.log(
             "world/fingertips",
-            rr.Points3D(data.geom_xpos[scene.tip_geoms], radii=scene.hand.radius,
+            rr.Points3D(data.geom_xpos[scene.tip_geoms], radii=scene.hand.radii,
                         colors=[[230, 130, 30]], labels=[str(i) for i in range(scene.n_fingers)]),
         )
         points, forces, tips = env.contact_points()

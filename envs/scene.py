@@ -21,7 +21,7 @@ import trimesh
 
 from envs.config import TrialConfig
 from envs.decompose import Decomposition, decompose
-from envs.hand import FingertipHand, HandSpec
+from envs.hand import FingertipHand, HandSpec, clearances, finger_drive
 from handlegrasp.errors import TrialError
 
 __all__ = ["Scene", "build_scene", "load_object", "check_grasp", "up_rotation"]
@@ -119,6 +119,7 @@ class Scene:
     joint_qpos: np.ndarray  # (n,) int, qpos address of each finger's slide
     joint_dof: np.ndarray  # (n,) int
     object_qpos: int  # qpos address of the object's free joint
+    hold: int  # index of the equality that holds the object until gravity is on (-1: none)
     hand_start: np.ndarray  # (3,) base position at the start
     finger_targets: np.ndarray  # (n,) joint targets that squeeze: contact gap + squeeze_depth
     meta: dict[str, Any] = field(default_factory=dict)
@@ -173,12 +174,28 @@ def build_scene(
     )
 
     centre = c_w.mean(axis=0)
-    gap = _clearances(hulls, c_w, n_w, radius, config.standoff)
-    starts = c_w + (radius + gap)[:, None] * n_w - centre
+    radii = np.full(len(c_w), radius)
+    gap, clear = clearances(hulls, c_w, n_w, radii, config.standoff)
+    if config.adapt_radius and not clear.all():
+        # a thinner finger, then a closer start, where the standard one cannot start clear (one
+        # finger slid through a mug's handle); never below radius_range[0] and 1 mm of standoff
+        lo = min(radius, config.radius_range[0])
+        tight = min(config.standoff, max(0.001, 2 * config.penetration_tolerance))
+        tries = [(r, config.standoff) for r in np.geomspace(radius, lo, 4)[1:]]
+        tries += [(r, tight) for r in np.geomspace(radius, lo, 4)]
+        for r, standoff in tries:
+            todo = np.flatnonzero(~clear)
+            g, k = clearances(hulls, c_w[todo], n_w[todo], np.full(len(todo), r), standoff)
+            gap[todo[k]], radii[todo[k]], clear[todo[k]] = g[k], r, True
+            if clear.all():
+                break
+    starts = c_w + (radii + gap)[:, None] * n_w - centre
+    force_limit = config.force_limit(mass)
+    armature, kv = finger_drive(force_limit, config)
     spec = HandSpec(
-        starts=starts, directions=-n_w, travel=gap + config.overtravel, radius=radius,
-        force_limit=config.force_limit(mass), stiffness_gap=config.finger_stiffness_gap,
-        kv=config.finger_kv, damping=config.finger_damping, tip_mass=config.fingertip_mass,
+        starts=starts, directions=-n_w, travel=gap + config.overtravel, radius=radius, radii=radii,
+        force_limit=force_limit, stiffness_gap=config.finger_stiffness_gap, armature=armature,
+        kv=kv, damping=config.finger_damping, tip_mass=config.fingertip_mass,
         base_mass=config.base_mass,
         friction=(float(mu), config.torsional_friction, config.rolling_friction),
         solref=tuple(config.contact_solref),
@@ -189,6 +206,7 @@ def build_scene(
     opt = root.option
     opt.timestep = config.timestep
     opt.cone = "elliptic"
+    opt.integrator = "implicitfast"  # the fingers' and the weld's damping, integrated implicitly
     opt.impratio = config.impratio
     opt.iterations = config.iterations
     opt.gravity = [0.0, 0.0, 0.0]  # the trial switches it on after closing
@@ -208,6 +226,10 @@ def build_scene(
         "weld", name="hand_weld", body1=hand_frame, body2=target,
         solref=list(config.weld_solref),
     )
+    if config.hold_object:  # the fixture: the object stays put while the fingers close
+        root.equality.add(
+            "weld", name="object_hold", body1=obj_frame, solref=list(config.hold_solref)
+        )
     xml = root.to_xml_string()
     try:
         model = mujoco.MjModel.from_xml_string(xml, root.get_assets())
@@ -246,9 +268,11 @@ def build_scene(
         joint_qpos=np.array([model.jnt_qposadr[j] for j in joints]),
         joint_dof=np.array([model.jnt_dofadr[j] for j in joints]),
         object_qpos=int(model.jnt_qposadr[model.body_jntadr[obj_body]]),
+        hold=int(mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_EQUALITY, "object_hold")),
         hand_start=centre,
         finger_targets=gap + config.squeeze_depth,
-        meta={"radius": radius, "force_limit": spec.force_limit, "gap": gap},
+        meta={"radius": radius, "radii": radii, "force_limit": spec.force_limit, "gap": gap,
+              "clear": clear},
     )
 
 
@@ -302,30 +326,3 @@ def _mass_properties(
     # keep it a valid inertia for MuJoCo (tiny isotropic floor)
     inertia = inertia + np.eye(3) * 1e-9 * mass
     return mass, com, inertia
-
-
-def _clearances(
-    hulls: tuple[np.ndarray, ...], contacts: np.ndarray, normals: np.ndarray, radius: float,
-    standoff: float, search: float = 0.03, samples: int = 61,
-) -> np.ndarray:
-    """Gap (n,) between each fingertip's surface and its contact along the normal.
-
-    The smallest gap >= ``standoff`` for which the fingertip sphere is clear of every hull by
-    ``standoff`` (plane distances, a lower bound on the true distance, so the test is
-    conservative); ``standoff`` itself where no gap in ``search`` clears (the trial's own
-    penetration check then reports it).
-    """
-    from scipy.spatial import ConvexHull
-
-    eqs = [ConvexHull(v).equations for v in hulls]  # a . x + d <= 0 inside, |a| = 1
-    planes = np.concatenate(eqs)
-    starts = np.r_[0, np.cumsum([len(e) for e in eqs])[:-1]]
-    gaps = standoff + np.linspace(0.0, search, samples)  # (S,)
-    # centres (n, S, 3)
-    centres = contacts[:, None, :] + (radius + gaps)[None, :, None] * normals[:, None, :]
-    signed = centres @ planes[:, :3].T + planes[:, 3]  # (n, S, P)
-    per_hull = np.maximum.reduceat(signed, starts, axis=2)  # (n, S, H)
-    clear = (per_hull >= radius + standoff - 1e-9).all(axis=2)  # (n, S)
-    first = np.argmax(clear, axis=1)
-    ok = clear[np.arange(len(contacts)), first]
-    return np.where(ok, gaps[first], standoff)

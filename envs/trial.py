@@ -89,13 +89,28 @@ class TrialResult:
 
 
 class ScriptedPolicy:
-    """The trial's motion as a function of time: closing, lift, shake (ramped), hold.
+    """The trial's motion: closing, squeeze, lift, shake (ramped in and out), hold.
 
-    The shake's phases and rotation axis are drawn from ``seed``.
+    Closing: every finger is at each moment the same distance ``D(t)`` short of its planned
+    contact (``D`` ramps from the largest start gap to ``-overtravel``), so the fingers arrive
+    together. When ``env`` is passed to :meth:`__call__`, a finger that touches the object is
+    latched: its target becomes its joint position at the touch plus ``squeeze_depth``, so each
+    finger presses with the same preload measured from where the surface really is (the hulls
+    may sit a little off the mesh), whatever its start gap. The shake's phases and rotation axis
+    are drawn from ``seed``.
+
+    Parameters
+    ----------
+    gaps : (n,) float
+        Distance of each fingertip from its contact along its closing direction at the start.
+    config : TrialConfig
+    seed : int
     """
 
-    def __init__(self, targets: np.ndarray, config: TrialConfig, seed: int = 0) -> None:
-        self.targets = np.asarray(targets, dtype=float)
+    def __init__(self, gaps: np.ndarray, config: TrialConfig, seed: int = 0) -> None:
+        self.gaps = np.asarray(gaps, dtype=float).reshape(-1)
+        self.travel = self.gaps + config.overtravel
+        self.latched = np.full(len(self.gaps), np.nan)
         self.config = config
         self.phases = config.phases
         rng = np.random.default_rng(seed)
@@ -103,10 +118,28 @@ class ScriptedPolicy:
         axis = rng.normal(size=3)
         self.axis = axis / np.linalg.norm(axis)
 
-    def __call__(self, t: float) -> np.ndarray:
+    @classmethod
+    def from_env(cls, env: GraspEnv, seed: int = 0) -> ScriptedPolicy:
+        """The policy for the task loaded in ``env``."""
+        return cls(env.scene.meta["gap"], env.config, seed)
+
+    def fingers(self, t: float, env: GraspEnv | None = None) -> np.ndarray:
+        """(n,) finger joint targets at time ``t`` (latching touches seen in ``env``)."""
+        c = self.config
+        start = float(self.gaps.max())
+        d = start - (start + c.overtravel) * _smooth(t / c.close_time)
+        ramp = np.clip(self.gaps - d, 0.0, self.travel)
+        if env is not None and t <= self.phases.gravity_on + 1e-9:
+            new = env.fingers_in_contact() & np.isnan(self.latched)
+            if new.any():
+                q = env.data.qpos[env.scene.joint_qpos]
+                self.latched[new] = np.minimum(q[new] + c.squeeze_depth, self.travel[new])
+        return np.where(np.isnan(self.latched), ramp, self.latched)
+
+    def __call__(self, t: float, env: GraspEnv | None = None) -> np.ndarray:
         """Action (n + 6,) for GraspEnv at time ``t``."""
         c, p = self.config, self.phases
-        fingers = self.targets * _smooth(t / c.close_time)
+        fingers = self.fingers(t, env)
         offset = np.zeros(3)
         offset[2] = c.lift_height * _smooth((t - p.lift[0]) / c.lift_time)
         rotvec = np.zeros(3)
@@ -200,7 +233,7 @@ def run_trial(
     if (env.penetrations() > config.penetration_tolerance).any():
         return finish("penetration_at_start", False, 0.0, 0.0, 0)
 
-    policy = ScriptedPolicy(scene.finger_targets, config, seed)
+    policy = ScriptedPolicy.from_env(env, seed)
     phases = config.phases
     thr_d, thr_r = config.max_displacement, config.max_rotation
     ref0 = ref = None
@@ -211,7 +244,7 @@ def run_trial(
     dt = config.steps_per_control * config.timestep
     end = config.duration - 1e-9
     while env.time < end:
-        stable = env.advance(policy(env.time + dt))
+        stable = env.advance(policy(env.time + dt, env))
         t = env.time
         if recorder is not None:
             recorder.log(env)

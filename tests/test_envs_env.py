@@ -12,10 +12,14 @@ from handlegrasp.errors import TrialError
 
 # Steps of a short episode: enough to close the fingers and switch gravity on.
 SHORT_STEPS = 80
-# Closing on the box pinch, each finger presses with the force limit (15 N) within a few percent
-# once the squeeze has settled (the actuator saturates; contact softness takes the rest).
-SQUEEZE_FORCE = 15.0  # N
-SQUEEZE_FORCE_TOL = 1.5  # N
+# Closing on the box pinch, each finger presses with its spring preload: the force limit (15 N)
+# times squeeze_depth / finger_stiffness_gap (0.6), i.e. 9 N; contact softness (the fingertip
+# sinks ~0.2 mm) and the hand's soft weld take a few percent of it.
+SQUEEZE_FORCE = 15.0 * 0.0024 / 0.004  # N
+SQUEEZE_FORCE_TOL = 0.1 * SQUEEZE_FORCE
+# A 5 kg box: the force limit grows to 4 m g (196 N) and the fingers' gains with it; they must
+# stay stable (no MuJoCo warning) and squeeze with the same 60 % preload.
+HEAVY_MASS = 5.0  # kg
 
 
 @pytest.fixture(scope="module")
@@ -46,20 +50,63 @@ def test_reset_and_step_follow_the_specs(env: envs.GraspEnv) -> None:
         assert ts.reward in (0.0, 1.0) and ts.discount == 1.0
 
 
-def test_closing_fingers_squeeze_with_the_force_limit(env: envs.GraspEnv) -> None:
+def _squeeze(env: envs.GraspEnv) -> dm_env.TimeStep:
     env.reset()
-    action = np.r_[env.scene.finger_targets, np.zeros(6)]
+    policy = envs.ScriptedPolicy.from_env(env, seed=0)
     for _ in range(SHORT_STEPS):
-        ts = env.step(action)
+        ts = env.step(policy(env.time + env.config.control_dt, env))
+    return ts
+
+
+def test_closing_fingers_squeeze_with_their_preload(env: envs.GraspEnv) -> None:
+    ts = _squeeze(env)
     force = ts.observation["fingertip_force"]
     np.testing.assert_allclose(force, SQUEEZE_FORCE, atol=SQUEEZE_FORCE_TOL)
     assert ts.reward == 1.0
     assert ts.observation["gravity"] == 1.0  # past config.phases.gravity_on
 
 
+def test_heavy_object_gets_strong_and_stable_fingers(tmp_path) -> None:
+    config = envs.TrialConfig(cache_dir=str(tmp_path), mass=HEAVY_MASS)
+    contacts, normals = examples.box_pinch()
+    env = envs.GraspEnv(examples.box(), contacts, normals, mu=0.8, config=config)
+    limit = 4 * HEAVY_MASS * 9.81
+    assert env.scene.hand.force_limit == pytest.approx(limit)
+    ts = _squeeze(env)
+    assert not env.unstable and ts.mid()
+    np.testing.assert_allclose(
+        ts.observation["fingertip_force"], SQUEEZE_FORCE * limit / 15.0,
+        rtol=SQUEEZE_FORCE_TOL / SQUEEZE_FORCE,
+    )
+
+
+def test_same_actions_give_the_same_episode(env: envs.GraspEnv) -> None:
+    runs = []
+    for _ in range(2):
+        env.reset()
+        policy = envs.ScriptedPolicy.from_env(env, seed=3)
+        obs = [env.step(policy(env.time + env.config.control_dt, env)).observation
+               for _ in range(SHORT_STEPS)]
+        runs.append(obs)
+    for a, b in zip(*runs, strict=True):
+        for k in a:
+            np.testing.assert_array_equal(a[k], b[k])
+
+
+def test_object_is_held_in_place_until_gravity_comes_on(env: envs.GraspEnv) -> None:
+    env.reset()
+    start = env.data.xpos[env.scene.object_body].copy()
+    for _ in range(10):  # push with one finger only, hard: the fixture keeps the box put
+        action = np.zeros(env.scene.n_fingers + 6)
+        action[0] = env.scene.hand.travel[0]
+        env.step(action)
+    assert np.linalg.norm(env.data.xpos[env.scene.object_body] - start) < 1e-3
+    assert env.data.eq_active[env.scene.hold] == 1
+
+
 def test_episode_ends_at_the_trial_duration(env: envs.GraspEnv) -> None:
     ts = env.reset()
-    policy = envs.ScriptedPolicy(env.scene.finger_targets, env.config, seed=0)
+    policy = envs.ScriptedPolicy.from_env(env, seed=0)
     steps = 0
     while not ts.last():
         ts = env.step(policy(env.time + env.config.control_dt))

@@ -96,10 +96,11 @@ def test_open_replay_refuses_what_is_not_a_recording(tmp_path) -> None:
         envs.open_replay(other, spawn=False)
 
 
-def test_importing_envs_does_not_import_rerun() -> None:
-    code = "import sys, envs; print('rerun' in sys.modules)"
+def test_importing_envs_loads_nothing_heavy() -> None:
+    code = ("import sys, envs; print(sorted(m for m in ('rerun', 'mujoco', 'dm_control') "
+            "if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == "False"
+    assert out.stdout.strip() == "[]"
 
 
 def test_png_snapshot(tmp_path, config) -> None:

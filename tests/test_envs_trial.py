@@ -7,12 +7,14 @@ import pytest
 import trimesh
 
 import envs
+import handlegrasp
 from envs import examples
 from envs.geometry import closest_point, signed_distance
+from handlegrasp.assets import bundled_path
 
 # A held object still sits where it sat in the hand: well inside the 3 cm / 30 degree success
-# limits. Measured here: ~1.5 mm and < 1 degree for the box pinch, ~1 cm and ~7 degrees for the
-# mug's handle (the handle is pinched 6 cm from the mug's centre of mass, so it swings a little).
+# limits. Measured here: ~1.5 mm and < 1 degree for the box pinch, ~0.5 cm and ~5 degrees for the
+# bundled mug's handle (pinched 6 cm from the mug's centre of mass, so it swings a little).
 HELD_BOX_DISPLACEMENT = 0.01  # m
 HELD_BOX_ROTATION = np.radians(5.0)
 HELD_MUG_DISPLACEMENT = 0.02  # m
@@ -26,6 +28,7 @@ START_CLEARANCE_SLACK = 1e-4  # m
 # The pinch with mu = 0.02 can carry at most 4 x 15 N x 0.02 = 1.2 N < the box's weight 2.1 N.
 SLIPPERY_MU = 0.02
 GRIPPY_MU = 0.8
+PLANNER_MU = 0.5  # the benchmark's friction
 
 
 @pytest.fixture(scope="module")
@@ -96,7 +99,7 @@ def test_no_fingertip_starts_in_penetration(grasp: str, config) -> None:
         mesh = examples.box()
         contacts, normals = examples.box_pinch()
     else:
-        mesh = examples.mug()
+        mesh = handlegrasp.load_mesh(bundled_path("mug"))
         contacts, normals = examples.mug_handle_grasp(mesh)
     env = envs.GraspEnv(mesh, contacts, normals, mu=GRIPPY_MU, config=config)
     env.reset()
@@ -104,26 +107,55 @@ def test_no_fingertip_starts_in_penetration(grasp: str, config) -> None:
     assert not env.fingers_in_contact().any()
     centres = env.data.geom_xpos[env.scene.tip_geoms]
     outside = signed_distance(mesh, centres)  # > 0 outside
-    assert (outside >= env.scene.hand.radius + config.standoff - START_CLEARANCE_SLACK).all()
+    assert (outside >= env.scene.hand.radii + config.standoff - START_CLEARANCE_SLACK).all()
+
+
+def _inside_the_loop(mesh: trimesh.Trimesh) -> tuple[np.ndarray, np.ndarray]:
+    # a contact on the mug's wall inside the handle's loop, pointing at the handle
+    point, _, face = closest_point(mesh, np.array([[examples.MUG_RADIUS, 0, 0]]))
+    return point, mesh.face_normals[face]
 
 
 def test_fingertip_that_cannot_start_clear_is_reported(config) -> None:
-    # a contact on the mug's wall inside the handle's loop, pointing at the handle: the 1 cm
-    # fingertip cannot fit between wall and handle
+    # a finger of the nominal 1 cm that may not be made thinner cannot fit in the loop
     mesh = examples.mug()
-    point, _, face = closest_point(mesh, np.array([[examples.MUG_RADIUS, 0, 0]]))
-    r = envs.run_trial(mesh, point, mesh.face_normals[face], mu=GRIPPY_MU, config=config)
+    rigid = config.replace(adapt_radius=False)
+    r = envs.run_trial(mesh, *_inside_the_loop(mesh), mu=GRIPPY_MU, config=rigid)
     assert r.reason == "penetration_at_start" and not r.success and r.sim_time == 0.0
 
 
-def test_mug_held_by_its_handle(config) -> None:
+def test_finger_is_made_thinner_where_the_nominal_one_does_not_fit(config) -> None:
     mesh = examples.mug()
+    contacts, normals = _inside_the_loop(mesh)
+    pinch, pinch_normals = examples.mug_handle_grasp(mesh)
+    env = envs.GraspEnv(mesh, np.r_[contacts, pinch], np.r_[normals, pinch_normals],
+                        mu=GRIPPY_MU, config=config)
+    env.reset()
+    radii = env.scene.hand.radii
+    assert radii[0] < env.scene.hand.radius  # the finger in the loop
+    assert radii[0] >= config.radius_range[0] - 1e-12
+    np.testing.assert_allclose(radii[1:], env.scene.hand.radius)  # the others keep theirs
+    assert (env.penetrations() == 0).all()
+
+
+@pytest.mark.parametrize("mu", [GRIPPY_MU, PLANNER_MU])
+def test_mug_held_by_its_handle(mu: float, config) -> None:
+    mesh = handlegrasp.load_mesh(bundled_path("mug"))
     contacts, normals = examples.mug_handle_grasp(mesh)
     # the computed contacts really are on the handle, pinching it from both sides
     assert (contacts[:, 0] > examples.MUG_RADIUS + 0.01).all()
     assert np.allclose(np.abs(normals[:, 1]), 1.0, atol=0.1)
-    r = envs.run_trial(mesh, contacts, normals, mu=GRIPPY_MU, seed=0, config=config)
+    r = envs.run_trial(mesh, contacts, normals, mu=mu, seed=0, config=config)
     assert r.success and r.reason == "held", r
     assert r.displacement < HELD_MUG_DISPLACEMENT
     assert r.rotation < HELD_MUG_ROTATION
     assert r.n_hulls >= 2  # CoACD split body and handle
+
+
+def test_mug_pinched_near_the_handle_root_drops_in_the_shake(config) -> None:
+    # the same pinch with its contacts 20 degrees apart instead of 50 cannot resist the mug's
+    # swing about the handle at mu 0.5: it lifts, then the shake throws it
+    mesh = handlegrasp.load_mesh(bundled_path("mug"))
+    contacts, normals = examples.mug_handle_grasp(mesh, angle=np.radians(20.0))
+    r = envs.run_trial(mesh, contacts, normals, mu=PLANNER_MU, seed=0, config=config)
+    assert r.lifted and not r.success and r.reason == "dropped_on_shake"
