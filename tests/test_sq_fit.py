@@ -42,6 +42,8 @@ KNOWN = {
     "tapered": Superquadric.from_parts(size=(0.4, 0.3, 0.8), shape=(0.3, 0.8), taper=(0.6, 0.4)),
     "bent": Superquadric.from_parts(size=(0.15, 0.2, 1.0), shape=(0.5, 1.0), bend=(0.9, 0.5)),
 }
+# a mug handle: thin tube bent by 2 x 1.75 rad (~200 degrees), beyond a parabola seed's reach
+HANDLE = Superquadric.from_parts(size=(0.1, 0.1, 1.0), shape=(0.1, 1.0), bend=(1.75, 0.0))
 POSE = {"rotation": (0.4, 1.1, -0.3), "position": (0.3, -2.0, 1.5)}
 
 
@@ -77,6 +79,13 @@ def test_known_answers_from_exact_points(name: str) -> None:
 def test_known_answers_with_noise(name: str) -> None:
     truth = KNOWN[name].replace(**POSE)
     assert error(fit(noisy_points(truth, 2), rng=0), truth) < NOISY_TOL
+
+
+def test_strongly_bent_handle() -> None:
+    truth = HANDLE.replace(**POSE)
+    assert error(fit(noisy_points(truth, 13), rng=0), truth) < NOISY_TOL
+    got = fit(truth.sample_surface(N_POINTS, np.random.default_rng(14)), rng=0)
+    assert error(got, truth) < CLEAN_TOL
 
 
 def test_outliers_are_ignored() -> None:

@@ -82,3 +82,42 @@ def normal_axes(p: np.ndarray, n: int = NORMAL_POINTS, k: int = NORMAL_K) -> np.
     _, evecs = np.linalg.eigh(normals.T @ normals)
     skew = np.sum(((p - p.mean(axis=0)) @ evecs) ** 3, axis=0)
     return evecs[:, ::-1] * np.where(skew[::-1] < 0.0, -1.0, 1.0)
+
+
+def arc_start(p: np.ndarray, axes: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+    """A strongly bent start: a circular arc fitted in the plane of the two largest axes.
+
+    A mug handle bends by up to ~200 degrees, beyond what a parabola through the mid-line
+    can seed. The points are projected on the plane of ``axes[:, 0]`` and ``axes[:, 1]`` and
+    a circle is fitted (Kasa's algebraic fit); the start lies along that circle: local z is
+    the tangent at the middle of the arc, local x points to the circle's centre (so the bend
+    is ``k = 1/R`` at ``alpha = 0``), a3 is half the arc length and a1, a2 the tube's spread.
+
+    Returns
+    -------
+    (rot (3, 3), position (3,), shape (9,) = a1, a2, a3, e1, e2, kx, ky, u, v) or None when
+    the points do not lie on an arc (no finite circle).
+    """
+    e0, e1, n = axes[:, 0], axes[:, 1], axes[:, 2]
+    u, v, w = p @ e0, p @ e1, p @ n
+    design = np.stack([2.0 * u, 2.0 * v, np.ones_like(u)], axis=1)
+    (cx, cy, c), *_ = np.linalg.lstsq(design, u * u + v * v, rcond=None)
+    r2 = c + cx * cx + cy * cy
+    if not np.isfinite(r2) or r2 <= 0.0:
+        return None
+    radius = float(np.sqrt(r2))
+    rel = np.stack([u - cx, v - cy], axis=1)
+    dist = np.linalg.norm(rel, axis=1)
+    mean_dir = np.mean(rel / np.maximum(dist, 1e-300)[:, None], axis=0)
+    mid = float(np.arctan2(mean_dir[1], mean_dir[0]))
+    spread = np.abs(np.angle(np.exp(1j * (np.arctan2(rel[:, 1], rel[:, 0]) - mid))))
+    half = float(np.percentile(spread, 99.0))
+    radial = np.array([np.cos(mid), np.sin(mid)])
+    x_axis = -(radial[0] * e0 + radial[1] * e1)  # towards the centre of the circle
+    z_axis = -radial[1] * e0 + radial[0] * e1  # the tangent at the middle of the arc
+    rot = np.stack([x_axis, np.cross(z_axis, x_axis), z_axis], axis=1)
+    position = (cx + radius * radial[0]) * e0 + (cy + radius * radial[1]) * e1 + w.mean() * n
+    a1 = float(np.percentile(np.abs(dist - radius), 99.0))
+    a2 = float(np.percentile(np.abs(w - w.mean()), 99.0))
+    shape = np.array([a1, a2, radius * max(half, 1e-3), 1.0, 1.0, 0.0, 0.0, 1.0 / radius, 0.0])
+    return rot, position, shape

@@ -32,7 +32,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from handlegrasp.errors import FitError, choices
-from handlegrasp.superquadric.axes import normal_axes, principal_axes
+from handlegrasp.superquadric.axes import arc_start, normal_axes, principal_axes
 from handlegrasp.superquadric.lm import Candidates, levenberg_marquardt, project
 from handlegrasp.superquadric.model import Superquadric
 from handlegrasp.superquadric.residual import COSTS, residuals
@@ -67,6 +67,7 @@ class FitConfig:
     axis_choices : which principal axes (0 = largest variance) to try as the local z axis
     axes : principal axes of the points' ``"moments"``, of their estimated ``"normals"``
         (robust to an unseen side), or ``"both"`` (twice the starts)
+    arc : also start along a circular arc (strong bends: handles), once per e seed
     bend_seeds : per start, ``"parabola"`` (mid-line curvature), ``"straight"``, ``"flip"``
     stages : (points, LM iterations, starts kept) of each multi-start stage; the best start
         of the last stage goes on to the refinement
@@ -85,6 +86,7 @@ class FitConfig:
     refine_iter: int = 15
     ftol: float = 1e-4
     axes: str = "both"
+    arc: bool = True
 
     def __post_init__(self) -> None:
         if self.cost not in COSTS:
@@ -164,15 +166,20 @@ def _starts(p: np.ndarray, axes: np.ndarray, config: FitConfig) -> Candidates:
     centre = np.concatenate([coef[:, 0], 0.5 * (lo[:, 2:] + hi[:, 2:])], axis=1)
     size = np.maximum(0.5 * (hi - lo), 1e-3)
     bends = {"parabola": 2.0 * coef[:, 2], "straight": 0.0 * coef[:, 2], "flip": -2.0 * coef[:, 2]}
-    shapes, idx = [], []
+    shapes, idx = [], []  # the arc's starts come last
     for ai in range(len(rot)):
         for e1, e2 in config.e_seeds:
             for b in config.bend_seeds:
                 shapes.append([*size[ai], e1, e2, 0.0, 0.0, *bends[b][ai]])
                 idx.append(ai)
-    sel = np.array(idx)
-    trans = np.einsum("aij,aj->ai", rot, centre)
-    return Candidates(project(np.array(shapes), _SIZE_BOUNDS), rot[sel].copy(), trans[sel])
+    rots, trans = list(rot[np.array(idx)]), list(np.einsum("aij,aj->ai", rot, centre)[idx])
+    arc = arc_start(p, axes) if config.arc else None
+    if arc is not None:
+        for e1, e2 in config.e_seeds:
+            shapes.append(np.r_[arc[2][:3], e1, e2, arc[2][5:]])
+            rots.append(arc[0])
+            trans.append(arc[1])
+    return Candidates(project(np.array(shapes), _SIZE_BOUNDS), np.array(rots), np.array(trans))
 
 
 def _to_superquadric(c: Candidates, i: int, centre: np.ndarray, scale: float) -> Superquadric:
