@@ -9,7 +9,7 @@ ellipsoid's by Gaussian noise (sigma 0.35 per component before renormalising), m
 2. n-th finger: ``closing_candidates`` on 20,000 candidates for ``n - 1`` given contacts
    against the qhull test of each candidate's grasp, per candidate, in the same run (ratio).
 3. Soundness: >= 100,000 grasps (given sets x candidates) through ``closing_candidates``, every
-   k-th given set also through ``is_force_closure(method="sufficient")``, against an exact LP:
+   k-th grasp also through ``is_force_closure(method="sufficient")``, against an exact LP:
    ``lp_test`` wherever the sufficient test said True (a false positive must be caught by the
    strict LP), the faster equivalent ``lp_feasible`` elsewhere (only recall depends on it,
    and its leniency at knife edges can only lower the recall reported). Recall by n and mu.
@@ -124,7 +124,7 @@ def soundness_table(size: dict, rng: np.random.Generator) -> tuple[list[str], di
     """Section 3: closing_candidates (all) and is_force_closure (subset) against the LP."""
     per = size["per_set"]
     sets = size["soundness"] // per
-    every = max(1, sets * per // max(size["sufficient_subset"], 1))  # sets with the full test
+    every = max(1, sets * per // max(size["sufficient_subset"], 1))  # grasps per full test
     counts: dict[tuple[str, int, float], list[int]] = {}  # (test, n, mu) -> pos hit fp all
     done = 0
     for s in range(sets):
@@ -138,7 +138,7 @@ def soundness_table(size: dict, rng: np.random.Generator) -> tuple[list[str], di
             pts, nn = np.vstack([p, cp[j]]), np.vstack([nrm, cn[j]])
             w = contact_wrenches(pts, nn, mu, edges=e)
             tests = [("closing_candidates", bool(ok[j]))]
-            if s % every == 0:
+            if done % every == 0:  # spread over all (n, mu) cells
                 tests.append(("is_force_closure", fc.is_force_closure(pts, nn, mu, edges=e)))
             any_true = any(v for _, v in tests)
             exact = lp_test(w) if any_true else lp_feasible(w)
