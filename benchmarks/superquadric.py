@@ -3,7 +3,8 @@
 Random deformed superquadrics (fixed seed), 2,000 surface points each, five cases: clean,
 0.5% and 1% Gaussian noise (sigma per coordinate, as a fraction of the bounding-box
 diagonal), 10% of the points replaced by uniform outliers, 30% of the surface missing on one
-side (the points beyond a random plane, as one camera would miss them). Per case: median and
+side (the points beyond a random plane, as one camera would miss them); and, on a second
+set of shapes, strongly bent thin tubes (handles) with 0.5% noise. Per case: median and
 90th-percentile two-way Chamfer distance (point-to-plane, :func:`chamfer_distance`) over the
 true bounding-box diagonal, median fit time (wall and CPU, best of 3 runs of each fit
 as timeit does, to take out the other processes of a shared machine; the fit's matrices
@@ -40,6 +41,7 @@ N_POINTS = 2000
 EVAL_SAMPLES = 20000  # per surface for the Chamfer distance (floor ~0.003% of the diagonal)
 TIMING_REPEATS = 3  # each fit is timed this many times and the fastest kept (as timeit does)
 CASES = ("clean", "noise 0.5%", "noise 1%", "outliers 10%", "missing 30%")
+HANDLE_CASE = "handles, noise 0.5%"  # separate shapes: strongly bent tubes (random_handle)
 CONFIGS = {
     "radial + soft-L1 (default)": FitConfig(),
     "Solina, plain L2 (paper)": FitConfig(cost="solina", robust=None),
@@ -69,6 +71,19 @@ def random_superquadric(rng: np.random.Generator) -> Superquadric:
     taper = rng.uniform(-0.5, 0.5, 2)
     alpha = rng.uniform(-np.pi, np.pi)
     k = min(rng.uniform(0.0, 1.0) / a[2], 0.95 * max_curvature(*a, *taper, alpha))
+    return Superquadric.from_parts(
+        a, e, taper, (k, alpha), random_rotation(rng), rng.uniform(-1, 1, 3)
+    )
+
+
+def random_handle(rng: np.random.Generator) -> Superquadric:
+    """A random handle: a thin tube (radius 0.05-0.2, half-length 0.5-1) bent by a half-angle
+    of 1.2-2.2 rad (a C of 140-250 degrees), little tapering, random pose."""
+    a = np.r_[rng.uniform(0.05, 0.2, 2), rng.uniform(0.5, 1.0)]
+    e = np.r_[rng.uniform(0.1, 1.0), rng.uniform(0.5, 1.0)]
+    taper = rng.uniform(-0.2, 0.2, 2)
+    alpha = rng.uniform(-np.pi, np.pi)
+    k = min(rng.uniform(1.2, 2.2) / a[2], 0.95 * max_curvature(*a, *taper, alpha))
     return Superquadric.from_parts(
         a, e, taper, (k, alpha), random_rotation(rng), rng.uniform(-1, 1, 3)
     )
@@ -142,6 +157,8 @@ def main(argv: list[str] | None = None) -> str:
     rng = np.random.default_rng(args.seed)
     shapes = [random_superquadric(rng) for _ in range(args.n)]
     clouds = {c: [make_points(s, c, rng) for s in shapes] for c in CASES}
+    handles = [random_handle(rng) for _ in range(args.n)]
+    clouds[HANDLE_CASE] = [make_points(s, "noise 0.5%", rng) for s in handles]
     configs = dict(list(CONFIGS.items())[:1]) if args.default_only else CONFIGS
     floor = np.median(
         [chamfer_distance(s, s, n=EVAL_SAMPLES, rng=1) / bbox_diagonal(s) for s in shapes[:10]]
@@ -152,7 +169,9 @@ def main(argv: list[str] | None = None) -> str:
         "",
         f"`python -m benchmarks.superquadric --n {args.n} --seed {args.seed}`: {args.n} random "
         "deformed superquadrics (sizes in [0.1, 1], e1, e2 in [0.1, 1.9], |kx|, |ky| <= 0.5, "
-        f"bend half-angle <= 1 rad, random pose), {N_POINTS} points each. Chamfer: two-way mean "
+        f"bend half-angle <= 1 rad, random pose; and {args.n} handles: tubes of radius 0.05-0.2 "
+        "bent by a half-angle of 1.2-2.2 rad), "
+        f"{N_POINTS} points each. Chamfer: two-way mean "
         f"point-to-plane distance between the fitted and true surfaces ({EVAL_SAMPLES} samples "
         f"each) over the true bounding-box diagonal; its floor (a surface against itself) is "
         f"{100 * floor:.4f}%. Fit time: median over shapes of the best of {TIMING_REPEATS} runs "
@@ -164,8 +183,9 @@ def main(argv: list[str] | None = None) -> str:
     ]
     results: dict[tuple[str, str], dict[str, float]] = {}
     for name, cfg in configs.items():
-        for case in CASES:
-            res = run_case(shapes, clouds[case], lambda p, c=cfg: fit(p, rng=0, config=c))
+        for case in (*CASES, HANDLE_CASE):
+            truths = handles if case == HANDLE_CASE else shapes
+            res = run_case(truths, clouds[case], lambda p, c=cfg: fit(p, rng=0, config=c))
             results[name, case] = res
             lines.append(
                 f"| {name} | {case} | {100 * res['median']:.3f}% | {100 * res['p90']:.3f}% | "
