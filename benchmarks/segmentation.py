@@ -25,6 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
+from handlegrasp.errors import HandleGraspError
 from handlegrasp.segmentation import cut_discrepancy, handle_iou, rand_index_error, segment
 
 CATEGORIES = {"Cup": range(21, 41), "Plier": range(201, 221), "Vase": range(361, 381)}
@@ -67,11 +68,12 @@ def subdivided_agreement(v: np.ndarray, f: np.ndarray, labels: np.ndarray, opts:
     return rand_index_error(labels[parent], fine, face_areas(sv, sf))
 
 
-def run_psb(data: Path, limit: int | None, opts: dict) -> list[dict]:
-    """One row per mesh: category, faces, segments, seconds, RI error, CD, subdivision error."""
+def run_psb(data: Path, limit: int | None, opts: dict) -> tuple[list[dict], list[str]]:
+    """One row per mesh (category, faces, segments, seconds, RI error, CD, subdivision error)
+    and one line per mesh the method failed on (a CoACD time-out, say)."""
     import trimesh
 
-    rows = []
+    rows, failures = [], []
     for category, ids in CATEGORIES.items():
         for count, n in enumerate(list(ids)[:limit]):
             v, f = load_off(data / "off" / f"{n}.off")
@@ -79,14 +81,22 @@ def run_psb(data: Path, limit: int | None, opts: dict) -> list[dict]:
                 np.loadtxt(p, dtype=np.int64) for p in sorted((data / "seg" / str(n)).glob("*.seg"))
             ]
             start, cpu = time.perf_counter(), cpu_seconds()
-            labels = segment(trimesh.Trimesh(v, f, process=False), **opts)
+            try:
+                labels = segment(trimesh.Trimesh(v, f, process=False), **opts)
+            except HandleGraspError as exc:
+                failures.append(f"{category} {n}: {exc}")
+                print(f"  {failures[-1]}", flush=True)
+                continue
             seconds, cpu = time.perf_counter() - start, cpu_seconds() - cpu
             area = face_areas(v, f)
             ri = [rand_index_error(labels, h, area) for h in humans]
             cd = [cut_discrepancy(v, f, labels, h) for h in humans]
-            sub = (
-                subdivided_agreement(v, f, labels, opts) if count % SUBDIVIDE_EVERY == 0 else np.nan
-            )
+            sub = np.nan
+            if count % SUBDIVIDE_EVERY == 0:
+                try:
+                    sub = subdivided_agreement(v, f, labels, opts)
+                except HandleGraspError as exc:
+                    failures.append(f"{category} {n} subdivided: {exc}")
             rows.append(
                 dict(
                     category=category,
@@ -105,7 +115,7 @@ def run_psb(data: Path, limit: int | None, opts: dict) -> list[dict]:
                 f"RI err {rows[-1]['ri']:.3f}, {seconds:.2f} s",
                 flush=True,
             )
-    return rows
+    return rows, failures
 
 
 def scan_like(obj: object, rng: np.random.Generator) -> object:
@@ -140,20 +150,28 @@ def run_synthetic(per_kind: int, opts: dict) -> dict[str, tuple[int, int, float]
             objects = [objects[i] for i in pick]
         hits, segments, misses = 0, [], []
         for obj in objects:
-            labels = segment(obj.mesh, **opts)
+            try:
+                labels = segment(obj.mesh, **opts)
+            except HandleGraspError as exc:  # a failure counts as a miss
+                misses.append(f"{obj.name}/{obj.spec.variation} (failed: {exc})")
+                continue
             iou = handle_iou(labels, obj.face_labels == obj.handle, obj.mesh.area_faces)
             hits += iou >= IOU_GOAL
             segments.append(labels.max() + 1)
             if iou < IOU_GOAL:
                 misses.append(f"{obj.name}/{obj.spec.variation} ({iou:.2f})")
-        out[kind] = (len(objects), hits, float(np.mean(segments)))
+        out[kind] = (len(objects), hits, float(np.mean(segments)) if segments else np.nan)
         print(f"  {kind}: {hits}/{len(objects)}; misses: {', '.join(misses[:20])}", flush=True)
     return out
 
 
-def table(rows: list[dict], synth: dict, method: str, opts: dict) -> str:
+def table(
+    rows: list[dict], synth: dict, method: str, opts: dict, failures: list[str] | None = None
+) -> str:
     """The markdown report."""
     lines = [f"## Segmentation, method `{method}` {opts or ''}".rstrip(), ""]
+    if failures:
+        lines += ["Failed (left out of the table):", ""] + [f"- {f}" for f in failures] + [""]
     if rows:
         lines += [
             "| category | meshes | RI error | Cut Discrepancy | segments | CPU s / 10k faces "
@@ -226,13 +244,13 @@ def main(argv: list[str] | None = None) -> int:
     opts = {"method": args.method}
     extra = dict(item.split("=", 1) for item in args.opt)
     opts.update({k: parse_value(v) for k, v in extra.items()})
-    rows = []
+    rows, failures = [], []
     if (args.data / "off").is_dir():
-        rows = run_psb(args.data, args.limit, opts)
+        rows, failures = run_psb(args.data, args.limit, opts)
     else:
         print(f"no Princeton data at {args.data}: synthetic part only")
     synth = run_synthetic(args.synthetic, opts) if args.synthetic > 0 else {}
-    text = table(rows, synth, args.method, extra)
+    text = table(rows, synth, args.method, extra, failures)
     print(text)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(text)
