@@ -72,10 +72,13 @@ class _Codes:
         return found.codes[found.candidates], [truth[i] for i in found.candidates]
 
 
+_SEGMENTED = _Codes("segmented")  # shared by the rows of the shipped and the other-seed nets
+
+
 def accuracy_rows(every: int, per_object: int, weights) -> list[dict]:
     train, test = specs("train"), specs("test")
     novel, holdout = novel_specs(per_object), novel_specs(per_object, group="holdout")
-    ideal, fitted, segmented = _Codes("ideal"), _Codes("fitted"), _Codes("segmented")
+    ideal, fitted, segmented = _Codes("ideal"), _Codes("fitted"), _SEGMENTED
     plan = [
         ("synthetic train", "ideal", train, ideal),
         ("synthetic test", "ideal", test, ideal),
@@ -103,7 +106,7 @@ def seed_rows(per_object: int) -> list[dict]:
     x1, y1 = pairs(object_codes(train, "ideal"), [s.handle for s in train])
     x2, y2 = pairs(object_codes(sub, "recovered"), [s.handle for s in sub])
     x, y = np.concatenate([x1, x2]), np.concatenate([y1, y2])
-    novel, segmented = novel_specs(per_object), _Codes("segmented")
+    novel, segmented = novel_specs(per_object), _SEGMENTED
     rows = []
     for seed in SEEDS:
         net = fit_network(x, y, seed)
