@@ -1,6 +1,6 @@
 """Cost of one lift-and-shake trial (issue 7): wall and CPU seconds per trial against hull count.
 
-Run: ``.venv/bin/python -m benchmarks.harness [--trials N] [--quick] [--fairness]``.
+Run: ``.venv/bin/python -m benchmarks.harness [--trials N] [--quick] [--fairness] [--replays]``.
 
 Every object is decomposed once first (CoACD, cached on disk, not timed in the trial figure),
 then ``--trials`` trials of a grasp computed on it run with different seeds; the table gives the
@@ -162,11 +162,30 @@ def fairness(per_object: int = 10, handle_sets: int = 3) -> str:
     return "\n".join(lines)
 
 
+def replays(folder: Path) -> list[tuple[Path, str]]:
+    """Rerun recordings of the bundled mug held by its handle and of one it drops (mu 0.5)."""
+    import envs
+    import handlegrasp
+    from envs import examples
+    from handlegrasp.assets import bundled_path
+
+    mesh = handlegrasp.load_mesh(bundled_path("mug"))
+    out = []
+    for name, angle in (("mug_held", 50.0), ("mug_dropped", 20.0)):
+        contacts, normals = examples.mug_handle_grasp(mesh, angle=np.radians(angle))
+        path = folder / f"{name}.rrd"
+        r = envs.run_trial(mesh, contacts, normals, mu=MU, seed=0, rrd=path)
+        out.append((path, f"{r.reason} (pinch {angle:.0f} degrees round the handle)"))
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--trials", type=int, default=5, help="trials per object (default 5)")
     parser.add_argument("--quick", action="store_true", help="box and bundled mug only")
     parser.add_argument("--fairness", action="store_true", help="add the fairness table (minutes)")
+    parser.add_argument("--replays", action="store_true",
+                        help="write results/replays/mug_held.rrd and mug_dropped.rrd")
     parser.add_argument("--out", type=Path, default=RESULTS, help="markdown file to write")
     args = parser.parse_args(argv)
     os.environ.setdefault("OMP_NUM_THREADS", "1")
@@ -186,6 +205,9 @@ def main(argv: list[str] | None = None) -> int:
         f"simulated per held trial (dropped ones stop early); load average {load:.1f} on "
         f"{os.cpu_count()} cores while measuring.\n\n{_timing_table(rows)}\n"
     )
+    if args.replays:
+        text += "\n## Replays (`handlegrasp replay FILE`)\n\n" + "".join(
+            f"- `{p}`: {what}\n" for p, what in replays(args.out.parent / "replays"))
     if args.fairness:
         text += "\n## Fairness: which contact sets hold\n\n" + fairness() + "\n"
     print(text)

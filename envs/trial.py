@@ -48,6 +48,9 @@ class TrialResult:
         Simulated seconds and wall-clock seconds of the whole trial (scene building included).
     final_pose : (7,) float
         Object position and quaternion (w, x, y, z) at the end, world frame.
+    fingertip_radii : tuple of float
+        Radius of each fingertip (m); smaller than the nominal one where a finger had to be made
+        thinner to start clear of the object (``TrialConfig.adapt_radius``).
     """
 
     success: bool
@@ -68,6 +71,7 @@ class TrialResult:
     mu: float = 0.0
     seed: int = 0
     rrd: str | None = None
+    fingertip_radii: tuple[float, ...] = ()
 
     def __post_init__(self) -> None:
         if self.reason not in REASONS:
@@ -214,6 +218,7 @@ def run_trial(
         "decomposition": scene.decomposition.info(), "n_fingers": scene.n_fingers,
         "mass": scene.mass, "force_limit": scene.hand.force_limit, "mu": float(mu),
         "seed": int(seed), "rrd": None if rrd is None else str(rrd),
+        "fingertip_radii": tuple(float(r) for r in scene.hand.radii),
     }
 
     def finish(reason: str, lifted: bool, disp: float, rot: float, fingers: int) -> TrialResult:

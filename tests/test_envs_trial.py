@@ -136,6 +136,9 @@ def test_finger_is_made_thinner_where_the_nominal_one_does_not_fit(config) -> No
     assert radii[0] >= config.radius_range[0] - 1e-12
     np.testing.assert_allclose(radii[1:], env.scene.hand.radius)  # the others keep theirs
     assert (env.penetrations() == 0).all()
+    r = envs.run_trial(mesh, np.r_[contacts, pinch], np.r_[normals, pinch_normals],
+                       mu=GRIPPY_MU, config=config)
+    np.testing.assert_allclose(r.fingertip_radii, radii)  # recorded in the result
 
 
 @pytest.mark.parametrize("mu", [GRIPPY_MU, PLANNER_MU])
