@@ -253,6 +253,9 @@ def run_bench(config: BenchConfig, *, progress: bool = True,
                 if isinstance(info, BaseException):
                     info = {"ok": False, "error": f"{type(info).__name__}: {info}"}
                 objects_info[pending[i].uid]["decomposition"] = info
+                if not info.get("ok"):
+                    say(f"bench: decomposing {pending[i].uid} failed ({info.get('error')}); "
+                        "its trials will record the same problem")
                 bar.update(1)
         successes = 0
         with (out / TRIALS_FILE).open("a") as fh, _progress(len(todo), "trials", progress) as bar:

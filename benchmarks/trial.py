@@ -143,10 +143,11 @@ def prepare_object(obj: BenchObject, trial_config: Any = None) -> dict[str, Any]
     start = time.perf_counter()
     try:
         import envs
+        from envs.decompose import decompose  # not envs.decompose: that name is also a module
         from handlegrasp.mesh import load_mesh
 
         config = trial_config if trial_config is not None else envs.TrialConfig()
-        dec = envs.decompose(load_mesh(obj.mesh()), config)
+        dec = decompose(load_mesh(obj.mesh()), config)
         info = dict(dec.info())
         info["ok"] = True
     except Exception as exc:  # recorded; the trials will meet (and record) the same problem

@@ -48,6 +48,8 @@ def test_outputs_written(run) -> None:
     assert len(lines) == OBJECTS * TRIALS == len(result.records) == result.ran
     records = [json.loads(line) for line in lines]
     assert {r["status"] for r in records} == {"ok"}  # random always plans; the sim ran
+    objects = json.loads((out / "objects.json").read_text())
+    assert len(objects) == OBJECTS and all(o["decomposition"]["ok"] for o in objects)
     assert all(r["planner"] == "random" and r["labelled"] for r in records)
     # the random planner's contacts are somewhere on the object: a rate in [0, 1] per trial
     assert all(0.0 <= r["handle_contact_rate"] <= 1.0 for r in records)
