@@ -22,6 +22,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from envs.decompose import Decomposition, cache_dir, decompose
     from envs.env import GraspEnv
     from envs.geometry import closest_point, signed_distance, surface_normals, winding_number
+    from envs.reach import fingertip_radius, reachable
     from envs.replay import open_replay, snapshot
     from envs.scene import Scene, build_scene, check_grasp
     from envs.trial import REASONS, ScriptedPolicy, TrialResult, run_trial
@@ -46,6 +47,8 @@ _WHERE = {
     "signed_distance": "envs.geometry",
     "surface_normals": "envs.geometry",
     "winding_number": "envs.geometry",
+    "reachable": "envs.reach",
+    "fingertip_radius": "envs.reach",
 }
 
 __all__ = [
@@ -68,6 +71,8 @@ __all__ = [
     "signed_distance",
     "surface_normals",
     "winding_number",
+    "reachable",
+    "fingertip_radius",
 ]
 
 

@@ -83,6 +83,10 @@ class TrialConfig:
     simplify_faces: int = 4000  # meshes with more faces are simplified before decomposition
     max_hull_vertices: int = 48  # MuJoCo's maxhullvert on each hull
     allow_fallback: bool = True  # convex hull of the whole mesh when CoACD fails
+    # A fingertip start that is clear of the mesh but not of its hulls means the hulls fill a
+    # gap the object has (a handle's loop): decompose again at half the threshold, this often.
+    refine_steps: int = 2
+    refine_min_threshold: float = 0.0125
     cache_dir: str | None = None  # default: $HANDLEGRASP_CACHE/coacd or ~/.cache/handlegrasp/coacd
     # --- hand -------------------------------------------------------------------------------
     fingertip_radius: float | None = None  # None: radius_fraction of the object's extent, clipped
@@ -175,6 +179,11 @@ class TrialConfig:
             )
         if len(self.up) != 3 or math.hypot(*self.up) == 0:
             raise TrialError(f"TrialConfig.up must be a non-zero 3-vector, got {self.up!r}")
+        if self.refine_steps < 0 or not self.refine_min_threshold > 0:
+            raise TrialError(
+                "TrialConfig needs refine_steps >= 0 and refine_min_threshold > 0, got "
+                f"{self.refine_steps}, {self.refine_min_threshold}"
+            )
         if self.coacd_attempts < 1 or self.coacd_max_hulls < 1 or self.max_hull_vertices < 4:
             raise TrialError(
                 "TrialConfig needs coacd_attempts >= 1, coacd_max_hulls >= 1 and "

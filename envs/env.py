@@ -80,9 +80,10 @@ class GraspEnv(dm_env.Environment):
         c, n = check_grasp(
             contacts, normals, obj, tolerance=self.config.surface_tolerance / self.config.scale
         )
-        self._scene = build_scene(
-            obj, c, n, mu=mu, config=self.config, decomposition=decomposition
-        )
+        scene = build_scene(obj, c, n, mu=mu, config=self.config, decomposition=decomposition)
+        if decomposition is None:
+            scene = self._refine(obj, c, n, mu, scene)
+        self._scene = scene
         self._data = mujoco.MjData(self._scene.model)
         model = self._scene.model
         self._tip_of_geom = np.full(model.ngeom, -1, dtype=np.int64)
@@ -91,6 +92,28 @@ class GraspEnv(dm_env.Environment):
         self._is_object[self._scene.object_geoms] = True
         self._force6 = np.zeros(6)
         return self._scene
+
+    def _refine(
+        self, obj: Any, c: np.ndarray, n: np.ndarray, mu: float, scene: Scene
+    ) -> Scene:
+        """Decompose more finely while a fingertip is blocked by the hulls but not by the mesh
+        (the hulls fill a gap of the object, such as a handle's loop); see TrialConfig."""
+        from envs.decompose import decompose
+        from envs.reach import reachable
+
+        cfg = self.config
+        threshold = cfg.coacd_threshold
+        for _ in range(cfg.refine_steps):
+            blocked = ~scene.meta["clear"]
+            if not blocked.any() or threshold <= cfg.refine_min_threshold:
+                break
+            if not reachable(obj, c[blocked], n[blocked], cfg).any():
+                break  # blocked on the mesh itself: the trial reports penetration_at_start
+            threshold = max(threshold / 2, cfg.refine_min_threshold)
+            dec = decompose(obj, cfg.replace(coacd_threshold=threshold))
+            scene = build_scene(obj, c, n, mu=mu, config=cfg, decomposition=dec)
+            scene.meta["coacd_threshold"] = threshold
+        return scene
 
     @property
     def scene(self) -> Scene:

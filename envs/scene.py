@@ -271,7 +271,8 @@ def build_scene(
         hold=int(mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_EQUALITY, "object_hold")),
         hand_start=centre,
         finger_targets=gap + config.squeeze_depth,
-        meta={"radius": radius, "radii": radii, "force_limit": spec.force_limit, "gap": gap,
+        meta={"coacd_threshold": config.coacd_threshold, "radius": radius, "radii": radii,
+              "force_limit": spec.force_limit, "gap": gap,
               "clear": clear},
     )
 

@@ -215,7 +215,8 @@ def run_trial(
     env.reset()
     base = {
         "n_hulls": scene.n_hulls, "fallback": scene.decomposition.fallback,
-        "decomposition": scene.decomposition.info(), "n_fingers": scene.n_fingers,
+        "decomposition": {**scene.decomposition.info(),
+                          "threshold": scene.meta["coacd_threshold"]}, "n_fingers": scene.n_fingers,
         "mass": scene.mass, "force_limit": scene.hand.force_limit, "mu": float(mu),
         "seed": int(seed), "rrd": None if rrd is None else str(rrd),
         "fingertip_radii": tuple(float(r) for r in scene.hand.radii),

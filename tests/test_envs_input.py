@@ -125,3 +125,24 @@ def test_simplify_caps_the_face_count() -> None:
     small = simplify(dense, 2000)
     assert 0 < len(small.faces) <= 2000
     assert np.allclose(small.extents, dense.extents, rtol=0.1)
+
+
+# At this CoACD threshold the mug is one hull (its convex hull), which fills the handle's loop.
+COARSE_THRESHOLD = 0.4
+
+
+def test_hulls_that_fill_a_gap_of_the_mesh_are_refined(tmp_path) -> None:
+    from envs.geometry import closest_point
+
+    mesh = examples.mug()
+    point, _, face = closest_point(mesh, np.array([[examples.MUG_RADIUS, 0, 0]]))
+    normal = mesh.face_normals[face]  # on the wall inside the loop, pointing at the handle
+    cfg = envs.TrialConfig(cache_dir=str(tmp_path), coacd_threshold=COARSE_THRESHOLD)
+    coarse = envs.GraspEnv(mesh, point, normal, mu=0.8, config=cfg.replace(refine_steps=0))
+    assert coarse.scene.n_hulls == 1 and not coarse.scene.meta["clear"].all()
+    assert envs.reachable(mesh, point, normal, cfg).all()  # the mesh itself leaves room
+    env = envs.GraspEnv(mesh, point, normal, mu=0.8, config=cfg)
+    assert env.scene.meta["clear"].all() and env.scene.n_hulls > 1
+    assert env.scene.meta["coacd_threshold"] < COARSE_THRESHOLD
+    env.reset()
+    assert (env.penetrations() == 0).all()

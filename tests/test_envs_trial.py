@@ -124,6 +124,16 @@ def test_fingertip_that_cannot_start_clear_is_reported(config) -> None:
     assert r.reason == "penetration_at_start" and not r.success and r.sim_time == 0.0
 
 
+def test_reachable_agrees_with_the_trial(config) -> None:
+    mesh = examples.mug()
+    loop, loop_normal = _inside_the_loop(mesh)
+    pinch, pinch_normals = examples.mug_handle_grasp(mesh)
+    rigid = config.replace(adapt_radius=False)
+    assert envs.reachable(mesh, pinch, pinch_normals, rigid).all()
+    assert not envs.reachable(mesh, loop, loop_normal, rigid).any()  # penetration_at_start
+    assert envs.reachable(mesh, loop, loop_normal, config).all()  # with a thinner finger
+
+
 def test_finger_is_made_thinner_where_the_nominal_one_does_not_fit(config) -> None:
     mesh = examples.mug()
     contacts, normals = _inside_the_loop(mesh)

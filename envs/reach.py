@@ -1,0 +1,77 @@
+"""Can the harness's fingertips reach a planned grasp? A numpy-only check a planner can call.
+
+The trial places each fingertip on the line of its contact normal, ``standoff`` clear of the
+object, and fails with ``penetration_at_start`` where no such start exists (a contact deep in a
+crease, inside a handle loop too small for any fingertip). :func:`reachable` answers the same
+question on the mesh itself (no CoACD, no MuJoCo), with the same fingertip radius rule and the
+same thinner-finger fallback, so a planner can drop such contacts before a trial is spent on them.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from envs.config import TrialConfig
+
+__all__ = ["reachable", "fingertip_radius"]
+
+
+def fingertip_radius(extent: float, config: TrialConfig | None = None) -> float:
+    """Nominal fingertip radius (m) for an object whose largest extent is ``extent`` metres."""
+    config = config or TrialConfig()
+    if config.fingertip_radius:
+        return float(config.fingertip_radius)
+    return float(np.clip(config.radius_fraction * extent, *config.radius_range))
+
+
+def reachable(
+    mesh: Any, contacts: Any, normals: Any, config: TrialConfig | None = None
+) -> np.ndarray:
+    """(n,) bool: whether each contact has a clear fingertip start on its normal line.
+
+    Parameters
+    ----------
+    mesh
+        The object (anything ``handlegrasp.load_mesh`` takes), in units of ``config.scale``.
+    contacts, normals : (n, 3) float
+        The grasp in the mesh's coordinates, outward normals.
+    config
+        The trial's settings (``scale``, radius rule, ``standoff``, ``adapt_radius``).
+
+    Notes
+    -----
+    A start is clear when the sphere centre lies at least radius + standoff from the surface
+    (exact distance to the mesh) for some gap in [standoff, standoff + 3 cm], as in the scene.
+    """
+    from envs.geometry import closest_point, winding_number
+    from envs.scene import check_grasp, load_object
+
+    config = config or TrialConfig()
+    obj = load_object(mesh)
+    c, n = check_grasp(contacts, normals)
+    s = config.scale
+    c, ext = c * s, float(np.max(obj.extents)) * s
+    radius = fingertip_radius(ext, config)
+    tries = [(radius, config.standoff)]
+    if config.adapt_radius:
+        lo = min(radius, config.radius_range[0])
+        tight = min(config.standoff, max(0.001, 2 * config.penetration_tolerance))
+        tries += [(r, config.standoff) for r in np.geomspace(radius, lo, 4)[1:]]
+        tries += [(r, tight) for r in np.geomspace(radius, lo, 4)]
+    scaled = obj.copy()
+    scaled.apply_scale(s)
+    ok = np.zeros(len(c), dtype=bool)
+    gaps = np.linspace(0.0, 0.03, 31)
+    for r, standoff in tries:
+        todo = np.flatnonzero(~ok)
+        if not len(todo):
+            break
+        centres = c[todo, None, :] + (r + standoff + gaps)[None, :, None] * n[todo, None, :]
+        flat = centres.reshape(-1, 3)
+        _, dist, _ = closest_point(scaled, flat)
+        outside = winding_number(scaled, flat) < 0.5
+        clear = (outside & (dist >= r + standoff - 1e-9)).reshape(len(todo), len(gaps))
+        ok[todo[clear.any(axis=1)]] = True
+    return ok
