@@ -57,12 +57,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--mu", type=float, default=0.5, help="friction coefficient (0.5)")
     p.add_argument("--sets", type=int, default=200,
                    help="sampling budget of every planner, in contact sets (200)")
-    p.add_argument("--timeout", type=float, default=300.0,
-                   help="seconds a trial may take before it is recorded as timed out (300)")
+    p.add_argument("--timeout", type=float, default=600.0,
+                   help="seconds a trial may take before it is recorded as timed out (600)")
     p.add_argument("--perturbation", type=float, default=0.002,
                    help="std (m) of the tangential offset of each executed contact (0.002)")
     p.add_argument("--harness", action="append", type=_harness_pair, metavar="FIELD=VALUE",
-                   help="override a TrialConfig field, e.g. --harness shake_frequency=3")
+                   help="override a TrialConfig field, e.g. --harness shake_frequency=3 "
+                   "(the bench's own defaults: coacd_timeout=120 coacd_attempts=1)")
     p.add_argument("--no-replays", action="store_true", help="do not write .rrd replays")
     p.add_argument("--gallery", type=int, default=6, metavar="N",
                    help="trials rendered to the PNG snapshot gallery (6; 0: none)")
@@ -79,7 +80,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def config_from_args(args: argparse.Namespace) -> Any:
     """A :class:`~benchmarks.runner.BenchConfig` from parsed ``bench`` arguments."""
-    from .runner import DEFAULT_CORPORA, BenchConfig
+    from .runner import DEFAULT_CORPORA, HARNESS_DEFAULTS, BenchConfig
 
     return BenchConfig(
         corpora=tuple(args.corpus or DEFAULT_CORPORA), planners=tuple(args.planner or ()),
@@ -87,7 +88,7 @@ def config_from_args(args: argparse.Namespace) -> Any:
         out=args.out,
         executor=args.executor, address=args.address, workers=args.workers,
         fingers=args.fingers, mu=args.mu, sets=args.sets, timeout=args.timeout,
-        perturbation=args.perturbation, harness=dict(args.harness or []),
+        perturbation=args.perturbation, harness={**HARNESS_DEFAULTS, **dict(args.harness or [])},
         replays=not args.no_replays, gallery=args.gallery, retry_errors=args.retry_errors,
         report_only=args.report_only,
     )

@@ -30,11 +30,17 @@ from .planners import Budget, get_planner, planner_names
 from .trial import TrialTask, prepare_pair, run_task, trial_seed
 
 __all__ = ["BenchConfig", "RunResult", "run_bench", "read_records", "append_record",
-           "make_tasks", "drop_torn_tail", "TRIALS_FILE", "RUN_FILE", "DEFAULT_CORPORA"]
+           "make_tasks", "drop_torn_tail", "HARNESS_DEFAULTS", "TRIALS_FILE", "RUN_FILE",
+           "DEFAULT_CORPORA"]
 
 TRIALS_FILE = "trials.jsonl"
 RUN_FILE = "run.json"
 DEFAULT_CORPORA = ("synthetic", "ycb")
+#: harness settings of every bench unless overridden (``--harness``): one CoACD attempt of at
+#: most 2 minutes. The harness decomposes again, more finely, inside a trial whose fingertips
+#: the hulls block; its defaults (2 attempts of 5 minutes) on a mesh CoACD cannot finish (YCB's
+#: mug, pitcher, apple here) would outlast the trial's time limit every time, never cached.
+HARNESS_DEFAULTS: dict[str, Any] = {"coacd_timeout": 120.0, "coacd_attempts": 1}
 #: settings that change a trial's outcome: a resumed run must use the same ones
 IDENTITY = ("seed", "fingers", "mu", "sets", "edges", "perturbation", "harness")
 
@@ -65,12 +71,12 @@ class BenchConfig:
     sets: int = 200
     edges: int = 8
     perturbation: float = 0.002
-    timeout: float = 300.0
+    timeout: float = 600.0
     replays: bool = True
     gallery: int = 6
     retry_errors: bool = False
     report_only: bool = False  # write the report from the trials already done, run nothing
-    harness: dict[str, Any] = field(default_factory=dict)
+    harness: dict[str, Any] = field(default_factory=lambda: dict(HARNESS_DEFAULTS))
 
     def __post_init__(self) -> None:
         if self.trials < 1:
