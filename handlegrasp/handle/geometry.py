@@ -11,8 +11,13 @@ criterion directly, from the same codes and so just as invariant to pose and sca
     is a blade, shaft or tang: the other part wins the pair.
 
 Curved parts are never vetoed (a mug's handle is thin beside its body and is still the handle),
-and the grip must be elongated (a spoon's bowl or a pan's body is thick but no grip). On the 12
-training templates the rule agrees with every human label it fires on.
+and the grip must be elongated (a spoon's bowl or a pan's body is thick but no grip).
+
+The same criterion covers plates: a flat part (thickness under ``FLAT_RATIO`` of its width: a
+pan's body, a mirror's disk, a saw's or a spatula's blade) loses to a STRAIGHT grip beside it
+(roundness at least ``FLAT_GRIP_ROUNDNESS``: a pan's handle is an oval bar). The 12 templates
+teach the opposite only with a curved part (the pocket watch's ring), which this never involves.
+On the 12 training templates both rules agree with every human label they fire on.
 """
 
 from __future__ import annotations
@@ -24,6 +29,8 @@ __all__ = [
     "GRIP_ELONGATION",
     "GRIP_ROUNDNESS",
     "STRAIGHT_BEND",
+    "FLAT_RATIO",
+    "FLAT_GRIP_ROUNDNESS",
     "part_dimensions",
     "thin_part_veto",
 ]
@@ -37,6 +44,8 @@ THIN_RATIO = 0.3
 GRIP_ELONGATION = 2.0  # a grip is at least twice as long as it is wide
 GRIP_ROUNDNESS = 0.6  # ... and at least 0.6 as thick as it is wide (a hand closes around it)
 STRAIGHT_BEND = 0.5  # |bend| (radians, the code's dimensionless bending) below this is straight
+FLAT_RATIO = 0.3  # thickness under 0.3 of the width: a plate, disk or blade
+FLAT_GRIP_ROUNDNESS = 0.5  # an oval bar still fills the hand beside a plate
 
 _SIZES = slice(2, 5)  # a1/s, a2/s, a3/s in the part code
 _BEND = 7
@@ -66,8 +75,9 @@ def thin_part_veto(codes: np.ndarray) -> np.ndarray:
     Returns
     -------
     (S, S) bool
-        ``V[a, b]`` is True where part a is a blade or shaft beside grip b, so b wins the
-        pair. Never True for both orders of a pair; the diagonal is False.
+        ``V[a, b]`` is True where part a is a blade, shaft or plate beside grip b, so b wins
+        the pair. Never True for both orders of a pair (a grip or bar is neither thinner than
+        what it beats nor flat); the diagonal is False.
     """
     c = np.asarray(codes, dtype=float)
     dims = part_dimensions(c)
@@ -77,6 +87,8 @@ def thin_part_veto(codes: np.ndarray) -> np.ndarray:
     straight = np.abs(c[:, _BEND]) < STRAIGHT_BEND
     grip = (elongation >= GRIP_ELONGATION) & (roundness >= GRIP_ROUNDNESS)
     thinner = thickness[:, None] < THIN_RATIO * thickness[None, :]
-    veto = straight[:, None] & grip[None, :] & thinner
+    flat = roundness < FLAT_RATIO
+    bar = straight & (elongation >= GRIP_ELONGATION) & (roundness >= FLAT_GRIP_ROUNDNESS)
+    veto = (straight[:, None] & grip[None, :] & thinner) | (flat[:, None] & bar[None, :])
     np.fill_diagonal(veto, False)
     return veto
