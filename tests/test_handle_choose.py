@@ -129,5 +129,5 @@ def test_a_plate_beside_a_straight_bar_loses_but_not_beside_a_ring() -> None:
     pan = code((1.0, 1.0, 0.18), shape=(0.3, 1.0))  # a flat disk
     bar = code((0.09, 0.14, 0.86), shape=(0.4, 0.4))  # an oval straight handle (roundness 0.64)
     ring = code((0.05, 0.05, 0.55), bend=2.2)  # a pocket watch's bow: curved
-    assert thin_part_veto(np.stack([pan, bar])).tolist() == [[True, False], [False, False]]
+    assert thin_part_veto(np.stack([pan, bar])).tolist() == [[False, True], [False, False]]
     assert not thin_part_veto(np.stack([pan, ring])).any()
