@@ -81,9 +81,10 @@ def objects(quick: bool = False) -> list[tuple[str, Callable[[], tuple], dict]]:
 def time_trials(mesh, contacts, normals, config, trials: int) -> dict:  # noqa: ANN001
     """Decompose once, then time ``trials`` trials (seeds 0..trials-1)."""
     import envs
+    from envs.decompose import decompose
 
     t0 = time.perf_counter()
-    dec = envs.decompose(mesh, config)
+    dec = decompose(mesh, config)
     decompose_s = time.perf_counter() - t0
     walls, cpus, results = [], [], []
     for seed in range(trials):

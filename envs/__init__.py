@@ -4,6 +4,9 @@ lift-and-shake trial that proves a grasp in physics (DESIGN §4).
 ``import envs`` is cheap: every public name is imported from its module on first use (MuJoCo,
 dm_control and rerun are loaded only when a scene, an environment or a replay is made).
 
+``envs.decompose`` is the decomposition module (a submodule binds its own name on the package,
+so the name cannot also be its function): call ``envs.decompose.decompose(mesh, config)``.
+
 Main entry points::
 
     envs.run_trial(mesh_or_path, contacts, normals, *, mu=0.5, seed=0, config=None, rrd=None)
@@ -19,7 +22,7 @@ from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:  # pragma: no cover
     from envs.config import Phases, TrialConfig
-    from envs.decompose import Decomposition, cache_dir, decompose
+    from envs.decompose import Decomposition, cache_dir
     from envs.env import GraspEnv
     from envs.geometry import closest_point, signed_distance, surface_normals, winding_number
     from envs.reach import fingertip_radius, reachable
@@ -38,7 +41,6 @@ _WHERE = {
     "Scene": "envs.scene",
     "build_scene": "envs.scene",
     "check_grasp": "envs.scene",
-    "decompose": "envs.decompose",
     "Decomposition": "envs.decompose",
     "cache_dir": "envs.decompose",
     "open_replay": "envs.replay",
@@ -62,7 +64,6 @@ __all__ = [
     "Scene",
     "build_scene",
     "check_grasp",
-    "decompose",
     "Decomposition",
     "cache_dir",
     "open_replay",
@@ -76,7 +77,13 @@ __all__ = [
 ]
 
 
+_SUBMODULES = ("config", "decompose", "env", "examples", "geometry", "hand", "reach", "replay",
+               "scene", "trial")
+
+
 def __getattr__(name: str) -> Any:
+    if name in _SUBMODULES:
+        return importlib.import_module(f"envs.{name}")
     module = _WHERE.get(name)
     if module is None:
         raise AttributeError(f"module 'envs' has no attribute {name!r}")

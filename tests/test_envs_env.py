@@ -147,3 +147,17 @@ def test_star_import_is_clean() -> None:
     namespace: dict = {}
     exec("from envs import *", namespace)  # noqa: S102
     assert set(envs.__all__) <= set(namespace)
+    assert callable(namespace["run_trial"]) and callable(namespace["GraspEnv"])
+
+
+def test_decompose_is_the_module_whatever_was_imported_first() -> None:
+    import subprocess
+    import sys
+
+    for first in ("envs.scene", "envs.reach", "envs.config"):
+        code = (f"import {first}, envs, types; "
+                "print(isinstance(envs.decompose, types.ModuleType), "
+                "callable(envs.decompose.decompose))")
+        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                             check=True)
+        assert out.stdout.split() == ["True", "True"], first
