@@ -45,11 +45,11 @@ def snapshot_trial(task: Any, record: dict[str, Any], path: Path) -> Path | None
     normals = np.asarray(record.get("executed_normals") or record["normals"], dtype=float)
     env = envs.GraspEnv(task.obj.mesh(), contacts, normals, mu=task.mu, config=config)
     ts = env.reset()
-    policy = ScriptedPolicy(env.scene.finger_targets, config, task.seed)
+    policy = ScriptedPolicy.from_env(env, task.seed)
     dt = config.steps_per_control * config.timestep
     stop = config.phases.lift[1]
     while not ts.last() and env.time < stop and not env.unstable:
-        ts = env.step(policy(env.time + dt))
+        ts = env.step(policy(env.time + dt, env))
     return envs.snapshot(env, path)
 
 
