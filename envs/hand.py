@@ -185,11 +185,18 @@ def clearances(
     planes = np.concatenate(eqs)
     starts = np.r_[0, np.cumsum([len(e) for e in eqs])[:-1]]
     gaps = standoff + np.linspace(0.0, search, samples)  # (S,)
-    # centres (n, S, 3)
-    centres = contacts[:, None, :] + (radii + gaps[None, :])[:, :, None] * normals[:, None, :]
-    signed = centres @ planes[:, :3].T + planes[:, 3]  # (n, S, P)
-    per_hull = np.maximum.reduceat(signed, starts, axis=2)  # (n, S, H)
-    clear = (per_hull >= radii[:, :, None] + standoff - 1e-9).all(axis=2)  # (n, S)
-    first = np.argmax(clear, axis=1)
-    ok = clear[np.arange(len(contacts)), first]
-    return np.where(ok, gaps[first], standoff), ok
+    out = np.full(len(contacts), standoff)
+    ok = np.zeros(len(contacts), dtype=bool)
+    for chunk in np.array_split(gaps, max(1, samples // 8)):  # nearest gaps first; stop early
+        todo = np.flatnonzero(~ok)
+        if not len(todo):
+            break
+        r = radii[todo]
+        centres = contacts[todo, None, :] + (r + chunk[None, :])[:, :, None] * normals[todo, None]
+        signed = centres @ planes[:, :3].T + planes[:, 3]  # (m, s, P)
+        per_hull = np.maximum.reduceat(signed, starts, axis=2)  # (m, s, H)
+        clear = (per_hull >= r[:, :, None] + standoff - 1e-9).all(axis=2)  # (m, s)
+        hit = clear.any(axis=1)
+        out[todo[hit]] = chunk[np.argmax(clear[hit], axis=1)]
+        ok[todo[hit]] = True
+    return out, ok

@@ -215,7 +215,7 @@ def build_scene(
     target = root.worldbody.add("body", name="target", mocap=True, pos=centre)
     target.add("site", name="target", size=[radius * 0.3], rgba=[0.2, 0.8, 0.2, 0.5])
 
-    obj = _object_model(hulls, mass, com, inertia, mu, config)
+    obj = _object_model(hulls, dec.faces, mass, com, inertia, mu, config)
     obj_frame = root.attach(obj)
     obj_frame.add("freejoint", name="object_free")
     hand = FingertipHand(spec)
@@ -283,7 +283,18 @@ def _homogeneous(linear: np.ndarray) -> np.ndarray:
     return t
 
 
-def _object_model(hulls, mass, com, inertia, mu, config):  # noqa: ANN001, ANN202
+def _stl(vertices: np.ndarray, faces: np.ndarray) -> bytes:
+    """Binary STL of one hull (its faces, or its convex hull's when it has none)."""
+    if len(faces) == 0:
+        from scipy.spatial import ConvexHull
+
+        faces = ConvexHull(vertices).simplices
+    rec = np.zeros(len(faces), dtype=[("n", "<f4", 3), ("v", "<f4", (3, 3)), ("a", "<u2")])
+    rec["v"] = vertices[np.asarray(faces)]
+    return bytes(80) + np.uint32(len(faces)).tobytes() + rec.tobytes()
+
+
+def _object_model(hulls, faces, mass, com, inertia, mu, config):  # noqa: ANN001, ANN202
     from dm_control import mjcf
 
     obj = mjcf.RootElement(model="object")
@@ -294,9 +305,11 @@ def _object_model(hulls, mass, com, inertia, mu, config):  # noqa: ANN001, ANN20
                      inertia[0, 1], inertia[0, 2], inertia[1, 2]],
     )
     condim = 4 if config.rolling_friction == 0 else 6
-    for i, v in enumerate(hulls):
+    for i, (v, f) in enumerate(zip(hulls, faces, strict=True)):
+        # binary STL: MuJoCo reads it directly (PyMJCF would print every vertex as text)
         obj.asset.add(
-            "mesh", name=f"hull_{i}", vertex=v.ravel(), maxhullvert=config.max_hull_vertices
+            "mesh", name=f"hull_{i}", file=mjcf.Asset(_stl(v, f), ".stl"),
+            maxhullvert=config.max_hull_vertices,
         )
         body.add(
             "geom", name=f"hull_{i}", type="mesh", mesh=f"hull_{i}",
@@ -310,20 +323,43 @@ def _object_model(hulls, mass, com, inertia, mu, config):  # noqa: ANN001, ANN20
 def _mass_properties(
     world: trimesh.Trimesh, hulls: tuple[np.ndarray, ...], config: TrialConfig
 ) -> tuple[float, np.ndarray, np.ndarray]:
-    """Mass (kg), centre of mass (3,) and inertia about it (3, 3) of the object."""
-    if world.is_watertight and world.volume > 1e-12:
-        m = world
+    """Mass (kg), centre of mass (3,) and inertia about it (3, 3) of the object: of the mesh
+    when it is watertight, else of its hulls (overlaps counted twice)."""
+    if world.is_watertight and abs(world.volume) > 1e-12:
+        sign = 1.0 if world.volume > 0 else -1.0  # trimesh's integrals follow the winding
+        volume = abs(float(world.volume))
+        com = np.asarray(world.center_mass, float)
+        unit = sign * np.asarray(world.moment_inertia, float)  # density 1, about the COM
     else:
-        m = trimesh.util.concatenate([trimesh.convex.convex_hull(v) for v in hulls])
-    volume = abs(float(m.volume))
+        volume, com, unit = _hull_integrals(hulls)
     if volume <= 1e-15:
         raise TrialError("the object has no volume; cannot give it a mass")
     density = config.density if config.mass is None else config.mass / volume
     mass = density * volume
-    com = np.asarray(m.center_mass, float)
-    inertia = np.asarray(m.moment_inertia, float) * density  # trimesh: density 1, about the COM
-    if world.volume < 0:
-        inertia = -inertia
+    inertia = unit * density
     # keep it a valid inertia for MuJoCo (tiny isotropic floor)
     inertia = inertia + np.eye(3) * 1e-9 * mass
     return mass, com, inertia
+
+
+def _hull_integrals(hulls: tuple[np.ndarray, ...]) -> tuple[float, np.ndarray, np.ndarray]:
+    """Volume, centroid (3,) and inertia about it at density 1 (3, 3) of a union of convex hulls,
+    from the tetrahedra joining each hull's facets to its centroid (no orientation needed)."""
+    from scipy.spatial import ConvexHull
+
+    tets = []
+    for v in hulls:
+        tri = v[ConvexHull(v).simplices]  # (m, 3, 3)
+        apex = np.broadcast_to(v.mean(axis=0), (len(tri), 1, 3))
+        tets.append(np.concatenate([tri, apex], axis=1))  # (m, 4, 3)
+    t = np.concatenate(tets)
+    vol = np.abs(np.linalg.det(t[:, 1:] - t[:, :1])) / 6.0  # (T,)
+    volume = float(vol.sum())
+    com = (vol[:, None] * t.mean(axis=1)).sum(axis=0) / volume
+    t = t - com
+    s = t.sum(axis=1)  # (T, 3)
+    second = (vol[:, None, None] / 20.0) * (
+        np.einsum("tki,tkj->tij", t, t) + np.einsum("ti,tj->tij", s, s)
+    )
+    moment = second.sum(axis=0)  # integral of x x^T about the centroid
+    return volume, com, np.trace(moment) * np.eye(3) - moment

@@ -146,3 +146,16 @@ def test_hulls_that_fill_a_gap_of_the_mesh_are_refined(tmp_path) -> None:
     assert env.scene.meta["coacd_threshold"] < COARSE_THRESHOLD
     env.reset()
     assert (env.penetrations() == 0).all()
+
+
+def test_hull_mass_properties_match_the_mesh() -> None:
+    import trimesh
+
+    from envs.scene import _hull_integrals
+
+    box = trimesh.creation.box(extents=(0.06, 0.06, 0.12))
+    box.apply_translation([0.1, 0.0, 0.0])
+    volume, com, inertia = _hull_integrals((np.asarray(box.vertices),))
+    assert volume == pytest.approx(box.volume, rel=1e-9)
+    np.testing.assert_allclose(com, box.center_mass, atol=1e-12)
+    np.testing.assert_allclose(inertia, box.moment_inertia, rtol=1e-9, atol=1e-15)
