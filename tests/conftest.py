@@ -9,7 +9,8 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[1]
 SHARED = REPO.parent / "shared"
-PSB_SEG = SHARED / "data" / "psb-seg"
+# $HANDLEGRASP_PSB_SEG points at the data from a checkout that does not sit beside ../shared
+PSB_SEG = Path(os.environ.get("HANDLEGRASP_PSB_SEG", SHARED / "data" / "psb-seg"))
 
 os.environ.setdefault("MUJOCO_GL", "osmesa")
 os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
