@@ -105,7 +105,8 @@ def seed_rows(per_object: int) -> list[dict]:
     sub = train[::RECOVERED_EVERY]
     x1, y1 = pairs(object_codes(train, "ideal"), [s.handle for s in train])
     x2, y2 = pairs(object_codes(sub, "recovered"), [s.handle for s in sub])
-    x, y = np.concatenate([x1, x2]), np.concatenate([y1, y2])
+    x3, y3 = pairs(object_codes(sub, "segmented"))
+    x, y = np.concatenate([x1, x2, x3]), np.concatenate([y1, y2, y3])
     novel, segmented = novel_specs(per_object), _SEGMENTED
     rows = []
     for seed in SEEDS:

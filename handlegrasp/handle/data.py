@@ -1,10 +1,13 @@
 """Training data for HandleNet: part codes of synthetic objects, as ordered pairs.
 
-Two sources of codes:
+Three sources of codes:
 
 - ``"ideal"``: from the superquadric parameters the object was built from;
 - ``"recovered"``: from superquadrics *fitted* to points sampled on each part's true faces of the
-  welded mesh (what the network meets at run time, where parts come from fitting).
+  welded mesh;
+- ``"segmented"``: the pipeline's own parts (:func:`~handlegrasp.handle.find.find_handle`:
+  segmentation, then fitting), each labelled by the true part holding most of its area: what
+  the network meets at run time.
 """
 
 from __future__ import annotations
@@ -17,9 +20,10 @@ from handlegrasp.errors import FitError, InputError, choices
 from handlegrasp.handle.find import FIT_POINTS
 from handlegrasp.synth.objects import SynthObject, SynthSpec
 
-__all__ = ["SOURCES", "FIT_POINTS", "ideal_codes", "recovered_codes", "object_codes", "pairs"]
+__all__ = ["SOURCES", "FIT_POINTS", "ideal_codes", "recovered_codes", "segmented_codes",
+           "object_codes", "pairs"]
 
-SOURCES = ("ideal", "recovered")
+SOURCES = ("ideal", "recovered", "segmented")
 
 
 def _part_codes(superquadrics: Sequence) -> np.ndarray:
@@ -54,13 +58,34 @@ def recovered_codes(obj: SynthObject, seed: int = 0, n_points: int = FIT_POINTS)
     return _part_codes(fitted)
 
 
+def segmented_codes(obj: SynthObject, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """The pipeline's parts of a synthetic object and which of them are its handle.
+
+    Returns
+    -------
+    codes : (K, 8) float
+        Codes of the candidate segments (fitted, not tiny), as the tournament sees them.
+    handle : (K,) bool
+        Segments whose area lies mostly on the labelled handle.
+    """
+    from handlegrasp.handle.find import find_handle
+
+    found = find_handle(obj.mesh, seed=seed)
+    area = found.unit.area_faces
+    truth = [int(np.argmax(np.bincount(obj.face_labels[f], weights=area[f],
+                                       minlength=len(obj.params)))) for f in found.part_faces]
+    cands = found.candidates
+    return found.codes[cands], np.array([truth[i] == obj.handle for i in cands])
+
+
 def object_codes(
     items: Sequence[SynthSpec | SynthObject], source: str = "ideal", seed: int = 0
 ) -> list[np.ndarray | None]:
     """Codes of many objects: a list of (S, 8) arrays, in order.
 
-    ``"recovered"`` welds specs on the fly; an object with a part that cannot be fitted gets
-    None (and is left out of :func:`pairs` and of the accuracy).
+    ``"recovered"`` and ``"segmented"`` weld specs on the fly; an object with a part that
+    cannot be fitted gets None (and is left out of :func:`pairs` and of the accuracy).
+    ``"segmented"`` gives ``(codes, handle mask)`` pairs (:func:`segmented_codes`).
     """
     if source == "ideal":
         return [ideal_codes(item) for item in items]
@@ -73,16 +98,25 @@ def object_codes(
             except FitError:
                 out.append(None)
         return out
+    if source == "segmented":
+        return [segmented_codes(item.build() if isinstance(item, SynthSpec) else item, seed)
+                for item in items]
     raise InputError(f"unknown code source {source!r}; valid: {choices(SOURCES)}")
 
 
 def pairs(
-    codes: Sequence[np.ndarray | None], handles: Sequence[int]
+    codes: Sequence, handles: Sequence[int] | None = None
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Both orders of every two-part object as network inputs and targets.
+    """Both orders of every (handle part, other part) pair as network inputs and targets.
 
-    For objects with more than two parts, every (handle, other) pair is used; None codes
-    (objects that could not be fitted) are skipped.
+    Parameters
+    ----------
+    codes
+        Per object: an (S, 8) array (then ``handles`` gives its handle index), a
+        ``(codes, handle mask)`` pair from :func:`segmented_codes` (every handle segment is
+        paired with every other segment), or None (skipped: could not be fitted).
+    handles
+        Handle index per object, for plain arrays.
 
     Returns
     -------
@@ -91,12 +125,15 @@ def pairs(
         1 where the first part of the pair is the handle.
     """
     xs, ys = [], []
-    for c, h in zip(codes, handles, strict=True):
-        if c is None:
+    for k, item in enumerate(codes):
+        if item is None:
             continue
-        for other in range(len(c)):
-            if other == h:
-                continue
-            xs += [np.concatenate([c[h], c[other]]), np.concatenate([c[other], c[h]])]
-            ys += [1.0, 0.0]
-    return np.asarray(xs, dtype=np.float64), np.asarray(ys, dtype=np.float64)
+        if isinstance(item, tuple):
+            c, mask = item
+        else:
+            c, mask = item, np.arange(len(item)) == handles[k]
+        for h in np.flatnonzero(mask):
+            for other in np.flatnonzero(~mask):
+                xs += [np.concatenate([c[h], c[other]]), np.concatenate([c[other], c[h]])]
+                ys += [1.0, 0.0]
+    return np.asarray(xs, dtype=np.float64).reshape(-1, 16), np.asarray(ys, dtype=np.float64)

@@ -35,9 +35,9 @@ EPOCHS = 3000
 LEARNING_RATE = 0.02
 WEIGHT_DECAY = 3e-3  # small weights: tanh units that do not saturate, steadier on novel shapes
 DATA_SEED = 0  # the seed of the synthetic objects (the network's seed is train's `seed`)
-# Fitted ("recovered") codes come from every RECOVERED_EVERY-th training variation of each
-# template: fitting costs about 0.3 s per object, and a third of the 432 keeps `handlegrasp
-# train` well under 2 minutes while every template still shows 12 fitted variations.
+# Fitted ("recovered") and segmented codes come from every RECOVERED_EVERY-th training variation
+# of each template: fitting and segmenting cost a few tenths of a second per object, and a third
+# of the 432 keeps `handlegrasp train` under 2 minutes while every template still shows 12.
 RECOVERED_EVERY = 3
 DEFAULT_OUT = "handlenet.npz"
 
@@ -74,12 +74,20 @@ def fit_network(x: np.ndarray, y: np.ndarray, seed: int = 0, epochs: int = EPOCH
     return from_torch(module, mean, scale)
 
 
-def accuracy(
-    net: HandleNet, codes: Sequence[np.ndarray | None], handles: Sequence[int]
-) -> float:
-    """Share of objects whose chosen handle is the labelled one (None codes left out)."""
-    hits = [choose_handle(c, net)[0] == h for c, h in zip(codes, handles, strict=True)
-            if c is not None]
+def accuracy(net: HandleNet, codes: Sequence, handles: Sequence[int]) -> float:
+    """Share of objects whose chosen part is the labelled handle (None codes left out).
+
+    ``codes`` items as in :func:`~handlegrasp.handle.data.pairs`: arrays (judged against
+    ``handles``) or ``(codes, handle mask)`` pairs (right when the chosen segment is a handle one).
+    """
+    hits = []
+    for c, h in zip(codes, handles, strict=True):
+        if c is None:
+            continue
+        if isinstance(c, tuple):
+            hits.append(bool(c[1][choose_handle(c[0], net)[0]]) if len(c[0]) else False)
+        else:
+            hits.append(choose_handle(c, net)[0] == h)
     return float(np.mean(hits)) if hits else float("nan")
 
 
@@ -102,7 +110,8 @@ def train(
     epochs
         Full-batch training steps.
     sources
-        Which codes to train on: ``"ideal"`` and/or ``"recovered"`` (fitted parts).
+        Which codes to train on: any of ``"ideal"``, ``"recovered"`` (fitted true parts) and
+        ``"segmented"`` (the pipeline's own segments, fitted).
 
     Returns
     -------
@@ -117,7 +126,8 @@ def train(
         raise InputError(f"sources must be a non-empty subset of {choices(SOURCES)}, got {sources}")
     start, cpu_start = time.perf_counter(), time.process_time()
     train_specs = specs("train", DATA_SEED)
-    subsets = {"ideal": train_specs, "recovered": train_specs[::RECOVERED_EVERY]}
+    subset = train_specs[::RECOVERED_EVERY]
+    subsets = {"ideal": train_specs, "recovered": subset, "segmented": subset}
     codes = {s: object_codes(subsets[s], s, DATA_SEED) for s in sources}
     labels = {s: [spec.handle for spec in subsets[s]] for s in sources}
     xs, ys = zip(*(pairs(codes[s], labels[s]) for s in sources), strict=True)
