@@ -7,7 +7,7 @@ import pytest
 
 from handlegrasp.errors import InputError
 from handlegrasp.handle import choose_handle, load_weights, train
-from handlegrasp.handle.data import ideal_codes, pairs, recovered_codes
+from handlegrasp.handle.data import ideal_codes, pairs, recovered_codes, segmented_codes
 from handlegrasp.handle.train import accuracy, fit_network
 from handlegrasp.synth import make_object, random_pose, specs, template_spec, transformed
 from handlegrasp.synth.novel import novel_spec
@@ -74,3 +74,12 @@ def test_recovered_codes_are_close_to_ideal_codes_for_a_simple_object() -> None:
         np.abs(ideal_codes(obj))[:, 2:5].max(axis=1),
         atol=0.1,
     )
+
+
+def test_segmented_codes_label_the_pipeline_segments() -> None:
+    obj = make_object("mug", 44)
+    codes, mask = segmented_codes(obj)
+    assert codes.shape == (len(mask), 8) and mask.any() and not mask.all()
+    x, y = pairs([(codes, mask)])
+    assert len(x) == 2 * mask.sum() * (~mask).sum() and y.tolist()[:2] == [1.0, 0.0]
+    assert accuracy(load_weights(), [(codes, mask)], [obj.handle]) == 1.0
