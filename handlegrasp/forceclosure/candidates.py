@@ -32,6 +32,8 @@ Python loop over candidates):
 
 Candidates go through in chunks of ``CHUNK`` (arrays that stay in cache; no Python loop over
 single candidates), and facets proved by one chunk's walks reject later candidates upfront.
+Before any walk, the batched fast path (:mod:`.fastpath`) tries the bases that certified
+earlier candidates on the whole chunk at once; only what it leaves goes to the walk.
 """
 
 from __future__ import annotations
@@ -39,10 +41,11 @@ from __future__ import annotations
 import numpy as np
 
 from .cones import check_contacts, check_edges, check_mu
-from .sufficient import FARKAS_TOL, certify, gamma_weights, target_basis
+from .fastpath import BasisPool, fast_certify, seed_bases, small_matmul
+from .sufficient import FARKAS_TOL, certify, gamma_weights
 from .wrenches import edge_wrench_columns, reference
 
-__all__ = ["closing_candidates", "MAX_PIVOTS", "SEEDS", "CHUNK", "MAX_POOL"]
+__all__ = ["closing_candidates", "MAX_PIVOTS", "SEEDS", "CHUNK", "FIRST_CHUNK", "MAX_POOL"]
 
 #: pivots per candidate before its walk gives up (measured: walks of the benchmark's grasps
 #: end in a median of a few pivots; the cap only bounds degenerate cycling).
@@ -54,31 +57,18 @@ SEEDS = 24
 #: candidates processed together (arrays that stay in cache).
 CHUNK = 4096
 
+#: size of the first chunk, whose walks supply the fast path's bases for the later ones.
+FIRST_CHUNK = 512
+
 #: most facets of ``pos(W')`` kept for exact rejection of later chunks' candidates.
 MAX_POOL = 48
 
 #: a coefficient counts as non-negative (target reached) above ``-_REACH_TOL * max|beta|``.
 _REACH_TOL = 1e-12
 
-#: a trial wrench is refuted by a facet y when y . gamma < -_SCORE_TOL (unit-size wrenches).
-_SCORE_TOL = 1e-10
-
-
-def _seed_bases(wp: np.ndarray, targets: np.ndarray) -> tuple[list[np.ndarray], list[np.ndarray]]:
-    """NNLS bases (column indices into ``wp``) and Farkas directions for a few targets."""
-    bases, farkas = [], []
-    for d in targets:
-        basis, y = target_basis(wp, d)
-        if basis is not None:
-            bases.append(basis)
-        elif y is not None and np.max(y @ wp) <= FARKAS_TOL:
-            farkas.append(y)
-    if not bases:  # a fallback basis: six columns chosen by pivoted QR
-        from scipy.linalg import qr
-
-        _, _, piv = qr(wp / np.linalg.norm(wp, axis=0), pivoting=True, mode="economic")
-        bases.append(np.sort(piv[:6]))
-    return bases, farkas
+#: a trial wrench is refuted by a facet y when y . gamma < -_SCORE_TOL (unit-size wrenches;
+#: float32 scores, so well above their round-off).
+_SCORE_TOL = 1e-5
 
 
 def closing_candidates(points: object, normals: object, cand_points: object,
@@ -124,45 +114,59 @@ def closing_candidates(points: object, normals: object, cand_points: object,
     count = min(SEEDS, max(4, k // 64), k)  # NNLS costs ~0.1 ms: fewer for small batches
     picks = np.sort(np.random.default_rng(0).choice(k, size=count, replace=False))
     seed_targets = -edge_wrench_columns(cp[picks], cn[picks], mu, edges, c, length).mean(axis=2)
-    bases, farkas = _seed_bases(wp, seed_targets)
+    bases, farkas = seed_bases(wp, seed_targets)
     seed_idx = np.asarray(bases)  # (S, 6)
     seed_inv = np.linalg.inv(wp.T[seed_idx].transpose(0, 2, 1))  # (S, 6, 6)
     pool = np.asarray(farkas).reshape(-1, 6)
-    # 2-4 chunk by chunk (cache-sized arrays); facets found by one chunk's walks refute
+    fast = BasisPool(wp)  # bases that certified candidates: the fast path's (fastpath.py)
+    fast.add(seed_idx)
+    weights = gamma_weights(edges)
+    # chunk by chunk (cache-sized arrays): the fast path with the bases of earlier chunks'
+    # certificates first, the walk for the rest; facets found by one chunk's walks refute
     # candidates of the next ones before they walk
-    for lo in range(0, k, CHUNK):
-        sl = slice(lo, min(lo + CHUNK, k))
-        result[sl], found = _chunk(wp, cp[sl], cn[sl], mu, edges, c, length, seed_idx,
-                                   seed_inv, pool, max_pivots)
+    lo = 0
+    while lo < k:
+        sl = slice(lo, min(lo + (FIRST_CHUNK if lo == 0 else CHUNK), k))
+        lo = sl.stop
+        cw = edge_wrench_columns(cp[sl], cn[sl], mu, edges, c, length)  # (c, 6, e)
+        _, mats, inv = fast.top()
+        done = fast_certify(cw, weights, mats, inv)
+        rest = np.flatnonzero(~done)
+        ok, found, used = _chunk(wp, cw[rest], weights, seed_idx, seed_inv, pool, max_pivots)
+        done[rest] = ok
+        result[sl] = done
+        fast.add(used)
         if len(found) and len(pool) < MAX_POOL:
             pool = np.vstack([pool, found[: MAX_POOL - len(pool)]])
     return result
 
 
-def _chunk(wp: np.ndarray, cp: np.ndarray, cn: np.ndarray, mu: float, edges: int,
-           c: np.ndarray, length: float, seed_idx: np.ndarray, seed_inv: np.ndarray,
-           pool: np.ndarray, max_pivots: int) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`closing_candidates` on one chunk: (k,) bool and the new facets its walks proved.
+def _chunk(wp: np.ndarray, cw: np.ndarray, weights: np.ndarray, seed_idx: np.ndarray,
+           seed_inv: np.ndarray, pool: np.ndarray, max_pivots: int,
+           ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The walk on one chunk's edge wrenches ``cw`` (k, 6, e): (k,) bool, the new facets its
+    walks proved (f, 6) and the bases (r, 6) int that certified candidates.
 
     Trial wrenches are never stored for all trials at once: trial ``s`` of candidate ``i`` is
     ``cw[i] @ weights[:, s]``, formed when the walk targets it or a facet scores it.
     """
-    k = len(cp)
+    k, _, edges = cw.shape
     result = np.zeros(k, dtype=bool)
-    cw = edge_wrench_columns(cp, cn, mu, edges, c, length)  # (k, 6, e)
+    used = np.zeros((0, 6), dtype=int)
+    if k == 0:
+        return result, np.zeros((0, 6)), used
     alive = np.ones(k, dtype=bool)
     if len(pool):  # exact rejections: every edge wrench on the far side of a facet
-        side = (cw.transpose(0, 2, 1).reshape(-1, 6) @ pool.T).reshape(k, edges, -1)
+        side = small_matmul(cw.transpose(0, 2, 1).reshape(-1, 6), pool.T).reshape(k, edges, -1)
         alive &= ~np.any(np.max(side, axis=1) <= FARKAS_TOL, axis=1)
     idx = np.flatnonzero(alive)
     if idx.size == 0:
-        return result, np.zeros((0, 6))
+        return result, np.zeros((0, 6)), used
     cwa = cw[idx]  # (a, 6, e)
     target = -cwa.mean(axis=2)  # (a, 6): minus the axis wrench
     beta = (seed_inv.reshape(-1, 6) @ target.T).reshape(len(seed_idx), 6, -1)  # (S, 6, a)
     worst = (np.min(beta, axis=1) / np.max(np.abs(beta), axis=1)).T  # (a, S)
     start = np.argmax(worst, axis=1)
-    weights = gamma_weights(edges)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # see `sane` there
         reached, basis_idx, inverse, trial, found = _walk(wp, cwa, weights, seed_idx[start],
                                                           seed_inv[start], pool, max_pivots)
@@ -174,7 +178,8 @@ def _chunk(wp: np.ndarray, cp: np.ndarray, cn: np.ndarray, mu: float, edges: int
         if retry.size:
             ok[retry] = certify(basis[retry], cwa[reached[retry]] @ weights, inverse[retry])
         result[idx[reached]] = ok
-    return result, found
+        used = basis_idx[ok]
+    return result, found, used
 
 
 def _walk(wp: np.ndarray, cw: np.ndarray, weights: np.ndarray, bidx: np.ndarray,
@@ -222,10 +227,16 @@ def _walk(wp: np.ndarray, cw: np.ndarray, weights: np.ndarray, bidx: np.ndarray,
     lam = np.ones((a, 6))
     bidx = bidx.copy()
     binv = binv.copy()
-    score = np.full((a, g), np.inf)
-    for lo in range(0, len(pool), 8):  # (a, g): min over the pool of y . gamma_s, 8 at a time
-        side = np.einsum("qj,aje->aqe", pool[lo:lo + 8], cw) @ weights  # (a, q, g)
-        np.minimum(score, np.min(side, axis=1), out=score)
+    # (a, g): min over the pool of y . gamma_s, in float32 (4x less memory traffic than
+    # float64; scores only steer and prune walks, _SCORE_TOL covers their round-off)
+    score = np.full((a, g), np.inf, dtype=np.float32)
+    if len(pool):
+        side = small_matmul(cw.transpose(0, 2, 1).reshape(-1, 6), pool.T)  # (a*e, q)
+        side = side.astype(np.float32).reshape(a, -1, len(pool)).transpose(2, 0, 1).copy()
+        w32 = weights.astype(np.float32)
+        for lo in range(0, len(pool), 8):  # 8 facets at a time: (8, a, g) stays small
+            part = small_matmul(side[lo:lo + 8].reshape(-1, side.shape[2]), w32)
+            np.minimum(score, np.min(part.reshape(-1, a, g), axis=0), out=score)
     cur = np.argmax(score, axis=1)
     alive = score[np.arange(a), cur] >= -_SCORE_TOL
     # cw and score stay whole (indexed by cid); only the small per-walk state is compacted
