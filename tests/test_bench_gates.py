@@ -20,6 +20,8 @@ def test_gate_file_is_valid_and_gates_both_planners() -> None:
     assert GATED <= set(gates["success_rate"])
     assert set(gates["run"]["planners"]) == GATED
     assert max(gates["success_rate"].values()) > 0.0  # some gate can fail
+    full = load_gates(GATES_FILE, "full")["success_rate"]
+    assert GATED <= set(full) and all(0.0 < v < 1.0 for v in full.values())
 
 
 def test_check_gates_reports_each_shortfall(tmp_path: Path) -> None:
