@@ -84,7 +84,7 @@ def write_gallery(out: Path, records: Sequence[dict[str, Any]], tasks: Sequence[
 
     cols = min(3, len(shots))
     rows = -(-len(shots) // cols)
-    fig, axes = plt.subplots(rows, cols, figsize=(4 * cols, 3.4 * rows), squeeze=False)
+    fig, axes = plt.subplots(rows, cols, figsize=(4 * cols, 3.9 * rows), squeeze=False)
     for ax in axes.ravel():
         ax.axis("off")
     for ax, (path, r) in zip(axes.ravel(), shots, strict=False):
@@ -93,7 +93,7 @@ def write_gallery(out: Path, records: Sequence[dict[str, Any]], tasks: Sequence[
         ax.set_title(f"{r['corpus']}/{r['object']}\n{r['planner']} #{r['trial']}: {verdict}",
                      fontsize=9, color="green" if r["success"] else "firebrick")
     fig.suptitle("Trials at the end of the lift", fontsize=11)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, 0.96), h_pad=2.0)
     fig.savefig(out / GALLERY_FILE, dpi=100)
     plt.close(fig)
     return GALLERY_FILE
