@@ -275,6 +275,12 @@ def run_bench(config: BenchConfig, *, progress: bool = True,
                 bar.set_postfix_str(f"held {successes}/{bar.n}")
         machine = ex.describe()
     wall = time.perf_counter() - start
+    previous = out / "summary.json"  # a resumed run adds its time to the earlier runs'
+    if previous.is_file() and len(todo) < len(tasks):
+        try:
+            wall += float(json.loads(previous.read_text()).get("wall_time", 0.0))
+        except (ValueError, TypeError):
+            pass
     records = [done[t.key] for t in tasks if t.key in done]
     files, summary = write_outputs(out, config, records, list(objects_info.values()), machine,
                                    wall, tasks=tasks)

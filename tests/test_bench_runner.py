@@ -114,6 +114,7 @@ def test_resume_skips_done_and_survives_torn_line(run, tmp_path: Path) -> None:
         assert redo[r["key"]]["reason"] == r["reason"]
     third = run_bench(_config(copy), progress=False, log=lambda _: None)
     assert third.ran == 0 and third.skipped == OBJECTS * TRIALS
+    assert third.summary["wall_time"] >= again.summary["wall_time"]  # time of all the runs
 
 
 def test_resume_refuses_other_settings(run, tmp_path: Path) -> None:
