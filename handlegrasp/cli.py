@@ -102,7 +102,7 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
         fc = plan.force_closure
         print(f"grasp       {plan.fingers} fingers, mu {plan.mu}: sufficient {fc['sufficient']}, "
               f"hull {fc['hull']}, epsilon {fc['epsilon']:.4f}")
-        for c, n in zip(plan.contacts, plan.normals):
+        for c, n in zip(plan.contacts, plan.normals, strict=True):
             print(f"  contact   {np.round(c, 5).tolist()}  normal {np.round(n, 3).tolist()}")
         print("timings     " + ", ".join(f"{k} {v * 1000:.0f} ms" for k, v in plan.timings.items()))
         if args.rrd:
@@ -147,16 +147,21 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
 
     info = sub.add_parser("info", help="print a mesh's facts and object frame")
-    info.add_argument("mesh", nargs="?", metavar="MESH", help="OFF, OBJ, STL, PLY, GLB or GLTF file")
-    info.add_argument("--bundled", metavar="NAME", help="use a mesh shipped with the package (mug)")
+    info.add_argument("mesh", nargs="?", metavar="MESH",
+                      help="OFF, OBJ, STL, PLY, GLB or GLTF file")
+    info.add_argument("--bundled", metavar="NAME",
+                      help="use a mesh shipped with the package (mug)")
     info.add_argument("--json", action="store_true", help="print JSON instead of text")
     info.add_argument("--max-faces", type=int, default=2_000_000, help="refuse larger meshes")
     info.set_defaults(handler=_cmd_info)
 
     grasp = sub.add_parser("grasp", help="plan a force-closure grasp on the object's handle")
-    grasp.add_argument("mesh", nargs="?", metavar="MESH", help="OFF, OBJ, STL, PLY, GLB or GLTF file")
-    grasp.add_argument("--bundled", metavar="NAME", help="use a mesh shipped with the package (mug)")
-    grasp.add_argument("--fingers", type=int, default=4, help="number of contacts, >= 4 (default 4)")
+    grasp.add_argument("mesh", nargs="?", metavar="MESH",
+                       help="OFF, OBJ, STL, PLY, GLB or GLTF file")
+    grasp.add_argument("--bundled", metavar="NAME",
+                       help="use a mesh shipped with the package (mug)")
+    grasp.add_argument("--fingers", type=int, default=4,
+                       help="number of contacts, >= 4 (default 4)")
     grasp.add_argument("--mu", type=float, default=0.5, help="friction coefficient (default 0.5)")
     grasp.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     grasp.add_argument("--gravity", type=float, nargs=3, metavar=("GX", "GY", "GZ"),
@@ -165,7 +170,8 @@ def build_parser() -> argparse.ArgumentParser:
     grasp.add_argument("--rrd", metavar="FILE", help="write a rerun recording of the plan")
     grasp.set_defaults(handler=_cmd_grasp)
 
-    train = sub.add_parser("train", help="train the handle network (reproduces the shipped weights)")
+    train = sub.add_parser("train",
+                           help="train the handle network (reproduces the shipped weights)")
     train.add_argument("--out", metavar="WEIGHTS",
                        help="where to write the weights (default handlenet.npz here; seed 0 "
                             "reproduces the shipped handlegrasp/handle/weights.npz)")
@@ -173,7 +179,8 @@ def build_parser() -> argparse.ArgumentParser:
     train.set_defaults(handler=_cmd_train)
 
     replay = sub.add_parser("replay", help="open a trial's rerun recording, or list a run's")
-    replay.add_argument("target", metavar="RESULTS_DIR_OR_RRD", help="an .rrd file or a bench --out folder")
+    replay.add_argument("target", metavar="RESULTS_DIR_OR_RRD",
+                        help="an .rrd file or a bench --out folder")
     replay.add_argument("--open", type=int, metavar="K", help="with a folder: open its K-th replay")
     replay.set_defaults(handler=_cmd_replay)
 

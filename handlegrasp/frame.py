@@ -64,7 +64,8 @@ class ObjectFrame:
             raise InputError(f"origin must be a finite (3,) array, got shape {origin.shape}")
         if rotation.shape != (3, 3) or not np.isfinite(rotation).all():
             raise InputError(f"rotation must be a finite (3, 3) array, got shape {rotation.shape}")
-        if not np.allclose(rotation.T @ rotation, np.eye(3), atol=1e-6) or np.linalg.det(rotation) < 0:
+        orthonormal = np.allclose(rotation.T @ rotation, np.eye(3), atol=1e-6)
+        if not orthonormal or np.linalg.det(rotation) < 0:
             raise InputError("rotation must be a proper rotation matrix (orthonormal, det +1)")
         object.__setattr__(self, "origin", origin)
         object.__setattr__(self, "rotation", rotation)
@@ -101,7 +102,8 @@ class ObjectFrame:
     def _from_simplices(cls, tri: np.ndarray, method: str) -> ObjectFrame:
         if method == "volume":
             apex = tri.reshape(-1, 3).mean(axis=0)
-            w = np.einsum("ij,ij->i", tri[:, 0] - apex, np.cross(tri[:, 1] - apex, tri[:, 2] - apex))
+            w = np.einsum("ij,ij->i", tri[:, 0] - apex,
+                          np.cross(tri[:, 1] - apex, tri[:, 2] - apex))
             origin = (w @ (tri.sum(axis=1) + apex)) / (4 * w.sum())
             c = tri - origin  # tetrahedra (0, a, b, c) after centring
             denom_second, denom_third = 20.0, 20.0
@@ -115,7 +117,8 @@ class ObjectFrame:
             raise InputError("the shape has zero area or volume; no frame can be computed")
         w = w / total
         s = c.sum(axis=1)
-        second = (np.einsum("f,fvi,fvj->ij", w, c, c) + np.einsum("f,fi,fj->ij", w, s, s)) / denom_second
+        second = (np.einsum("f,fvi,fvj->ij", w, c, c)
+                  + np.einsum("f,fi,fj->ij", w, s, s)) / denom_second
 
         # The cubic moment along d is a cubic form in d: T[i,j,k] d_i d_j d_k. With u_v = c_v . d,
         # h3 = (p1^3 + 3 p1 p2 + 2 p3) / 6 (complete homogeneous polynomial of the u_v), so T is
@@ -204,7 +207,10 @@ def _tie_groups(values: np.ndarray) -> list[list[int]]:
 
 
 def _resolve_tie(sub: np.ndarray, cubic, tol: float) -> np.ndarray:  # type: ignore[no-untyped-def]
-    """Axes spanning the tied subspace ``sub`` (3, m), led by the direction of largest cubic moment."""
+    """Axes spanning the tied subspace ``sub`` (3, m).
+
+    They are led by the direction of largest cubic moment.
+    """
     m = sub.shape[1]
     if m == 3:
         dirs = _fibonacci_sphere(2000)

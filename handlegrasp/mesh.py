@@ -2,8 +2,9 @@
 
 :func:`load_mesh` is the one door through which every mesh enters handlegrasp. It reads OFF, OBJ,
 STL, PLY and GLB/GLTF files (or takes a :class:`trimesh.Trimesh` or :class:`trimesh.Scene`),
-turns a scene into one mesh, rejects what cannot be used with a :class:`~handlegrasp.errors.MeshError`
-that says what is wrong, and repairs only what is safe to repair:
+turns a scene into one mesh, rejects what cannot be used with a
+:class:`~handlegrasp.errors.MeshError` that says what is wrong, and repairs only what is safe
+to repair:
 
 - duplicate vertices are merged (face order and count unchanged);
 - degenerate (zero-area) and duplicate faces are dropped;
@@ -38,7 +39,9 @@ MAX_EXTENT = 1e6
 MeshSource = str | PathLike[str] | trimesh.Trimesh | trimesh.Scene
 
 
-def load_mesh(source: MeshSource, *, max_faces: int = MAX_FACES, repair: bool = True) -> trimesh.Trimesh:
+def load_mesh(
+    source: MeshSource, *, max_faces: int = MAX_FACES, repair: bool = True
+) -> trimesh.Trimesh:
     """Load, validate and (safely) repair a triangle mesh.
 
     Parameters
@@ -136,7 +139,8 @@ def _scene_to_mesh(scene: trimesh.Scene, name: str) -> trimesh.Trimesh:
         transform, geom_name = scene.graph[node]
         geom = scene.geometry[geom_name]
         if isinstance(geom, trimesh.Trimesh) and len(geom.faces):
-            part = trimesh.Trimesh(np.array(geom.vertices, float), np.array(geom.faces), process=False)
+            part = trimesh.Trimesh(np.array(geom.vertices, float), np.array(geom.faces),
+                                   process=False)
             part.apply_transform(transform)
             meshes.append(part)
     if not meshes:
@@ -154,7 +158,8 @@ def _validate(mesh: trimesh.Trimesh, name: str, max_faces: int) -> None:
     faces = np.asarray(mesh.faces)
     if len(faces) == 0:
         if len(vertices):
-            raise MeshError(f"{name}: has {len(vertices)} points but no faces; a triangle mesh is needed")
+            raise MeshError(f"{name}: has {len(vertices)} points but no faces; "
+                            "a triangle mesh is needed")
         raise MeshError(f"{name}: has no vertices and no faces")
     if len(faces) > max_faces:
         raise MeshError(

@@ -106,7 +106,8 @@ def test_ties_give_a_valid_frame_and_invariant_radial_coordinates(mesh: trimesh.
     # within a tied subspace only norms are defined; outside it coordinates must agree
     for group in frame.ties:
         g = list(group)
-        assert np.allclose(np.linalg.norm(a[:, g], axis=1), np.linalg.norm(b[:, g], axis=1), atol=1e-6)
+        assert np.allclose(np.linalg.norm(a[:, g], axis=1), np.linalg.norm(b[:, g], axis=1),
+                           atol=1e-6)
     free = [i for i in range(3) if not any(i in g for g in frame.ties)]
     assert np.allclose(np.abs(a[:, free]), np.abs(b[:, free]), atol=1e-6)
 
@@ -123,4 +124,5 @@ def test_from_points_matches_weighted_moments() -> None:
     pts = np.random.default_rng(1).normal(size=(500, 3)) * [3.0, 2.0, 1.0]
     frame = ObjectFrame.from_points(pts)
     assert np.allclose(frame.origin, pts.mean(axis=0))
-    assert np.allclose(frame.eigenvalues, np.sort(np.linalg.eigvalsh(np.cov(pts.T, bias=True)))[::-1])
+    expected = np.sort(np.linalg.eigvalsh(np.cov(pts.T, bias=True)))[::-1]
+    assert np.allclose(frame.eigenvalues, expected)

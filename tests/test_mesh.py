@@ -63,7 +63,8 @@ def test_repairs_degenerate_duplicate_and_inverted_faces() -> None:
 
 def test_scene_becomes_one_mesh_with_transforms(tmp_path: Path) -> None:
     scene = trimesh.Scene()
-    scene.add_geometry(trimesh.creation.box(), transform=trimesh.transformations.translation_matrix((5, 0, 0)))
+    scene.add_geometry(trimesh.creation.box(),
+                       transform=trimesh.transformations.translation_matrix((5, 0, 0)))
     scene.add_geometry(trimesh.creation.icosphere(1))
     path = tmp_path / "scene.glb"
     scene.export(path)
@@ -90,9 +91,11 @@ BAD_INPUTS = {
         lambda d: _write(d, "x.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n"), "out of range"),
     "index out of range": (
         lambda d: _write(d, "x.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n"), "out of range"),
-    "zero area": (lambda d: _write(d, "x.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n2 0 0\n3 0 1 2\n"), "zero area"),
+    "zero area": (
+        lambda d: _write(d, "x.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n2 0 0\n3 0 1 2\n"), "zero area"),
     "absurd scale": (
-        lambda d: _write(d, "x.off", "OFF\n3 1 0\n0 0 0\n1e9 0 0\n0 1e9 0\n3 0 1 2\n"), "absurd scale"),
+        lambda d: _write(d, "x.off", "OFF\n3 1 0\n0 0 0\n1e9 0 0\n0 1e9 0\n3 0 1 2\n"),
+        "absurd scale"),
 }
 
 

@@ -16,7 +16,8 @@ def test_star_import_gives_every_public_name() -> None:
 
 
 def test_import_is_cheap_and_lazy() -> None:
-    code = "import sys, handlegrasp; print(any(m in sys.modules for m in ('torch', 'mujoco', 'trimesh')))"
+    code = ("import sys, handlegrasp; "
+            "print(any(m in sys.modules for m in ('torch', 'mujoco', 'trimesh')))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
 

@@ -76,7 +76,7 @@ def test_transformed_spec_moves_the_parts_with_the_object() -> None:
     spec = template_spec("spoon", 2)
     rotation, translation, scale = random_pose(np.random.default_rng(0))
     moved = transformed(spec, rotation, translation, scale)
-    for before, after in zip(spec.parts, moved.parts):
+    for before, after in zip(spec.parts, moved.parts, strict=True):
         pts = before.to_mesh(8).vertices
         np.testing.assert_allclose(
             after.to_mesh(8).vertices, scale * pts @ rotation.T + translation, atol=POSE_ATOL

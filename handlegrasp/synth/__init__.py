@@ -7,6 +7,15 @@ The novel everyday objects of :mod:`handlegrasp.synth.novel` are for evaluation 
 
 from __future__ import annotations
 
+from handlegrasp.synth.novel import (
+    HOLDOUT,
+    NOVEL,
+    ROOMS,
+    make_novel,
+    novel_dataset,
+    novel_spec,
+    novel_specs,
+)
 from handlegrasp.synth.objects import (
     N_TRAIN,
     N_VARIATIONS,
@@ -20,15 +29,6 @@ from handlegrasp.synth.objects import (
     specs,
     template_spec,
     transformed,
-)
-from handlegrasp.synth.novel import (
-    HOLDOUT,
-    NOVEL,
-    ROOMS,
-    make_novel,
-    novel_dataset,
-    novel_spec,
-    novel_specs,
 )
 from handlegrasp.synth.templates import TEMPLATES
 from handlegrasp.synth.weld import weld

@@ -33,7 +33,8 @@ def pan(rng):
     length, tilt = 0.19 * _u(rng), rng.uniform(0.0, 0.25)
     start = np.array([r - 0.01, 0.0, 0.3 * h])
     end = start + length * np.array([np.cos(tilt), 0.0, np.sin(tilt)])
-    handle = segment(start, end, np.array([0.009, 0.013]) * _u(rng, n=2), (0.4, 0.4), x_hint=(0, 0, 1))
+    handle = segment(start, end, np.array([0.009, 0.013]) * _u(rng, n=2), (0.4, 0.4),
+                     x_hint=(0, 0, 1))
     return [body, handle], 1
 
 
@@ -51,13 +52,15 @@ def ladle(rng):
     tilt, length = rng.uniform(0.1, 0.35), 0.28 * _u(rng)
     start = np.array([0.55 * r, 0.0, 0.2 * r])
     end = start + length * np.array([np.sin(tilt), 0.0, np.cos(tilt)])
-    handle = segment(start, end, np.array([0.007, 0.0025]) * _u(rng, n=2), (0.4, 0.4), x_hint=(0, 1, 0))
+    handle = segment(start, end, np.array([0.007, 0.0025]) * _u(rng, n=2), (0.4, 0.4),
+                     x_hint=(0, 1, 0))
     return [bowl, handle], 1
 
 
 def spatula(rng):
     half = 0.1 * _u(rng)
-    handle = segment((0, 0, -half), (0, 0, half), np.array([0.011, 0.007]) * _u(rng, n=2), (0.5, 0.5))
+    handle = segment((0, 0, -half), (0, 0, half), np.array([0.011, 0.007]) * _u(rng, n=2),
+                     (0.5, 0.5))
     blade_size = np.array([0.04, 0.0018, 0.05]) * _u(rng, n=3)
     blade = params(blade_size, (0.1, 0.1), taper=(rng.uniform(0.0, 0.3), 0.0),
                    position=(0, 0, half + 0.9 * blade_size[2]))
@@ -98,7 +101,8 @@ def screwdriver(rng):
 
 def wrench(rng):
     half = 0.09 * _u(rng)
-    shaft = segment((0, 0, -half), (0, 0, half), np.array([0.009, 0.0035]) * _u(rng, n=2), (0.2, 0.3))
+    shaft = segment((0, 0, -half), (0, 0, half), np.array([0.009, 0.0035]) * _u(rng, n=2),
+                    (0.2, 0.3))
     r = 0.02 * _u(rng)
     head = params((r, r, 0.005 * _u(rng)), (0.1, 1.0), rotation=np.array(
         [[1.0, 0, 0], [0, 0, -1.0], [0, 1.0, 0]]).T, position=(0, 0, half + 0.6 * r))
@@ -118,14 +122,16 @@ def file_tool(rng):
     hl = 0.05 * _u(rng)
     handle = segment((0, 0, -hl), (0, 0, hl), np.array([0.012, 0.012]) * _u(rng), (0.5, 1.0))
     bl = 0.075 * _u(rng)
-    blade = segment((0, 0, hl - 0.01), (0, 0, hl + 2 * bl), np.array([0.009, 0.0025]) * _u(rng, n=2),
+    blade = segment((0, 0, hl - 0.01), (0, 0, hl + 2 * bl),
+                    np.array([0.009, 0.0025]) * _u(rng, n=2),
                     (0.1, 0.1), taper=(rng.uniform(-0.5, -0.2), 0.0))
     return [handle, blade], 0
 
 
 def axe(rng):
     half = 0.3 * _u(rng)
-    shaft = segment((0, 0, -half), (0, 0, half), np.array([0.017, 0.012]) * _u(rng, n=2), (0.2, 1.0))
+    shaft = segment((0, 0, -half), (0, 0, half), np.array([0.017, 0.012]) * _u(rng, n=2),
+                    (0.2, 1.0))
     hl, hw = 0.08 * _u(rng), 0.045 * _u(rng)
     z = half - 0.7 * hw
     head = segment((-0.3 * hl, 0, z), (hl, 0, z), (hw, 0.012 * _u(rng)), (0.1, 0.1),
@@ -136,7 +142,8 @@ def axe(rng):
 # ----------------------------------------------------------------------------- bathroom
 def hairbrush(rng):
     half = 0.06 * _u(rng)
-    handle = segment((0, 0, -half), (0, 0, half), np.array([0.011, 0.008]) * _u(rng, n=2), (0.5, 0.5))
+    handle = segment((0, 0, -half), (0, 0, half), np.array([0.011, 0.008]) * _u(rng, n=2),
+                     (0.5, 0.5))
     head_size = np.array([0.035, 0.013, 0.05]) * _u(rng, n=3)
     head = params(head_size, (0.5, 0.4), position=(0, 0, half + 0.85 * head_size[2]))
     return [handle, head], 0
@@ -147,7 +154,8 @@ def razor(rng):
     handle = segment((0, 0, -half), (0, 0, half), np.array([0.006, 0.006]) * _u(rng), (0.3, 1.0))
     hl = 0.02 * _u(rng)
     z = half + 0.002
-    head = segment((-hl, 0, z), (hl, 0, z), np.array([0.004, 0.006]) * _u(rng, n=2), (0.2, 0.2), x_hint=(0, 1, 0))
+    head = segment((-hl, 0, z), (hl, 0, z), np.array([0.004, 0.006]) * _u(rng, n=2), (0.2, 0.2),
+                   x_hint=(0, 1, 0))
     return [handle, head], 0
 
 
@@ -163,8 +171,8 @@ def hand_mirror(rng):
     r = 0.07 * _u(rng)
     disk = params((r, 0.008 * _u(rng), r), (1.0, 0.2))  # a disk in the xz plane
     half = 0.06 * _u(rng)
-    handle = segment((0, 0, -r - 2 * half + 0.01), (0, 0, -0.8 * r), np.array([0.012, 0.009]) * _u(rng, n=2),
-                     (0.4, 0.4))
+    handle = segment((0, 0, -r - 2 * half + 0.01), (0, 0, -0.8 * r),
+                     np.array([0.012, 0.009]) * _u(rng, n=2), (0.4, 0.4))
     return [disk, handle], 1
 
 
@@ -183,7 +191,8 @@ def rake(rng):
     shaft = segment((0, 0, -half), (0, 0, half), np.array([0.013, 0.013]) * _u(rng), (0.1, 1.0))
     hl = 0.2 * _u(rng)
     z = half + 0.005
-    head = segment((-hl, 0, z), (hl, 0, z), np.array([0.015, 0.025]) * _u(rng, n=2), (0.1, 0.1), x_hint=(0, 1, 0))
+    head = segment((-hl, 0, z), (hl, 0, z), np.array([0.015, 0.025]) * _u(rng, n=2), (0.1, 0.1),
+                   x_hint=(0, 1, 0))
     return [shaft, head], 0
 
 
@@ -200,7 +209,8 @@ def broom(rng):
     half = 0.6 * _u(rng)
     shaft = segment((0, 0, -half), (0, 0, half), np.array([0.012, 0.012]) * _u(rng), (0.1, 1.0))
     size = np.array([0.15, 0.03, 0.06]) * _u(rng, n=3)
-    head = params(size, (0.2, 0.2), taper=(rng.uniform(0.0, 0.3), 0.0), position=(0, 0, -half - 0.7 * size[2]))
+    head = params(size, (0.2, 0.2), taper=(rng.uniform(0.0, 0.3), 0.0),
+                  position=(0, 0, -half - 0.7 * size[2]))
     return [shaft, head], 0
 
 
@@ -273,7 +283,8 @@ def mallet(rng):
 
 def fly_swatter(rng):
     half = 0.2 * _u(rng)
-    handle = segment((0, 0, -half), (0, 0, half), np.array([0.004, 0.003]) * _u(rng, n=2), (0.3, 0.3))
+    handle = segment((0, 0, -half), (0, 0, half), np.array([0.004, 0.003]) * _u(rng, n=2),
+                     (0.3, 0.3))
     size = np.array([0.05, 0.0015, 0.055]) * _u(rng, n=3)
     mesh_part = params(size, (0.2, 0.1), position=(0, 0, half + 0.95 * size[2]))
     return [handle, mesh_part], 0
@@ -329,7 +340,10 @@ ROOMS = ("kitchen", "workshop", "bathroom", "garden")
 
 
 def novel_spec(name: str, variation: int = 0, seed: int = 0, *, posed: bool = True) -> SynthSpec:
-    """One novel object's parts and label, randomly rotated, translated and scaled when ``posed``."""
+    """One novel object's parts and label.
+
+    The object is randomly rotated, translated and scaled when ``posed``.
+    """
     if name not in NOVEL and name not in HOLDOUT:
         raise InputError(f"unknown novel object {name!r}; valid: {choices([*NOVEL, *HOLDOUT])}")
     if isinstance(variation, bool) or not isinstance(variation, (int, np.integer)) or variation < 0:

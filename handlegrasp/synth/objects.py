@@ -188,7 +188,9 @@ def dataset(split: str = "train", seed: int = 0, resolution: int = RESOLUTION) -
     return [s.build(resolution) for s in specs(split, seed)]
 
 
-def transformed(spec: SynthSpec, rotation: np.ndarray, translation, scale: float = 1.0) -> SynthSpec:
+def transformed(
+    spec: SynthSpec, rotation: np.ndarray, translation, scale: float = 1.0
+) -> SynthSpec:
     """The same object after ``x -> scale * rotation @ x + translation``."""
     from handlegrasp.synth.primitives import transform_params
 

@@ -41,7 +41,8 @@ def side_loop(
     ``radius_at(z)`` is the body's radius at height z; the loop lies in the vertical plane at
     ``azimuth`` and its two ends sink ``EMBED * cross`` into the body wall.
     """
-    lo, hi = z_center - loop_radius * np.sin(half_angle), z_center + loop_radius * np.sin(half_angle)
+    reach = loop_radius * np.sin(half_angle)
+    lo, hi = z_center - reach, z_center + reach
     wall = min(radius_at(lo), radius_at(hi))
     out = np.array([np.cos(azimuth), np.sin(azimuth), 0.0])
     apex_r = wall - EMBED * cross + loop_radius * (1.0 - np.cos(half_angle))
@@ -74,7 +75,9 @@ def mug(rng: np.random.Generator) -> tuple[list[np.ndarray], int]:
 
 
 def cup(rng: np.random.Generator) -> tuple[list[np.ndarray], int]:
-    rb, hh, k = 0.04 * rng.uniform(0.8, 1.25), 0.033 * rng.uniform(0.8, 1.25), rng.uniform(0.15, 0.35)
+    rb = 0.04 * rng.uniform(0.8, 1.25)
+    hh = 0.033 * rng.uniform(0.8, 1.25)
+    k = rng.uniform(0.15, 0.35)
     body = params((rb, rb, hh), (0.1, 1.0), taper=(k, k))
     cross = 0.005 * rng.uniform(0.75, 1.3)
     half = np.pi * rng.uniform(0.6, 0.7)
@@ -97,7 +100,8 @@ def bag(rng: np.random.Generator) -> tuple[list[np.ndarray], int]:
     body = params(size, (0.1, 0.1))
     cross = 0.008 * rng.uniform(0.75, 1.3)
     span = 0.05 * rng.uniform(0.75, 1.3)
-    return [body, top_arch(span, size[2] - 2.0 * cross, cross, half_angle=np.pi * rng.uniform(0.45, 0.55))], 1
+    arch = top_arch(span, size[2] - 2.0 * cross, cross, half_angle=np.pi * rng.uniform(0.45, 0.55))
+    return [body, arch], 1
 
 
 def pocket_watch(rng: np.random.Generator) -> tuple[list[np.ndarray], int]:
@@ -115,7 +119,9 @@ def pocket_watch(rng: np.random.Generator) -> tuple[list[np.ndarray], int]:
 def bottle(rng: np.random.Generator) -> tuple[list[np.ndarray], int]:
     rb, hh = 0.035 * rng.uniform(0.8, 1.25), 0.09 * rng.uniform(0.8, 1.25)
     body = params((rb, rb, hh), (rng.uniform(0.1, 0.3), 1.0))
-    rn, nl, k = 0.013 * rng.uniform(0.8, 1.25), 0.055 * rng.uniform(0.8, 1.25), rng.uniform(-0.45, -0.15)
+    rn = 0.013 * rng.uniform(0.8, 1.25)
+    nl = 0.055 * rng.uniform(0.8, 1.25)
+    k = rng.uniform(-0.45, -0.15)
     neck = segment((0, 0, hh - 0.3 * nl), (0, 0, hh + nl), (rn, rn), (0.1, 1.0), taper=(k, k))
     return [body, neck], 0
 
@@ -125,7 +131,8 @@ def pencil(rng: np.random.Generator) -> tuple[list[np.ndarray], int]:
     shaft = segment((0, 0, -half), (0, 0, half), (r, r), (0.1, 1.0))
     k, tip_len = rng.uniform(-0.95, -0.8), 0.018 * rng.uniform(0.8, 1.25)
     tip_r = 0.98 * r / (1.0 - k)
-    tip = segment((0, 0, half - 0.15 * tip_len), (0, 0, half + tip_len), (tip_r, tip_r), (0.1, 1.0), taper=(k, k))
+    tip = segment((0, 0, half - 0.15 * tip_len), (0, 0, half + tip_len), (tip_r, tip_r),
+                  (0.1, 1.0), taper=(k, k))
     return [shaft, tip], 0
 
 
@@ -167,7 +174,8 @@ def knife(rng: np.random.Generator) -> tuple[list[np.ndarray], int]:
     cross = np.array([0.0085, 0.011]) * rng.uniform(0.8, 1.25)
     handle = segment((0, 0, -hl), (0, 0, 0.005), cross, (0.5, 0.5))
     blade_cross = (0.0012 * rng.uniform(0.8, 1.25), 0.012 * rng.uniform(0.8, 1.25))
-    blade = segment((0, 0, -0.004), (0, 0, bl), blade_cross, (0.1, 0.1), taper=(0.0, rng.uniform(-0.6, -0.2)))
+    blade = segment((0, 0, -0.004), (0, 0, bl), blade_cross, (0.1, 0.1),
+                    taper=(0.0, rng.uniform(-0.6, -0.2)))
     return [handle, blade], 0
 
 

@@ -1,4 +1,6 @@
-"""Weld primitive meshes into one watertight body that remembers which primitive each face came from.
+"""Weld primitive meshes into one watertight body.
+
+The body remembers which primitive each face came from.
 
 The union is computed by manifold3d (the engine behind ``trimesh.boolean.union(...,
 engine="manifold")``), called directly because it tracks provenance: every triangle of the
