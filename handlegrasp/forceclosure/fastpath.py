@@ -2,16 +2,17 @@
 
 The given contacts' wrenches ``W'`` do not change from candidate to candidate, so a small set
 of bases ``B_j`` (six independent columns of ``W'`` each, ``j < J``) and their inverses
-``X_j`` serve all of them: one matrix product gives ``X_j w`` for every candidate's edge
-wrench ``w`` and every basis, and by linearity ``X_j gamma`` for every trial wrench
-``gamma`` (a positive combination of the edges, :func:`.sufficient.gamma_weights`) follows
-from a second small product. A candidate with a trial whose coefficients are all negative for
-some basis is certified by Proposition 3; the chosen ``(basis, trial)`` pair is checked again
-by :func:`.sufficient.certify` (with its a-posteriori bound on round-off), so only that says
-True. Candidates not certified here go on to the per-candidate walk.
+``X_j`` serve all of them. One product gives every candidate's axis wrench in every basis;
+each candidate keeps the ``FAST_PICKS`` bases its axis is least outside, a second product
+gives ``X_j w`` for its edge wrenches ``w`` in those, and by linearity a third gives
+``X_j gamma`` for its trial wrenches ``gamma`` (positive combinations of the edges, the first
+``FAST_TRIALS`` columns of :func:`.sufficient.gamma_weights`). A candidate with a trial whose
+coefficients are all negative is certified by Proposition 3: the best ``(basis, trial)`` pair
+is checked again by :func:`.sufficient.certify` (with its a-posteriori bound on round-off and
+on the inverse), and only that says True. Candidates not certified here go on to the walk.
 
-The bases come from the walks themselves: the bases with which earlier candidates were
-certified (:class:`BasisPool`), the most used first.
+The bases come from the walks themselves: those with which earlier candidates were certified
+(:class:`BasisPool`), the most used first, plus the NNLS seed bases (:func:`seed_bases`).
 """
 
 from __future__ import annotations
@@ -33,10 +34,22 @@ FAST_PICKS = 1
 #: the edges, then the midpoints of adjacent edges).
 FAST_TRIALS = 17
 
+
 def small_matmul(a: np.ndarray, b: np.ndarray, block: int = 64) -> np.ndarray:
-    """``a @ b`` for a tall ``a`` (n, p) and a small ``b`` (p, q), as a stack of products of
-    ``block`` rows: OpenBLAS runs those on one thread, while one big product starts threads
-    that on a busy machine cost far more than the product (measured 5-20x slower).
+    """``a @ b`` for a tall ``a`` and a small ``b``, as a stack of products of ``block`` rows.
+
+    OpenBLAS runs such small products on one thread, while one big product starts threads that
+    on a busy machine cost far more than the product itself (measured 2-10x slower here).
+
+    Parameters
+    ----------
+    a : (n, p) float
+    b : (p, q) float
+    block : int
+
+    Returns
+    -------
+    (n, q) float
     """
     n, p = a.shape
     full = n - n % block
