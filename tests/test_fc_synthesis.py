@@ -8,6 +8,7 @@ import trimesh
 
 from handlegrasp import forceclosure as fc
 from handlegrasp.errors import GraspError, InputError
+from handlegrasp.forceclosure.pinch import END_MARGIN
 from handlegrasp.forceclosure.surface import ReachFilter
 from handlegrasp.forceclosure.synthesis import SCORE_EDGES, task_directions
 from handlegrasp.forceclosure.wrenches import edge_wrenches
@@ -18,6 +19,12 @@ PLANE_TOL = 1e-9
 SCORE_RTOL = 1e-5
 MU = 0.5
 RADIUS = 0.008  # fingertip radius for 3 cm thick handles
+#: the two ends of a grasp on a straight 20 cm handle are at least this fraction of its
+#: usable length apart (the moment arm against the shake).
+ARM_FRACTION = 0.5
+#: equal unit squeezes of the chosen grasp leave at most this net wrench (force plus moment
+#: over the part's radius): the fingers hold the part instead of pushing it away.
+BALANCE_TOL = 0.25
 
 HANDLES = {
     "box": lambda: trimesh.creation.box((0.2, 0.03, 0.03)),
@@ -38,7 +45,8 @@ def test_grasp_is_certified_spaced_and_on_the_surface(shape: str, fingers: int) 
     contacts, normals = grasp
     assert contacts.shape == normals.shape == (fingers, 3)
     assert fc.is_force_closure(contacts, normals, MU, method="lp")
-    gaps = np.linalg.norm(contacts[:, None] - contacts[None], axis=2)
+    tips = contacts + RADIUS * normals  # fingertip ball centres: the balls must not overlap
+    gaps = np.linalg.norm(tips[:, None] - tips[None], axis=2)
     assert gaps[~np.eye(fingers, dtype=bool)].min() >= 2 * RADIUS
     # each contact on its face's plane, with that face's outward normal
     fn = mesh.face_normals[grasp.faces]
@@ -138,3 +146,35 @@ def test_synthesize_bad_input(kwargs: dict, needle: str) -> None:
     with pytest.raises(InputError) as info:
         fc.synthesize(**args)
     assert needle in str(info.value)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+@pytest.mark.parametrize("shape", sorted(HANDLES))
+def test_gravity_grasp_spreads_balanced_pinches_along_the_handle(shape: str, seed: int) -> None:
+    mesh = HANDLES[shape]()
+    length = float(np.max(mesh.extents))
+    axis = int(np.argmax(mesh.extents))
+    grasp = fc.synthesize(mesh, _all(mesh), 4, MU, np.random.default_rng(seed),
+                          gravity=np.array([0.0, 0.0, -1.0]) if axis != 2 else np.array(
+                              [1.0, 0.0, 0.0]), center=np.zeros(3), fingertip_radius=RADIUS)
+    contacts, normals = grasp
+    assert fc.is_force_closure(contacts, normals, MU, method="lp")
+    along = contacts[:, axis]
+    usable = (1.0 - 2.0 * END_MARGIN) * length
+    assert np.ptp(along) >= ARM_FRACTION * usable
+    assert np.abs(along).max() <= usable / 2 + PLANE_TOL  # clear of the ends
+    f = -normals
+    net = np.r_[f.sum(axis=0), np.cross(contacts / grasp.scale, f).sum(axis=0)]
+    assert np.linalg.norm(net) <= BALANCE_TOL
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_box_contacts_keep_a_fingertip_radius_from_the_edges(seed: int) -> None:
+    mesh = HANDLES["box"]()
+    half = mesh.extents / 2
+    grasp = fc.synthesize(mesh, _all(mesh), 4, MU, np.random.default_rng(seed),
+                          gravity=np.array([0.0, 0.0, -1.0]), center=np.zeros(3),
+                          fingertip_radius=RADIUS)
+    for p, n in zip(*grasp, strict=True):
+        across = np.abs(n) < 0.5  # the two in-face coordinates of the contact
+        assert np.min(half[across] - np.abs(p[across])) >= RADIUS - PLANE_TOL

@@ -1,5 +1,10 @@
 """n-finger force-closure grasp synthesis on a part of a mesh (paper section V.B).
 
+First, the structured search of :func:`.robust.pinch_grasp`: sets of opposing pinch pairs on
+the part (spread along its long axis, or staggered), whose equal squeezes balance, away from
+the part's ends and edges, scored against the weight, shake and moments at ``center`` and
+certified by the sufficient test. Only when none certifies does the random search run:
+
 Each try samples ``POOL`` contacts on the part (area-weighted, outward face normals), drops
 those a fingertip cannot reach, picks ``n - 1`` well-spread seeds (an antipodal pair, then
 farthest points: :func:`.surface.spread_seeds`) and asks :func:`.candidates.closing_candidates`
@@ -32,8 +37,9 @@ import numpy as np
 from handlegrasp.errors import GraspError
 
 from .candidates import closing_candidates
-from .cones import check_edges, check_mu, cross
+from .cones import check_edges, check_mu
 from .exact import HULL_TOL, hull_epsilon, hull_equations, ray_exits
+from .robust import SCORE_EDGES, SHAKE, balance, pinch_grasp, task_directions
 from .surface import ReachFilter, check_synthesis, sample_contacts, spread_seeds
 from .wrenches import edge_wrenches
 
@@ -52,10 +58,6 @@ ENOUGH = 2
 #: closing grasps kept per try for the exact score, and scored exactly in total.
 PER_TRY = 3
 EVALUATE = 4
-#: pyramid edges per contact in the ranking hull (a subset of the cone's edges).
-SCORE_EDGES = 4
-#: shake acceleration (in g) added to the weight along each axis in the gravity score.
-SHAKE = 0.5
 #: least distance between contacts without a fingertip radius, as a fraction of the part's
 #: bounding-box diagonal (two fingers never share a spot).
 MIN_SPACING = 0.05
@@ -82,9 +84,9 @@ class Grasp:
     gravity : bool
         Whether ``quality`` is the gravity score.
     tries : int
-        Tries (seed sets) used.
+        Tries (seed sets) of the random search used; 0 when the pinch search found the grasp.
     closing : int
-        Closing n-th contacts found over all tries.
+        Closing n-th contacts found over all tries (1 for a pinch grasp).
     mu, edges, center, scale
         The friction model and the moment reference and length the qualities use.
     """
@@ -164,6 +166,12 @@ def synthesize(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: float,
     diagonal = float(np.linalg.norm(np.ptp(part_vertices, axis=0)))
     spacing = 2.0 * radius if radius is not None else MIN_SPACING * diagonal
     reach = ReachFilter(mesh, radius, rng) if radius is not None else None
+    pinch = pinch_grasp(mesh, face_ids, tri, fn, fingers, mu, edges, c, scale, g_hat, spacing,
+                        radius, reach, rng)
+    if pinch is not None:
+        quality, contacts, normals, hit_faces = pinch
+        return Grasp(contacts, normals, face_ids[hit_faces], quality, g_hat is not None, 0, 1,
+                     mu, edges, c, scale)
     found: list[tuple[float, int, np.ndarray]] = []  # (proxy, pool, (n,) rows in that pool)
     pools: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
     closing = unreachable = unspread = tries = hits = 0
@@ -192,7 +200,7 @@ def synthesize(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: float,
         closing += closers.size
         hits += 1
         pools.append((pts, nrm, rows))
-        proxy = _balance(pts[seeds], nrm[seeds], pts[closers], nrm[closers], c, scale)
+        proxy = balance(pts[seeds], nrm[seeds], pts[closers], nrm[closers], c, scale)
         for j in np.argsort(proxy)[:PER_TRY]:
             found.append((float(proxy[j]), len(pools) - 1,
                           np.concatenate([seeds, [closers[j]]])))
@@ -216,20 +224,6 @@ def synthesize(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: float,
                  mu, edges, c, scale)
 
 
-def _balance(points: np.ndarray, normals: np.ndarray, cand_points: np.ndarray,
-             cand_normals: np.ndarray, center: np.ndarray, scale: float) -> np.ndarray:
-    """(k,) float: norm of the net wrench of unit normal forces, seeds plus each candidate.
-
-    A cheap quality proxy (smaller is better): equal forces along the normals that nearly
-    balance mean the grasp squeezes the part instead of pushing it away.
-    """
-    f = -normals
-    net = np.concatenate([f.sum(axis=0), cross((points - center) / scale, f).sum(axis=0)])
-    fk = -cand_normals
-    extra = np.hstack([fk, cross((cand_points - center) / scale, fk)])
-    return np.linalg.norm(net[None] + extra, axis=1)
-
-
 def _score(points: np.ndarray, normals: np.ndarray, mu: float, edges: int, center: np.ndarray,
            scale: float, g_hat: np.ndarray | None) -> float:
     """Lower bound of a grasp's epsilon (or, with gravity, of its task reach) from one hull.
@@ -245,15 +239,3 @@ def _score(points: np.ndarray, normals: np.ndarray, mu: float, edges: int, cente
     if g_hat is None:
         return float(-np.max(eq[:, 6]))
     return float(np.min(ray_exits(eq, task_directions(g_hat))))
-
-
-def task_directions(g_hat: np.ndarray) -> np.ndarray:
-    """(7, 6) float: the wrenches the contacts must produce against the weight at the centre.
-
-    ``(-g_hat, 0)`` (hold the weight), then ``(-g_hat + SHAKE u, 0)`` for ``u`` = +-x, +-y, +-z
-    (the weight plus a shake of ``SHAKE`` g along each axis).
-    """
-    dirs = np.zeros((7, 6))
-    dirs[:, :3] = -g_hat
-    dirs[1:, :3] += SHAKE * np.vstack([np.eye(3), -np.eye(3)])
-    return dirs
