@@ -53,7 +53,8 @@ def test_grasp_is_certified_spaced_and_on_the_surface(shape: str, fingers: int) 
     assert np.allclose(normals, fn)
     offset = np.einsum("ij,ij->i", contacts - mesh.triangles[grasp.faces][:, 0], fn)
     assert np.abs(offset).max() < PLANE_TOL
-    assert grasp.quality > 0 and grasp.epsilon >= grasp.quality  # the 4-edge bound is below
+    # the 4-edge bound is below (it can equal epsilon up to round-off)
+    assert grasp.quality > 0 and grasp.epsilon >= grasp.quality * (1 - SCORE_RTOL)
     assert grasp[0] is contacts and len(grasp) == 2
 
 

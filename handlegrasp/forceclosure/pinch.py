@@ -24,7 +24,7 @@ if TYPE_CHECKING:
 
 __all__ = ["PINCH_POOL", "END_MARGIN", "EDGE_MARGIN", "SHARP_ANGLE", "PAIRS", "DRAWS",
            "TIP_MARGIN", "principal_axis", "edge_points", "keep_inside", "pinch_pairs",
-           "pair_sets", "grow", "balanced_sets"]
+           "pair_sets", "grow", "balanced_sets", "flatness", "FLAT_RADIUS", "FLAT_MIN"]
 
 #: contact samples drawn for the pinch search.
 PINCH_POOL = 500
@@ -39,6 +39,10 @@ SHARP_ANGLE = np.radians(40.0)
 TIP_MARGIN = 0.25
 #: best pinch pairs kept for combination.
 PAIRS = 48
+#: fingertip contacts need a patch of this radius (fingertip radii) ...
+FLAT_RADIUS = 0.5
+#: ... whose normals stay within acos(FLAT_MIN) of the contact's (40 degrees).
+FLAT_MIN = float(np.cos(np.radians(40.0)))
 #: random endpoint sets drawn by :func:`balanced_sets`.
 DRAWS = 4000
 
@@ -100,14 +104,32 @@ def keep_inside(points: np.ndarray, axis: np.ndarray, mean: np.ndarray, span: tu
     return ok
 
 
+def flatness(points: np.ndarray, normals: np.ndarray, cloud: np.ndarray,
+             cloud_normals: np.ndarray, radius: float) -> np.ndarray:
+    """(k,) float: least ``n . n_c`` over the ``(c, 3)`` surface samples ``cloud`` (unit normals
+    ``cloud_normals``) within ``radius`` of each of the ``(k, 3)`` points: 1 on a flat patch,
+    lower where the surface curves or folds under a fingertip (it slides off there)."""
+    from scipy.spatial import cKDTree
+
+    near = cKDTree(cloud).query_ball_point(points, radius)
+    out = np.ones(len(points))
+    for i, idx in enumerate(near):
+        if idx:
+            out[i] = min(1.0, float(np.min(cloud_normals[idx] @ normals[i])))
+    return out
+
+
 def pinch_pairs(points: np.ndarray, normals: np.ndarray, tips: np.ndarray, mu: float,
-                spacing: float, count: int = PAIRS) -> tuple[np.ndarray, np.ndarray]:
+                spacing: float, count: int = PAIRS,
+                flat: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """The best opposing pairs among ``(k, 3)`` samples with unit outward ``(k, 3)`` normals.
 
     A pair ``(i, j)`` is kept when the line between the points makes an angle with both inward
     normals inside the friction cone (score ``min(-u . n_i, u . n_j) > cos(atan(mu))``, ``u``
     from ``i`` to ``j``) and the fingertips' ``(k, 3)`` centres ``tips`` are ``spacing`` apart;
-    the ``count`` best scores win, each sample in one pair at most.
+    the ``count`` best scores win, each sample in one pair at most. With ``flat`` (``(k,)``,
+    :func:`flatness`), a pair ranks by the least of its score and its two flatnesses, and
+    samples flatter than ``FLAT_MIN`` only are paired.
 
     Returns
     -------
@@ -125,8 +147,12 @@ def pinch_pairs(points: np.ndarray, normals: np.ndarray, tips: np.ndarray, mu: f
     s[cdist(tips, tips) < spacing] = -np.inf
     s[np.tril_indices(k)] = -np.inf
     cone = np.cos(np.arctan(mu))
-    flat = np.flatnonzero(s.ravel() > cone)
-    order = flat[np.argsort(-s.ravel()[flat], kind="stable")]
+    rank = s
+    if flat is not None:
+        s[(flat < FLAT_MIN)[:, None] | (flat < FLAT_MIN)[None, :]] = -np.inf
+        rank = np.minimum(s, np.minimum(flat[:, None], flat[None, :]))
+    ok = np.flatnonzero(s.ravel() > cone)
+    order = ok[np.argsort(-rank.ravel()[ok], kind="stable")]
     used = np.zeros(k, dtype=bool)
     pairs: list[tuple[int, int]] = []
     for f in order:

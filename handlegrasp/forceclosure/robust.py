@@ -18,10 +18,12 @@ import numpy as np
 from .cones import cross
 from .exact import HULL_TOL, hull_equations, ray_exits
 from .pinch import (
+    FLAT_RADIUS,
     PINCH_POOL,
     TIP_MARGIN,
     balanced_sets,
     edge_points,
+    flatness,
     grow,
     keep_inside,
     pair_sets,
@@ -52,6 +54,8 @@ BALANCED_SETS = 24
 #: others are below it (an unbalanced grasp pushes the part until the fingers give way).
 BALANCE_MAX = 0.2
 PINCH_CERTIFY = 8
+#: extra surface samples of the part for the flatness of the contacts' patches.
+FLAT_CLOUD = 1500
 
 def balance(points: np.ndarray, normals: np.ndarray, cand_points: np.ndarray,
              cand_normals: np.ndarray, center: np.ndarray, scale: float) -> np.ndarray:
@@ -105,12 +109,15 @@ def pinch_grasp(mesh: trimesh.Trimesh, face_ids: np.ndarray, tri: np.ndarray, fn
     t = (tri.reshape(-1, 3) - mean) @ axis
     inside = keep_inside(pts, axis, mean, (float(t.min()), float(t.max())),
                          edge_points(mesh, face_ids, spacing / 4), spacing / 2)
+    cloud, cloud_n, _ = sample_contacts(tri, fn, FLAT_CLOUD, rng)
     pts, nrm, rows = pts[inside], nrm[inside], rows[inside]
     if radius is None:
         tips, gap = pts, spacing
     else:
         tips, gap = pts + radius * nrm, 2.0 * radius * (1.0 + TIP_MARGIN)
-    pairs, _ = pinch_pairs(pts, nrm, tips, mu, gap)
+    flat = flatness(pts, nrm, np.vstack([cloud, pts]), np.vstack([cloud_n, nrm]),
+                    FLAT_RADIUS * spacing / 2)
+    pairs, _ = pinch_pairs(pts, nrm, tips, mu, gap, flat=flat)
     dirs = None
     if g_hat is not None:
         moments = np.zeros((6, 6))
