@@ -78,9 +78,15 @@ class TrialConfig:
     coacd_seed: int = 0
     coacd_timeout: float = 300.0  # seconds per attempt, in a child process
     coacd_attempts: int = 2  # each with another seed, before the convex-hull fallback
-    coacd_preprocess_resolution: int = 50
-    coacd_resolution: int = 2000
-    simplify_faces: int = 4000  # meshes with more faces are simplified before decomposition
+    coacd_preprocess_resolution: int = 50  # only used when the mesh could not be made watertight
+    coacd_resolution: int = 1000  # CoACD's samples per concavity estimate (its default: 2000)
+    coacd_mcts_iterations: int = 60  # CoACD's search per cut (its default: 150)
+    # CoACD's time grows steeply with the face count, and on a mesh that is not watertight it
+    # remeshes it first into ~100k faces (minutes): so the mesh is simplified to about this many
+    # faces, watertight (manifold3d; a mesh that is not watertight is voxel-remeshed first with
+    # remesh_voxels cells along its longest extent). See envs/_coacd_worker.py.
+    simplify_faces: int = 1500
+    remesh_voxels: int = 64
     max_hull_vertices: int = 48  # MuJoCo's maxhullvert on each hull
     allow_fallback: bool = True  # convex hull of the whole mesh when CoACD fails
     # A fingertip start that is clear of the mesh but not of its hulls means the hulls fill a
@@ -184,6 +190,12 @@ class TrialConfig:
                 "TrialConfig needs refine_steps >= 0 and refine_min_threshold > 0, got "
                 f"{self.refine_steps}, {self.refine_min_threshold}"
             )
+        if self.simplify_faces < 100 or self.remesh_voxels < 8 or self.coacd_mcts_iterations < 1:
+            raise TrialError(
+                "TrialConfig needs simplify_faces >= 100, remesh_voxels >= 8 and "
+                f"coacd_mcts_iterations >= 1; got {self.simplify_faces}, {self.remesh_voxels}, "
+                f"{self.coacd_mcts_iterations}"
+            )
         if self.coacd_attempts < 1 or self.coacd_max_hulls < 1 or self.max_hull_vertices < 4:
             raise TrialError(
                 "TrialConfig needs coacd_attempts >= 1, coacd_max_hulls >= 1 and "
@@ -242,5 +254,7 @@ class TrialConfig:
             "max_convex_hull": int(self.coacd_max_hulls),
             "preprocess_resolution": int(self.coacd_preprocess_resolution),
             "resolution": int(self.coacd_resolution),
+            "mcts_iterations": int(self.coacd_mcts_iterations),
             "simplify_faces": int(self.simplify_faces),
+            "remesh_voxels": int(self.remesh_voxels),
         }

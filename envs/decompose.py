@@ -3,13 +3,15 @@
 CoACD takes seconds per mesh (minutes on big ones) and can abort the whole process with a C++
 assertion, so :func:`decompose`
 
-1. simplifies a mesh with more than ``simplify_faces`` faces first (CoACD's time grows steeply
-   with the face count; the parts barely change);
-2. looks the result up in an on-disk cache keyed by a hash of the mesh and the parameters;
-3. otherwise runs CoACD in a child process with a time limit, retries with another seed when it
-   crashes or times out, and only then falls back to the convex hull of the whole mesh, recording
-   the fallback and the errors in the :class:`Decomposition` (or raises
-   :class:`~handlegrasp.errors.DecompositionError` when the fallback is not allowed).
+1. looks the result up in an on-disk cache keyed by a hash of the mesh and the parameters;
+2. otherwise, in a child process with a time limit (``envs/_coacd_worker.py``), brings the mesh
+   to about ``simplify_faces`` faces *watertight* (manifold3d; voxel-remeshed first when it is
+   not watertight) and runs CoACD without its own remeshing, which on an open mesh makes ~100k
+   faces and takes minutes; what was done is recorded in :attr:`Decomposition.prepared`;
+3. retries with another seed when the child crashes or times out, and only then falls back to
+   the convex hull of the whole mesh, recording the fallback and the errors in the
+   :class:`Decomposition` (or raises :class:`~handlegrasp.errors.DecompositionError` when the
+   fallback is not allowed).
 """
 
 from __future__ import annotations
@@ -22,7 +24,7 @@ import subprocess
 import sys
 import tempfile
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -33,7 +35,7 @@ from handlegrasp.errors import DecompositionError, InputError
 
 __all__ = ["Decomposition", "decompose", "cache_dir", "simplify"]
 
-CACHE_VERSION = 1
+CACHE_VERSION = 2
 _WORKER = Path(__file__).with_name("_coacd_worker.py")
 METHODS = ("coacd", "convex_hull")
 
@@ -60,6 +62,10 @@ class Decomposition:
         Why each failed CoACD attempt failed (empty on a clean run).
     key : str
         The cache key (hash of the mesh and the parameters).
+    prepared : dict
+        How the mesh was prepared for CoACD (``method`` ``"manifold3d"``, ``"voxel_remesh"`` or
+        ``"cluster"``, ``faces_in``, ``faces``, ``watertight``, ``preprocess_mode``,
+        ``voxel_size`` when remeshed, ``seconds``, ``coacd_seconds``); empty on the fallback.
     """
 
     vertices: tuple[np.ndarray, ...]
@@ -70,6 +76,7 @@ class Decomposition:
     cached: bool = False
     errors: tuple[str, ...] = ()
     key: str = ""
+    prepared: dict[str, object] = field(default_factory=dict, compare=False, hash=False)
 
     def __post_init__(self) -> None:
         if self.method not in METHODS:
@@ -105,6 +112,7 @@ class Decomposition:
             "cached": self.cached,
             "errors": list(self.errors),
             "key": self.key,
+            "prepared": dict(self.prepared),
         }
 
 
@@ -149,15 +157,15 @@ def decompose(mesh: trimesh.Trimesh, config: TrialConfig | None = None) -> Decom
         return hit
 
     start = time.perf_counter()
-    work = simplify(mesh, config.simplify_faces)
     errors: list[str] = []
     result = None
+    prepared: dict[str, object] = {}
     attempts = 0
     for attempt in range(config.coacd_attempts):
         attempts += 1
         seed = config.coacd_seed + 7919 * attempt
         try:
-            hulls = _run_child(work, params, seed, config.coacd_timeout)
+            hulls, prepared = _run_child(mesh, params, seed, config.coacd_timeout)
         except DecompositionError as exc:
             errors.append(f"seed {seed}: {exc}")
             continue
@@ -165,6 +173,7 @@ def decompose(mesh: trimesh.Trimesh, config: TrialConfig | None = None) -> Decom
             result = hulls
             break
         errors.append(f"seed {seed}: CoACD returned no usable hull")
+        prepared = {}
     method = "coacd"
     if result is None:
         if not config.allow_fallback:
@@ -183,13 +192,15 @@ def decompose(mesh: trimesh.Trimesh, config: TrialConfig | None = None) -> Decom
         cached=False,
         errors=tuple(errors),
         key=key,
+        prepared=prepared,
     )
     _write_cache(path, dec)
     return dec
 
 
 def simplify(mesh: trimesh.Trimesh, max_faces: int) -> trimesh.Trimesh:
-    """A copy of ``mesh`` with at most about ``max_faces`` faces.
+    """A copy of ``mesh`` with at most about ``max_faces`` faces (for callers that need a small
+    mesh; :func:`decompose` prepares its own, watertight, in the child process).
 
     Uses quadric decimation when ``fast_simplification`` is installed, else vertex clustering on
     a grid (vectorised; coarser but keeps the parts CoACD needs).
@@ -202,32 +213,10 @@ def simplify(mesh: trimesh.Trimesh, max_faces: int) -> trimesh.Trimesh:
             return out
     except (ImportError, ModuleNotFoundError, ValueError):
         pass
-    extent = float(np.max(mesh.extents))
-    cell = extent / np.sqrt(max_faces / 2.0)
-    best = mesh
-    for _ in range(8):
-        out = _cluster(mesh, cell)
-        if len(out.faces) <= max_faces:
-            best = out
-            break
-        cell *= 1.3
-        best = out
-    return best
+    from envs._coacd_worker import _cluster
 
-
-def _cluster(mesh: trimesh.Trimesh, cell: float) -> trimesh.Trimesh:
-    v = np.asarray(mesh.vertices)
-    grid = np.floor((v - v.min(axis=0)) / cell).astype(np.int64)
-    _, inverse, counts = np.unique(grid, axis=0, return_inverse=True, return_counts=True)
-    inverse = inverse.reshape(-1)
-    centres = np.zeros((len(counts), 3))
-    np.add.at(centres, inverse, v)
-    centres /= counts[:, None]
-    f = inverse[np.asarray(mesh.faces)]
-    f = f[(f[:, 0] != f[:, 1]) & (f[:, 1] != f[:, 2]) & (f[:, 0] != f[:, 2])]
-    _, first = np.unique(np.sort(f, axis=1), axis=0, return_index=True)
-    faces = f[np.sort(first)]
-    return trimesh.Trimesh(centres, faces, process=True)
+    v, f = _cluster(np.asarray(mesh.vertices, np.float64), np.asarray(mesh.faces), max_faces)
+    return trimesh.Trimesh(v, f, process=True)
 
 
 def _key(vertices: np.ndarray, faces: np.ndarray, params: dict[str, object]) -> str:
@@ -241,9 +230,10 @@ def _key(vertices: np.ndarray, faces: np.ndarray, params: dict[str, object]) -> 
 
 def _run_child(
     mesh: trimesh.Trimesh, params: dict[str, object], seed: int, timeout: float
-) -> list[tuple[np.ndarray, np.ndarray]]:
-    coacd_params = {k: v for k, v in params.items() if k != "simplify_faces"}
-    coacd_params["seed"] = int(seed)
+) -> tuple[list[tuple[np.ndarray, np.ndarray]], dict[str, object]]:
+    prep = {"max_faces": params["simplify_faces"], "voxels": params["remesh_voxels"]}
+    coacd_params = {k: v for k, v in params.items() if k not in ("simplify_faces", "remesh_voxels")}
+    coacd_params.update(seed=int(seed), prepare=prep)
     with tempfile.TemporaryDirectory(prefix="handlegrasp-coacd-") as tmp:
         src, dst = Path(tmp) / "in.npz", Path(tmp) / "out.npz"
         np.savez(
@@ -269,7 +259,7 @@ def _run_child(
                 how = f"exit status {proc.returncode}"
             raise DecompositionError(f"CoACD child process failed ({how}): {tail or 'no message'}")
         with np.load(dst) as out:
-            return _split(out)
+            return _split(out), json.loads(str(out["prepared"]))
 
 
 def _split(data: np.lib.npyio.NpzFile) -> list[tuple[np.ndarray, np.ndarray]]:
@@ -304,6 +294,7 @@ def _read_cache(path: Path, key: str) -> Decomposition | None:
             cached=True,
             errors=tuple(meta["errors"]),
             key=key,
+            prepared=dict(meta.get("prepared", {})),
         )
     except (OSError, ValueError, KeyError, InputError):
         return None  # a corrupt or stale entry is recomputed (and overwritten)
@@ -312,7 +303,10 @@ def _read_cache(path: Path, key: str) -> Decomposition | None:
 def _write_cache(path: Path, dec: Decomposition) -> None:
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
-        meta = {"method": dec.method, "seconds": dec.seconds, "errors": list(dec.errors)}
+        meta = {
+            "method": dec.method, "seconds": dec.seconds, "errors": list(dec.errors),
+            "prepared": dec.prepared,
+        }
         fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp.npz")
         os.close(fd)
         np.savez(

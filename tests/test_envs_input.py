@@ -16,6 +16,11 @@ from handlegrasp.errors import DecompositionError, InputError, TrialError
 SURFACE_TOLERANCE = 0.01  # m
 # A CoACD attempt given this little time cannot finish: the child is killed and we fall back.
 IMPOSSIBLE_TIMEOUT = 1e-3  # s
+# Faces (of ~6 mm) cut out of a mesh, so it is open like a scanned mesh (the YCB mug is).
+PUNCTURE_EDGE = 0.006  # m
+PUNCTURES = 6
+# The voxel remesh of an open mesh may be this much bigger than the closed solid (~half a cell).
+REMESH_VOLUME_TOLERANCE = 0.15
 
 
 @pytest.fixture(scope="module")
@@ -159,3 +164,74 @@ def test_hull_mass_properties_match_the_mesh() -> None:
     assert volume == pytest.approx(box.volume, rel=1e-9)
     np.testing.assert_allclose(com, box.center_mass, atol=1e-12)
     np.testing.assert_allclose(inertia, box.moment_inertia, rtol=1e-9, atol=1e-15)
+
+
+
+def _punctured(mesh, seed: int = 0):
+    """``mesh`` cut into faces of at most PUNCTURE_EDGE, PUNCTURES of them deleted: open."""
+    import trimesh
+
+    fine = mesh.subdivide_to_size(PUNCTURE_EDGE)
+    drop = np.random.default_rng(seed).choice(len(fine.faces), PUNCTURES, replace=False)
+    out = trimesh.Trimesh(fine.vertices, np.delete(fine.faces, drop, axis=0))
+    assert not out.is_watertight
+    return out
+
+
+def _winding(vertices: np.ndarray, faces: np.ndarray, point: np.ndarray) -> float:
+    """Winding number of a closed mesh around ``point`` (1 inside, 0 outside)."""
+    a, b, c = (vertices[faces[:, k]] - point for k in range(3))
+    la, lb, lc = (np.linalg.norm(x, axis=1) for x in (a, b, c))
+    det = np.einsum("ij,ij->i", a, np.cross(b, c))
+    den = la * lb * lc + np.einsum("ij,ij->i", a, b) * lc + np.einsum("ij,ij->i", b, c) * la
+    den += np.einsum("ij,ij->i", c, a) * lb
+    return float(np.sum(2 * np.arctan2(det, den)) / (4 * np.pi))
+
+
+def test_an_open_mesh_is_remeshed_watertight_with_its_handle_loop_open() -> None:
+    # CoACD remeshes a mesh that is not watertight into ~100k faces and then takes minutes (the
+    # YCB mug timed out and fell back to one hull): the harness closes it itself, faithfully.
+    from envs._coacd_worker import prepare
+
+    mug = examples.mug()
+    open_mug = _punctured(mug)
+    cfg = envs.TrialConfig()
+    v, f, info = prepare(open_mug.vertices, open_mug.faces, cfg.simplify_faces, cfg.remesh_voxels)
+    assert info["method"] == "voxel_remesh" and info["watertight"]
+    assert info["preprocess_mode"] == "off" and 4 <= len(f) <= 2 * cfg.simplify_faces
+    assert info["faces_in"] == len(open_mug.faces) and info["faces"] == len(f)
+    assert info["voxel_size"] == pytest.approx(max(open_mug.extents) / cfg.remesh_voxels)
+    edges = np.sort(np.concatenate([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]]), axis=1)
+    _, uses = np.unique(edges, axis=0, return_counts=True)
+    assert (uses == 2).all()  # closed: every edge between exactly two triangles
+    assert _winding(v, f, np.zeros(3)) == pytest.approx(1.0, abs=1e-6)  # inside the body
+    gap = examples.HANDLE_RADIUS - examples.HANDLE_TUBE  # between the wall and the ring
+    hole = np.array([examples.MUG_RADIUS + gap / 2, 0.0, 0.0])
+    assert abs(_winding(v, f, hole)) < 1e-6  # the handle's loop stays open
+    tube = np.array([examples.MUG_RADIUS + examples.HANDLE_RADIUS, 0.0, 0.0])
+    assert _winding(v, f, tube) == pytest.approx(1.0, abs=1e-6)  # the handle itself is kept
+    solid = abs(float(np.einsum("ij,ij->i", v[f[:, 0]], np.cross(v[f[:, 1]], v[f[:, 2]])).sum()))
+    assert solid / 6 == pytest.approx(mug.volume, rel=REMESH_VOLUME_TOLERANCE)
+    _, _, closed_info = prepare(mug.vertices, mug.faces, cfg.simplify_faces, 64)
+    assert closed_info["method"] == "manifold3d" and closed_info["preprocess_mode"] == "off"
+
+
+def test_an_open_mesh_decomposes_without_coacd_remeshing_and_says_how(tmp_path) -> None:
+    cfg = envs.TrialConfig(cache_dir=str(tmp_path), simplify_faces=200, remesh_voxels=24)
+    box = _punctured(examples.box())
+    dec = decompose(box, cfg)
+    assert dec.method == "coacd" and not dec.errors
+    prep = dec.info()["prepared"]
+    assert prep["method"] == "voxel_remesh" and prep["preprocess_mode"] == "off"
+    assert prep["faces_in"] == len(box.faces) and prep["coacd_seconds"] > 0
+    again = decompose(box, cfg)
+    assert again.cached and again.prepared == dec.prepared
+    other = cfg.replace(remesh_voxels=32)
+    assert other.decomposition_params() != cfg.decomposition_params()  # another cache key
+    assert dec.key != decompose_key(box, other)
+
+
+def decompose_key(mesh, config) -> str:
+    from envs.decompose import _key
+
+    return _key(np.asarray(mesh.vertices), np.asarray(mesh.faces), config.decomposition_params())
