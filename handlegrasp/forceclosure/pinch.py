@@ -24,7 +24,8 @@ if TYPE_CHECKING:
 
 __all__ = ["PINCH_POOL", "END_MARGIN", "EDGE_MARGIN", "SHARP_ANGLE", "PAIRS", "DRAWS",
            "TIP_MARGIN", "principal_axis", "edge_points", "keep_inside", "pinch_pairs",
-           "pair_sets", "grow", "balanced_sets", "flatness", "FLAT_RADIUS", "FLAT_MIN"]
+           "pair_sets", "grow", "balanced_sets", "flatness", "FLAT_RADIUS", "FLAT_MIN",
+           "MIN_INSIDE"]
 
 #: contact samples drawn for the pinch search.
 PINCH_POOL = 500
@@ -34,15 +35,18 @@ END_MARGIN = 0.08
 #: boundary and sharp edges.
 EDGE_MARGIN = 0.75
 #: dihedral angle (radians) above which an edge between two faces counts as sharp.
-SHARP_ANGLE = np.radians(40.0)
+SHARP_ANGLE = np.radians(60.0)
+#: when fewer than this fraction of the samples stay clear of the edges (a noisy scan has
+#: sharp edges everywhere), only the part's boundary edges count, then no edges.
+MIN_INSIDE = 0.2
 #: fingertip balls (centres ``p + r n``) stay ``2 r (1 + TIP_MARGIN)`` apart.
 TIP_MARGIN = 0.25
 #: best pinch pairs kept for combination.
 PAIRS = 48
 #: fingertip contacts need a patch of this radius (fingertip radii) ...
 FLAT_RADIUS = 0.5
-#: ... whose normals stay within acos(FLAT_MIN) of the contact's (40 degrees).
-FLAT_MIN = float(np.cos(np.radians(40.0)))
+#: ... whose normals stay on average within acos(FLAT_MIN) of the contact's (30 degrees).
+FLAT_MIN = float(np.cos(np.radians(30.0)))
 #: random endpoint sets drawn by :func:`balanced_sets`.
 DRAWS = 4000
 
@@ -60,8 +64,9 @@ def principal_axis(triangles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return mean, vecs[:, -1]
 
 
-def edge_points(mesh: trimesh.Trimesh, faces: np.ndarray, step: float) -> np.ndarray:
-    """(k, 3) points every ``step`` along the part's boundary edges and sharp edges.
+def edge_points(mesh: trimesh.Trimesh, faces: np.ndarray, step: float,
+                sharp: bool = True) -> np.ndarray:
+    """(k, 3) points every ``step`` along the part's boundary edges and (``sharp``) sharp edges.
 
     A boundary edge is used by one face of the part only (where it meets the rest of the
     object, or a hole); a sharp edge joins two faces of the part at more than ``SHARP_ANGLE``.
@@ -74,7 +79,7 @@ def edge_points(mesh: trimesh.Trimesh, faces: np.ndarray, step: float) -> np.nda
     uniq, counts = np.unique(edges, axis=0, return_counts=True)
     segs = [uniq[counts == 1]]
     adj = np.asarray(mesh.face_adjacency)
-    if len(adj):
+    if sharp and len(adj):
         both = fset[adj[:, 0]] & fset[adj[:, 1]]
         sharp = both & (np.asarray(mesh.face_adjacency_angles) > SHARP_ANGLE)
         segs.append(np.sort(np.asarray(mesh.face_adjacency_edges)[sharp], axis=1))
@@ -106,16 +111,17 @@ def keep_inside(points: np.ndarray, axis: np.ndarray, mean: np.ndarray, span: tu
 
 def flatness(points: np.ndarray, normals: np.ndarray, cloud: np.ndarray,
              cloud_normals: np.ndarray, radius: float) -> np.ndarray:
-    """(k,) float: least ``n . n_c`` over the ``(c, 3)`` surface samples ``cloud`` (unit normals
-    ``cloud_normals``) within ``radius`` of each of the ``(k, 3)`` points: 1 on a flat patch,
-    lower where the surface curves or folds under a fingertip (it slides off there)."""
+    """(k,) float: mean ``n . n_c`` over the ``(c, 3)`` surface samples ``cloud`` (unit normals
+    ``cloud_normals``, area-weighted) within ``radius`` of each of the ``(k, 3)`` points: 1 on
+    a flat patch, lower where the surface curves or folds under a fingertip (it slides off
+    there). The mean, not the least: a scanned mesh's face normals are noisy."""
     from scipy.spatial import cKDTree
 
     near = cKDTree(cloud).query_ball_point(points, radius)
     out = np.ones(len(points))
     for i, idx in enumerate(near):
         if idx:
-            out[i] = min(1.0, float(np.min(cloud_normals[idx] @ normals[i])))
+            out[i] = min(1.0, float(np.mean(cloud_normals[idx] @ normals[i])))
     return out
 
 

@@ -19,6 +19,7 @@ from .cones import cross
 from .exact import HULL_TOL, hull_equations, ray_exits
 from .pinch import (
     FLAT_RADIUS,
+    MIN_INSIDE,
     PINCH_POOL,
     TIP_MARGIN,
     balanced_sets,
@@ -38,7 +39,7 @@ if TYPE_CHECKING:
     import trimesh
 
 __all__ = ["pinch_grasp", "task_directions", "balance", "SHAKE", "TORQUE", "SCORE_EDGES",
-           "PINCH_SETS", "BALANCED_SETS", "BALANCE_MAX", "PINCH_CERTIFY"]
+           "PINCH_SETS", "BALANCED_SETS", "BALANCE_MAX", "PINCH_CERTIFY", "SCORE_SLACK"]
 
 #: pyramid edges per contact in the ranking hull (a subset of the cone's edges).
 SCORE_EDGES = 4
@@ -54,6 +55,8 @@ BALANCED_SETS = 24
 #: others are below it (an unbalanced grasp pushes the part until the fingers give way).
 BALANCE_MAX = 0.2
 PINCH_CERTIFY = 8
+#: sets scoring within this fraction of the best count as equally good (the widest wins).
+SCORE_SLACK = 0.15
 #: extra surface samples of the part for the flatness of the contacts' patches.
 FLAT_CLOUD = 1500
 
@@ -95,7 +98,9 @@ def pinch_grasp(mesh: trimesh.Trimesh, face_ids: np.ndarray, tri: np.ndarray, fn
     along the gravity task directions plus moments of ``TORQUE`` about each axis (or epsilon
     without gravity), the score being the mean of their minimum and their average (the twist
     about a straight handle limits every set alike; the average then rewards the moment arm).
-    The best set certified by the sufficient test (at most ``PINCH_CERTIFY`` tried) wins.
+    Sets within ``SCORE_SLACK`` of the best score go first, widest along the long axis first
+    (the moment arm against torques the task directions underestimate), then the rest by
+    score; the first certified by the sufficient test (at most ``PINCH_CERTIFY`` tried) wins.
 
     Returns
     -------
@@ -107,8 +112,12 @@ def pinch_grasp(mesh: trimesh.Trimesh, face_ids: np.ndarray, tri: np.ndarray, fn
         pts, nrm, rows = pts[ok], nrm[ok], rows[ok]
     mean, axis = principal_axis(tri)
     t = (tri.reshape(-1, 3) - mean) @ axis
-    inside = keep_inside(pts, axis, mean, (float(t.min()), float(t.max())),
-                         edge_points(mesh, face_ids, spacing / 4), spacing / 2)
+    span = (float(t.min()), float(t.max()))
+    for edges_of in ((True,), (False,), ()):
+        near = edge_points(mesh, face_ids, spacing / 4, *edges_of) if edges_of else np.zeros((0, 3))
+        inside = keep_inside(pts, axis, mean, span, near, spacing / 2)
+        if np.count_nonzero(inside) >= MIN_INSIDE * len(pts):
+            break
     cloud, cloud_n, _ = sample_contacts(tri, fn, FLAT_CLOUD, rng)
     pts, nrm, rows = pts[inside], nrm[inside], rows[inside]
     if radius is None:
@@ -142,7 +151,12 @@ def pinch_grasp(mesh: trimesh.Trimesh, face_ids: np.ndarray, tri: np.ndarray, fn
             score = 0.5 * (float(reaches.min()) + float(reaches.mean()))
             scored.append((score, float(reaches[:7].min()) if dirs is not None
                            else float(reaches.min()), idx))
-    scored.sort(key=lambda s: -s[0])
+    if not scored:
+        return None
+    # scores within SCORE_SLACK of the best are as good: the widest along the axis goes first
+    top = max(sc[0] for sc in scored)
+    scored.sort(key=lambda sc: (sc[0] < (1.0 - SCORE_SLACK) * top,
+                                -float(np.ptp(pts[sc[2]] @ axis)), -sc[0]))
     for _, quality, idx in scored[:PINCH_CERTIFY]:
         if is_force_closure_sufficient(pts[idx], nrm[idx], mu, edges=edges, center=center,
                                        scale=scale):
