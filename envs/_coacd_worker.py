@@ -136,10 +136,13 @@ def _cluster(vertices: Any, faces: Any, max_faces: int) -> tuple[Any, Any]:
         key = np.floor((vertices - vertices.min(axis=0)) / cell).astype(np.int64)
         _, inv, cnt = np.unique(key, axis=0, return_inverse=True, return_counts=True)
         inv = inv.reshape(-1)
-        v = np.stack([np.bincount(inv, weights=vertices[:, d]) for d in range(3)], axis=1)
+        v = np.zeros((len(cnt), 3))
+        np.add.at(v, inv, vertices)
         v /= cnt[:, None]
         f = inv[faces]
-        f = np.unique(f[(f[:, 0] != f[:, 1]) & (f[:, 1] != f[:, 2]) & (f[:, 0] != f[:, 2])], axis=0)
+        f = f[(f[:, 0] != f[:, 1]) & (f[:, 1] != f[:, 2]) & (f[:, 0] != f[:, 2])]
+        _, first = np.unique(np.sort(f, axis=1), axis=0, return_index=True)
+        f = f[np.sort(first)]  # one of each triangle, whatever its orientation, in order
         if len(f) <= max_faces:
             break
         cell *= 1.3
