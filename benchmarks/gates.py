@@ -17,7 +17,7 @@ from handlegrasp.errors import BenchError
 __all__ = ["GATES_FILE", "METRICS", "load_gates", "check_gates"]
 
 GATES_FILE = Path(__file__).resolve().with_name("gates.toml")
-METRICS = ("success_rate", "lift_rate")
+METRICS = ("success_rate", "lift_rate", "handle_contact_rate")
 
 
 def _toml() -> Any:
@@ -65,8 +65,10 @@ def check_gates(summary: dict[str, Any], gates: dict[str, Any]) -> list[str]:
             if not block or not block.get("trials"):
                 failures.append(f"{planner}: not in this run (gate {metric} >= {minimum:.2f})")
                 continue
-            value = block[metric]
-            if value < minimum:
+            value = block.get(metric)
+            if value is None:  # e.g. no labelled object in the run: the gate cannot be checked
+                failures.append(f"{planner}: no {metric} in this run (gate >= {minimum:.2f})")
+            elif value < minimum:
                 failures.append(f"{planner}: {metric} {value:.3f} < gate {minimum:.3f} "
                                 f"({block['trials']} trials)")
     return failures
