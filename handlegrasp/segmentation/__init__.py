@@ -10,6 +10,7 @@ from __future__ import annotations
 from handlegrasp.segmentation.adjacency import MeshGraph, face_adjacency, k_ring, vertex_adjacency
 from handlegrasp.segmentation.api import (
     SEGMENTERS,
+    MergingSegmenter,
     Segmenter,
     WatershedSegmenter,
     boundary_height,
@@ -35,6 +36,7 @@ __all__ = [
     "register",
     "SEGMENTERS",
     "Segmenter",
+    "MergingSegmenter",
     "WatershedSegmenter",
     "CoacdSegmenter",
     "MeshGraph",

@@ -22,6 +22,7 @@ from handlegrasp.segmentation.watershed import vertex_to_face_labels, watershed
 
 __all__ = [
     "Segmenter",
+    "MergingSegmenter",
     "WatershedSegmenter",
     "SEGMENTERS",
     "register",
@@ -115,37 +116,30 @@ def merge_on_height(
     )
 
 
-@register("watershed")
 @dataclass(frozen=True)
-class WatershedSegmenter(Segmenter):
-    """Curvature + concaveness watershed with region merging (paper III.B).
+class MergingSegmenter(Segmenter):
+    """A segmenter whose first regions are merged on the curvature boundary height.
+
+    Holds the options the watershed and the CoACD variant share, their checks, and the merge.
 
     Parameters
     ----------
     radius : neighbourhood radius as a fraction of the object's size (the diagonal of its box in
         its principal axes), so a remeshed copy sees the same neighbourhood
-    threshold : boundary height above which a vertex is a boundary (not inner) vertex
-    slope : how much flooding slows on high ground during plateau erosion
     min_strength : boundaries weaker than this, on average, are merged away
     contrast : a boundary counts by how much it rises above its regions' mean height
     min_area : parts smaller than this fraction of the area join a neighbour
     max_parts : at most this many parts (None: no limit)
-
-    The defaults were tuned on the odd-numbered half of the Princeton Cup, Plier and Vase meshes
-    (benchmarks/segmentation.py reports the held-out even half separately) and checked on the
-    synthetic assemblies of :mod:`handlegrasp.synth`.
     """
 
     radius: float = 0.03
-    threshold: float = 0.03
-    slope: float = 20.0
     min_strength: float = 0.05
     contrast: float = 1.0
     min_area: float = 0.02
     max_parts: int | None = None
 
     def __post_init__(self) -> None:
-        for field in ("radius", "threshold", "slope", "min_area", "contrast"):
+        for field in ("radius", "min_area", "contrast"):
             value = getattr(self, field)
             if not np.isfinite(value) or value < 0:
                 raise InputError(f"{field} must be a finite number >= 0, got {value!r}")
@@ -160,12 +154,14 @@ class WatershedSegmenter(Segmenter):
                 f"max_parts must be a positive integer or None, got {self.max_parts!r}"
             )
 
-    def segment_graph(self, graph: MeshGraph) -> NDArray[np.int64]:
-        """Face labels (m,) for a welded mesh graph."""
-        smoother = HeatSmoother(graph, self.radius * graph.diagonal)
-        height = boundary_height(curvature(graph, smoother))
-        vertex_labels = watershed(graph, height, self.threshold, self.slope)
-        labels = vertex_to_face_labels(graph.faces, vertex_labels)
+    def height(self, graph: MeshGraph) -> NDArray[np.float64]:
+        """Boundary height (n,) per vertex over this segmenter's neighbourhood."""
+        return boundary_height(curvature(graph, HeatSmoother(graph, self.radius * graph.diagonal)))
+
+    def merge(
+        self, graph: MeshGraph, labels: NDArray[np.int64], height: NDArray[np.float64]
+    ) -> NDArray[np.int64]:
+        """Face labels (m,) after merging the regions of ``labels`` (m,) on ``height`` (n,)."""
         return merge_on_height(
             graph,
             labels,
@@ -175,6 +171,39 @@ class WatershedSegmenter(Segmenter):
             max_parts=self.max_parts,
             contrast=self.contrast,
         )
+
+
+@register("watershed")
+@dataclass(frozen=True)
+class WatershedSegmenter(MergingSegmenter):
+    """Curvature + concaveness watershed with region merging (paper III.B).
+
+    Parameters
+    ----------
+    threshold : boundary height above which a vertex is a boundary (not inner) vertex
+    slope : how much flooding slows on high ground during plateau erosion
+    radius, min_strength, contrast, min_area, max_parts : see :class:`MergingSegmenter`
+
+    The defaults were tuned on the odd-numbered half of the Princeton Cup, Plier and Vase meshes
+    (benchmarks/segmentation.py reports the held-out even half separately) and checked on the
+    synthetic assemblies of :mod:`handlegrasp.synth`.
+    """
+
+    threshold: float = 0.03
+    slope: float = 20.0
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        for field in ("threshold", "slope"):
+            value = getattr(self, field)
+            if not np.isfinite(value) or value < 0:
+                raise InputError(f"{field} must be a finite number >= 0, got {value!r}")
+
+    def segment_graph(self, graph: MeshGraph) -> NDArray[np.int64]:
+        """Face labels (m,) for a welded mesh graph."""
+        height = self.height(graph)
+        vertex_labels = watershed(graph, height, self.threshold, self.slope)
+        return self.merge(graph, vertex_to_face_labels(graph.faces, vertex_labels), height)
 
 
 def segmenter(method: str = "watershed", **opts: object) -> Segmenter:

@@ -25,8 +25,7 @@ from numpy.typing import NDArray
 
 from handlegrasp.errors import DecompositionError, InputError, MissingExtraError
 from handlegrasp.segmentation.adjacency import MeshGraph
-from handlegrasp.segmentation.api import Segmenter, boundary_height, merge_on_height, register
-from handlegrasp.segmentation.curvature import HeatSmoother, curvature
+from handlegrasp.segmentation.api import MergingSegmenter, register
 
 __all__ = ["CoacdSegmenter", "simplify", "cluster_simplify", "run_coacd", "assign_to_hulls"]
 
@@ -198,7 +197,7 @@ def assign_to_hulls(
 
 @register("coacd")
 @dataclass(frozen=True)
-class CoacdSegmenter(Segmenter):
+class CoacdSegmenter(MergingSegmenter):
     """CoACD convex parts, merged into meaningful parts.
 
     Parameters
@@ -209,7 +208,7 @@ class CoacdSegmenter(Segmenter):
     timeout : seconds allowed for CoACD's child process
     seed : CoACD's seed (one retry with seed + 1 if the child crashes)
     mcts_iterations : CoACD's search effort per cut
-    radius, min_strength, contrast, min_area, max_parts : merging, as in the watershed
+    radius, min_strength, contrast, min_area, max_parts : merging, see :class:`MergingSegmenter`
     """
 
     threshold: float = 0.05
@@ -217,13 +216,9 @@ class CoacdSegmenter(Segmenter):
     timeout: float = 120.0
     seed: int = 0
     mcts_iterations: int = 60
-    radius: float = 0.03
-    min_strength: float = 0.05
-    contrast: float = 1.0
-    min_area: float = 0.02
-    max_parts: int | None = None
 
     def __post_init__(self) -> None:
+        super().__post_init__()
         if not 0 < self.threshold <= 1:
             raise InputError(f"threshold must be in (0, 1], got {self.threshold}")
         if self.max_faces < 100 or not self.timeout > 0:
@@ -232,8 +227,6 @@ class CoacdSegmenter(Segmenter):
             )
         if self.mcts_iterations < 1:
             raise InputError(f"mcts_iterations must be >= 1, got {self.mcts_iterations}")
-        if self.max_parts is not None and self.max_parts < 1:
-            raise InputError(f"max_parts must be a positive integer or None, got {self.max_parts}")
 
     def segment_graph(self, graph: MeshGraph) -> NDArray[np.int64]:
         """Face labels (m,) for a welded mesh graph."""
@@ -247,15 +240,4 @@ class CoacdSegmenter(Segmenter):
             mcts_iterations=self.mcts_iterations,
         )
         centroids = graph.vertices[graph.faces].mean(axis=1)
-        labels = assign_to_hulls(centroids, hulls)
-        smoother = HeatSmoother(graph, self.radius * graph.diagonal)
-        height = boundary_height(curvature(graph, smoother))
-        return merge_on_height(
-            graph,
-            labels,
-            height,
-            min_strength=self.min_strength,
-            min_area=self.min_area,
-            max_parts=self.max_parts,
-            contrast=self.contrast,
-        )
+        return self.merge(graph, assign_to_hulls(centroids, hulls), self.height(graph))
