@@ -66,22 +66,13 @@ def rescale(mesh: trimesh.Trimesh, size: float) -> tuple[trimesh.Trimesh, float]
 
 
 def simplify(mesh: trimesh.Trimesh, max_faces: int = MAX_FACES) -> trimesh.Trimesh:
-    """``mesh`` with at most about ``max_faces`` faces (quadric decimation).
-
-    Uses ``fast-simplification`` when installed; without it the harness's vertex clustering
-    (:func:`envs.decompose.simplify`). Meshes already small enough are returned unchanged.
+    """``mesh`` with at most about ``max_faces`` faces: the harness's
+    :func:`envs.decompose.simplify` (quadric decimation with ``fast-simplification``, else
+    vertex clustering) with the corpora's default size. Small meshes are returned unchanged.
     """
-    if len(mesh.faces) <= max_faces:
-        return mesh
-    try:
-        out = mesh.simplify_quadric_decimation(face_count=max_faces)
-        if len(out.faces) > 0:
-            return out
-    except (ImportError, ValueError):
-        pass
-    from envs.decompose import simplify as cluster
+    from envs.decompose import simplify as harness_simplify
 
-    return cluster(mesh, max_faces)
+    return harness_simplify(mesh, max_faces)
 
 
 @dataclass(frozen=True)
