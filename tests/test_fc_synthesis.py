@@ -179,3 +179,35 @@ def test_box_contacts_keep_a_fingertip_radius_from_the_edges(seed: int) -> None:
     for p, n in zip(*grasp, strict=True):
         across = np.abs(n) < 0.5  # the two in-face coordinates of the contact
         assert np.min(half[across] - np.abs(p[across])) >= RADIUS - PLANE_TOL
+
+
+#: a thin plate (a spoon's handle) 2 mm thick, a fingertip patch of 6 mm radius: the far side
+#: of the plate lies inside the patch's ball but must not count against its flatness.
+PLATE = (0.03, 0.02, 0.002)
+PATCH = 0.006
+FLAT_PLATE = 0.99
+
+
+def test_flatness_ignores_the_far_side_of_a_thin_part_and_pinches_form_across_it() -> None:
+    from handlegrasp.forceclosure.pinch import FLAT_MIN, flat_threshold, flatness, pinch_pairs
+    from handlegrasp.forceclosure.surface import sample_contacts
+
+    plate = trimesh.creation.box(PLATE)
+    tri, fn = np.asarray(plate.triangles), np.asarray(plate.face_normals)
+    cloud, cloud_n, _ = sample_contacts(tri, fn, 4000, np.random.default_rng(0))
+    top, bottom = np.array([[0.0, 0.0, PLATE[2] / 2]]), np.array([[0.0, 0.0, -PLATE[2] / 2]])
+    up, down = np.array([[0.0, 0, 1]]), np.array([[0.0, 0, -1]])
+    assert flatness(top, up, cloud, cloud_n, PATCH)[0] > FLAT_PLATE
+    assert flatness(bottom, down, cloud, cloud_n, PATCH)[0] > FLAT_PLATE
+    # a fingertip on the plate's 2 mm edge straddles the fold: not flat
+    edge = np.array([[PLATE[0] / 2, 0.0, 0.0]])
+    assert flatness(edge, np.array([[1.0, 0, 0]]), cloud, cloud_n, PATCH)[0] < FLAT_MIN
+    # the opposite tips of a pinch across the plate are 2 r + 2 mm apart: a pair still forms
+    pts, nrm = np.vstack([top, bottom]), np.vstack([up, down])
+    tips = pts + RADIUS * nrm
+    pairs, _ = pinch_pairs(pts, nrm, tips, MU, 2 * RADIUS, flat=np.ones(2))
+    assert pairs.tolist() == [[0, 1]]
+    # on a part curved everywhere the flattest fifth still qualifies
+    curved = np.linspace(0.2, 0.6, 100)
+    assert np.mean(curved >= flat_threshold(curved)) >= 0.2 - 1e-9
+    assert flat_threshold(np.full(10, 0.95)) == FLAT_MIN

@@ -25,7 +25,7 @@ if TYPE_CHECKING:
 __all__ = ["PINCH_POOL", "END_MARGIN", "EDGE_MARGIN", "SHARP_ANGLE", "PAIRS", "DRAWS",
            "TIP_MARGIN", "principal_axis", "edge_points", "keep_inside", "pinch_pairs",
            "pair_sets", "grow", "balanced_sets", "flatness", "FLAT_RADIUS", "FLAT_MIN",
-           "MIN_INSIDE"]
+           "MIN_INSIDE", "OTHER_SIDE", "SHEET_DEPTH", "flat_threshold"]
 
 #: contact samples drawn for the pinch search.
 PINCH_POOL = 500
@@ -47,6 +47,10 @@ PAIRS = 48
 FLAT_RADIUS = 0.5
 #: ... whose normals stay on average within acos(FLAT_MIN) of the contact's (30 degrees).
 FLAT_MIN = float(np.cos(np.radians(30.0)))
+#: a cloud sample facing away from a contact's normal by more than acos(OTHER_SIDE) ...
+OTHER_SIDE = -0.5
+#: ... and this many patch radii behind its tangent plane is on the far side of a thin part.
+SHEET_DEPTH = 0.15
 #: random endpoint sets drawn by :func:`balanced_sets`.
 DRAWS = 4000
 
@@ -114,15 +118,32 @@ def flatness(points: np.ndarray, normals: np.ndarray, cloud: np.ndarray,
     """(k,) float: mean ``n . n_c`` over the ``(c, 3)`` surface samples ``cloud`` (unit normals
     ``cloud_normals``, area-weighted) within ``radius`` of each of the ``(k, 3)`` points: 1 on
     a flat patch, lower where the surface curves or folds under a fingertip (it slides off
-    there). The mean, not the least: a scanned mesh's face normals are noisy."""
+    there). The mean, not the least: a scanned mesh's face normals are noisy.
+
+    Only samples of the same sheet count: one that faces away (``n . n_c < OTHER_SIDE``) and
+    lies more than ``SHEET_DEPTH * radius`` behind the tangent plane is the far side of a thin
+    part (a spoon's handle, a wire), which a fingertip on this side never touches."""
     from scipy.spatial import cKDTree
 
     near = cKDTree(cloud).query_ball_point(points, radius)
     out = np.ones(len(points))
     for i, idx in enumerate(near):
         if idx:
-            out[i] = min(1.0, float(np.mean(cloud_normals[idx] @ normals[i])))
+            dots = cloud_normals[idx] @ normals[i]
+            depth = (cloud[idx] - points[i]) @ normals[i]
+            same = (dots >= OTHER_SIDE) | (depth >= -SHEET_DEPTH * radius)
+            if same.any():
+                out[i] = min(1.0, float(np.mean(dots[same])))
     return out
+
+
+def flat_threshold(flat: np.ndarray) -> float:
+    """The least flatness a pinch contact needs: ``FLAT_MIN``, or lower on a part where fewer
+    than ``MIN_INSIDE`` of the samples reach it (a thin round part is curved everywhere under
+    a fingertip): then the flattest ``MIN_INSIDE`` of them qualify."""
+    if not len(flat) or np.mean(flat >= FLAT_MIN) >= MIN_INSIDE:
+        return FLAT_MIN
+    return float(min(FLAT_MIN, np.quantile(flat, 1.0 - MIN_INSIDE)))
 
 
 def pinch_pairs(points: np.ndarray, normals: np.ndarray, tips: np.ndarray, mu: float,
@@ -135,7 +156,7 @@ def pinch_pairs(points: np.ndarray, normals: np.ndarray, tips: np.ndarray, mu: f
     from ``i`` to ``j``) and the fingertips' ``(k, 3)`` centres ``tips`` are ``spacing`` apart;
     the ``count`` best scores win, each sample in one pair at most. With ``flat`` (``(k,)``,
     :func:`flatness`), a pair ranks by the least of its score and its two flatnesses, and
-    samples flatter than ``FLAT_MIN`` only are paired.
+    samples at least :func:`flat_threshold` flat only are paired.
 
     Returns
     -------
@@ -155,7 +176,8 @@ def pinch_pairs(points: np.ndarray, normals: np.ndarray, tips: np.ndarray, mu: f
     cone = np.cos(np.arctan(mu))
     rank = s
     if flat is not None:
-        s[(flat < FLAT_MIN)[:, None] | (flat < FLAT_MIN)[None, :]] = -np.inf
+        least = flat_threshold(flat)
+        s[(flat < least)[:, None] | (flat < least)[None, :]] = -np.inf
         rank = np.minimum(s, np.minimum(flat[:, None], flat[None, :]))
     ok = np.flatnonzero(s.ravel() > cone)
     order = ok[np.argsort(-rank.ravel()[ok], kind="stable")]

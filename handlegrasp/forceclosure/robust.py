@@ -126,7 +126,8 @@ def pinch_grasp(mesh: trimesh.Trimesh, face_ids: np.ndarray, tri: np.ndarray, fn
         tips, gap = pts + radius * nrm, 2.0 * radius * (1.0 + TIP_MARGIN)
     flat = flatness(pts, nrm, np.vstack([cloud, pts]), np.vstack([cloud_n, nrm]),
                     FLAT_RADIUS * spacing / 2)
-    pairs, _ = pinch_pairs(pts, nrm, tips, mu, gap, flat=flat)
+    # a pinch's two tips face each other across the part: they only must not overlap
+    pairs, _ = pinch_pairs(pts, nrm, tips, mu, gap / (1.0 + TIP_MARGIN), flat=flat)
     dirs = None
     if g_hat is not None:
         moments = np.zeros((6, 6))
