@@ -60,7 +60,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--timeout", type=float, default=600.0,
                    help="seconds a trial may take before it is recorded as timed out (600)")
     p.add_argument("--perturbation", type=float, default=0.002,
-                   help="std (m) of the tangential offset of each executed contact (0.002)")
+                   help="std (m) per axis of the rigid misplacement of the hand (0.002; plus a "
+                   "2-degree rotation)")
     p.add_argument("--harness", action="append", type=_harness_pair, metavar="FIELD=VALUE",
                    help="override a TrialConfig field, e.g. --harness shake_frequency=3 "
                    "(the bench's own defaults: coacd_timeout=120 coacd_attempts=1)")

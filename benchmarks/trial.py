@@ -1,7 +1,7 @@
 """One benchmark trial, as a pure function of a picklable :class:`TrialTask`.
 
 plan (timed from outside, with the task's seed) -> handle-contact rate against the true labels
--> a small tangential perturbation of the contacts (so a success is not luck of exact placement)
+-> a small rigid misplacement of the whole hand (so a success is not luck of exact placement)
 -> the physics trial. Every failure is caught and becomes a record: a planner that finds no grasp
 (``status="plan_failed"``), an unexpected exception anywhere (``"error"``, with the stage and the
 traceback's tail) or a trial past its time limit (``"timeout"``). The function never raises.
@@ -28,8 +28,9 @@ from handlegrasp.errors import HandleGraspError
 from .corpora.base import BenchObject
 from .planners.base import Planner
 
-__all__ = ["TrialTask", "TrialTimeout", "run_task", "prepare_object", "perturb_contacts",
-           "handle_contact_rate", "closest_faces", "prepare_pair", "fingertip_radius",
+__all__ = ["TrialTask", "TrialTimeout", "run_task", "prepare_object",
+           "handle_contact_rate", "closest_faces", "perturb_hand", "ROTATION_SIGMA",
+           "prepare_pair", "fingertip_radius",
            "trial_seed", "STATUSES"]
 
 STATUSES = ("ok", "plan_failed", "error", "timeout")
@@ -120,21 +121,51 @@ def handle_contact_rate(obj: BenchObject, mesh: trimesh.Trimesh,
     return float(np.mean(obj.face_labels[faces] == obj.handle_label))
 
 
-def perturb_contacts(mesh: trimesh.Trimesh, contacts: np.ndarray, normals: np.ndarray,
-                     sigma: float, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
-    """Move each contact by a random tangential offset (std ``sigma`` per tangent axis, metres)
-    and project it back onto the surface; the normal becomes that face's normal.
+#: std (radians) of the rotation of the hand placement, about a random axis through the
+#: contacts' centre (the translation's std is the task's ``perturbation``).
+ROTATION_SIGMA = np.radians(2.0)
 
-    Returns (n, 3) contacts and (n, 3) unit normals.
+
+def perturb_hand(mesh: trimesh.Trimesh, contacts: np.ndarray, normals: np.ndarray,
+                 sigma: float, rng: np.random.Generator,
+                 rotation_sigma: float = ROTATION_SIGMA) -> tuple[np.ndarray, np.ndarray]:
+    """Misplace the whole hand a little: one rigid motion for every fingertip, as a real hand
+    is misplaced (a translation of std ``sigma`` per axis, metres, and a rotation of std
+    ``rotation_sigma`` about the contacts' centre).
+
+    Each finger keeps its (rotated) approach direction and touches where that line now meets
+    the surface (the crossing nearest the moved contact; where it misses, for instance off the
+    side of a thin part, the nearest surface point). Opposing fingers stay opposed, so a pinch
+    across a pencil stays a pinch, while independent offsets per finger would break it.
+
+    Returns (n, 3) contacts and (n, 3) unit approach directions (outward, the harness's
+    ``normals``).
     """
+    from envs.geometry import line_crossings
+
     c = np.asarray(contacts, dtype=float)
     n = np.asarray(normals, dtype=float)
-    if sigma <= 0:
+    if sigma <= 0 and rotation_sigma <= 0:
         return c, n
-    offset = rng.normal(scale=sigma, size=c.shape)
-    offset -= np.sum(offset * n, axis=1, keepdims=True) * n  # tangential part only
-    moved, faces = closest_faces(mesh, c + offset)
-    return moved, np.asarray(mesh.face_normals)[faces]
+    axis = rng.normal(size=3)
+    angle = rng.normal(scale=rotation_sigma) if rotation_sigma > 0 else 0.0
+    rot = _rotation(axis / np.linalg.norm(axis), angle)
+    offset = rng.normal(scale=sigma, size=3) if sigma > 0 else np.zeros(3)
+    centre = c.mean(axis=0)
+    moved = centre + (c - centre) @ rot.T + offset
+    directions = n @ rot.T
+    directions /= np.linalg.norm(directions, axis=1, keepdims=True)
+    hits, _ = line_crossings(mesh, moved, directions, reach=10.0 * max(sigma, 1e-3))
+    miss = np.isnan(hits).any(axis=1)
+    if miss.any():
+        hits[miss] = closest_faces(mesh, moved[miss])[0]
+    return hits, directions
+
+
+def _rotation(axis: np.ndarray, angle: float) -> np.ndarray:
+    """(3, 3) rotation by ``angle`` about the unit ``axis`` (Rodrigues)."""
+    k = np.array([[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]], [-axis[1], axis[0], 0.0]])
+    return np.eye(3) + np.sin(angle) * k + (1.0 - np.cos(angle)) * (k @ k)
 
 
 def prepare_object(obj: BenchObject, trial_config: Any = None) -> dict[str, Any]:
@@ -227,8 +258,8 @@ def run_task(task: TrialTask) -> dict[str, Any]:
             record["stage"] = "evaluate"
             record["handle_contact_rate"] = handle_contact_rate(obj, mesh, grasp.contacts)
             prng = np.random.default_rng([task.seed, 1])
-            contacts, normals = perturb_contacts(mesh, grasp.contacts, grasp.normals,
-                                                 task.perturbation, prng)
+            contacts, normals = perturb_hand(mesh, grasp.contacts, grasp.normals,
+                                             task.perturbation, prng)
             record["executed_contacts"] = _json_array(contacts)
             record["executed_normals"] = _json_array(normals)
             record["stage"] = "simulate"

@@ -10,7 +10,8 @@ from __future__ import annotations
 import numpy as np
 import trimesh
 
-__all__ = ["closest_point", "winding_number", "signed_distance", "surface_normals"]
+__all__ = ["closest_point", "winding_number", "signed_distance", "surface_normals",
+           "line_crossings"]
 
 _CHUNK = 2_000_000  # point-triangle pairs per block (about 150 MB of temporaries at most)
 
@@ -132,3 +133,47 @@ def surface_normals(mesh: trimesh.Trimesh, points: np.ndarray, tol: float = 1e-7
         n = (fn[near] * mesh.area_faces[near][:, None]).sum(axis=0)
         out[i] = n / np.linalg.norm(n)
     return out
+
+
+def line_crossings(mesh: trimesh.Trimesh, origins: np.ndarray, directions: np.ndarray,
+                   reach: float) -> tuple[np.ndarray, np.ndarray]:
+    """Where each line ``o + t d`` crosses the surface nearest to its origin, ``|t| <= reach``.
+
+    Moller-Trumbore against every triangle (a few lines, so brute force is cheap).
+
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh
+    origins, directions : (k, 3) float
+        Points on the lines and unit directions.
+    reach : float
+        Largest ``|t|`` searched.
+
+    Returns
+    -------
+    points : (k, 3) float
+        The crossing with the least ``|t|`` (NaN where none lies within ``reach``).
+    face : (k,) int
+        Its triangle (-1 where none).
+    """
+    o = np.asarray(origins, dtype=float).reshape(-1, 3)
+    d = np.asarray(directions, dtype=float).reshape(-1, 3)
+    tri = np.asarray(mesh.triangles, dtype=float)
+    a, e1, e2 = tri[:, 0], tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]
+    points = np.full(o.shape, np.nan)
+    faces = np.full(len(o), -1, dtype=np.int64)
+    for i in range(len(o)):
+        pv = np.cross(d[i], e2)
+        det = np.einsum("ij,ij->i", e1, pv)
+        ok = np.abs(det) > 1e-15
+        inv = np.where(ok, 1.0 / np.where(ok, det, 1.0), 0.0)
+        tv = o[i] - a
+        u = np.einsum("ij,ij->i", tv, pv) * inv
+        qv = np.cross(tv, e1)
+        v = (qv @ d[i]) * inv
+        t = np.einsum("ij,ij->i", e2, qv) * inv
+        hit = ok & (u >= 0) & (v >= 0) & (u + v <= 1) & (np.abs(t) <= reach)
+        if hit.any():
+            j = np.flatnonzero(hit)[np.argmin(np.abs(t[hit]))]
+            points[i], faces[i] = o[i] + t[j] * d[i], j
+    return points, faces

@@ -7,7 +7,9 @@ import pytest
 
 from benchmarks.corpora import get_corpus
 from benchmarks.planners import PLANNERS, Budget, get_planner, planner_names
-from benchmarks.trial import closest_faces, handle_contact_rate, perturb_contacts, trial_seed
+from benchmarks.trial import closest_faces, handle_contact_rate, perturb_hand, trial_seed
+from envs.examples import box, box_pinch
+from envs.geometry import closest_point, line_crossings
 from handlegrasp import forceclosure as fc
 from handlegrasp.errors import BenchError
 
@@ -16,8 +18,10 @@ MU = 0.5
 ON_SURFACE = 1e-9  # m: a sampled or projected point lies on a face, to rounding
 UNIT = 1e-9  # normals are unit vectors to rounding
 SIGMA = 0.002  # m, the runner's default perturbation
-# a tangential Gaussian offset of std SIGMA per axis exceeds 6 SIGMA with probability ~1e-8
+# the hand's offset (std SIGMA per axis) plus its 2-degree rotation about the contacts' centre
+# moves a contact of a grasp a few cm across by well under this
 MAX_SHIFT = 6 * SIGMA
+RIGID = 1e-9  # a rigid motion keeps the angles between approach directions, to rounding
 
 
 @pytest.fixture(scope="module")
@@ -86,21 +90,39 @@ def test_handle_hull_contacts_lie_on_one_part_and_close(mug) -> None:
     assert {"segment", "fit", "handle", "hull_test"} <= set(g.timings)
 
 
-def test_handle_contact_rate_and_perturbation(mug) -> None:
+def test_handle_contact_rate(mug) -> None:
     mesh = mug.mesh()
     handle, body = mug.handle_faces(), np.setdiff1d(np.arange(len(mesh.faces)), mug.handle_faces())
-    on_handle = mesh.triangles_center[handle[:FINGERS]]
-    on_body = mesh.triangles_center[body[:FINGERS]]
-    assert handle_contact_rate(mug, mesh, on_handle) == 1.0
-    assert handle_contact_rate(mug, mesh, on_body) == 0.0
-    normals = mesh.face_normals[handle[:FINGERS]]
-    moved, new_normals = perturb_contacts(mesh, on_handle, normals, SIGMA,
-                                          np.random.default_rng(0))
-    _on_surface(mug, moved, new_normals)
-    shift = np.linalg.norm(moved - on_handle, axis=1)
-    assert 0 < shift.max() < MAX_SHIFT
-    same, _ = perturb_contacts(mesh, on_handle, normals, 0.0, np.random.default_rng(0))
-    assert np.array_equal(same, on_handle)
+    assert handle_contact_rate(mug, mesh, mesh.triangles_center[handle[:FINGERS]]) == 1.0
+    assert handle_contact_rate(mug, mesh, mesh.triangles_center[body[:FINGERS]]) == 0.0
+
+
+def test_hand_perturbation_is_rigid_and_keeps_pinches_opposed() -> None:
+    mesh = box()
+    contacts, normals = box_pinch()
+    for seed in range(10):
+        moved, dirs = perturb_hand(mesh, contacts, normals, SIGMA, np.random.default_rng(seed))
+        _, dist, _ = closest_point(mesh, moved)
+        assert np.all(dist < ON_SURFACE)
+        assert np.allclose(np.linalg.norm(dirs, axis=1), 1.0, atol=UNIT)
+        assert np.allclose(dirs @ dirs.T, normals @ normals.T, atol=RIGID)
+        shift = np.linalg.norm(moved - contacts, axis=1)
+        assert 0 < shift.max() < MAX_SHIFT
+    same, same_dirs = perturb_hand(mesh, contacts, normals, 0.0, np.random.default_rng(0),
+                                   rotation_sigma=0.0)
+    assert np.array_equal(same, contacts) and np.array_equal(same_dirs, normals)
+
+
+def test_line_crossings_nearest_surface_crossing() -> None:
+    mesh = box()
+    half = mesh.extents / 2
+    origins = np.array([[half[0] - 0.001, 0.0, 0.0], [0.0, 0.0, 0.0], [5.0, 5.0, 5.0]])
+    dirs = np.array([[1.0, 0, 0], [0, 0, 1.0], [1.0, 0, 0]])
+    points, faces = line_crossings(mesh, origins, dirs, reach=1.0)
+    assert np.allclose(points[0], [half[0], 0, 0], atol=ON_SURFACE)
+    assert np.isclose(abs(points[1, 2]), half[2], atol=ON_SURFACE)
+    assert faces[0] >= 0 and faces[1] >= 0
+    assert np.isnan(points[2]).all() and faces[2] == -1  # the line misses the box
 
 
 def test_trial_seeds_paired_across_planners_distinct_across_trials() -> None:
