@@ -69,6 +69,10 @@ class TrialConfig:
     up: tuple[float, float, float] = (0.0, 0.0, 1.0)  # the mesh's up direction (world +z)
     density: float = 500.0  # kg/m^3, used when mass is None
     mass: float | None = None  # kg; overrides density
+    # Least mass (kg) at density: MuJoCo's soft contacts scale with the lighter body's mass, so a
+    # 3 g pencil (thin parts at 500 kg/m^3) is pushed through by a 15 N fingertip (measured: the
+    # tip's centre ended inside the pencil's hull); a real pencil or fork weighs more anyway.
+    min_mass: float = 0.02
     torsional_friction: float = 0.002  # m (MuJoCo's torsional coefficient, times normal force)
     rolling_friction: float = 0.0
     contact_solref: tuple[float, float] = (0.004, 1.0)
@@ -162,7 +166,7 @@ class TrialConfig:
             "shake_rotation", "lift_height", "torsional_friction", "rolling_friction",
             "force_weight", "finger_damping", "finger_kv", "finger_damping_ratio",
             "penetration_tolerance",
-            "seed_perturbation", "lost_time",
+            "seed_perturbation", "lost_time", "min_mass",
         )
         for name in non_negative:
             value = getattr(self, name)

@@ -5,7 +5,8 @@ coordinates) and a :class:`~envs.config.TrialConfig` into a compiled :class:`Sce
 
 - the mesh is scaled by ``config.scale`` and rotated so that ``config.up`` is world +z;
 - the object is one free body whose geoms are the CoACD hulls (``envs.decompose``), with the
-  mass and inertia of the mesh at ``config.density`` (or ``config.mass``);
+  mass and inertia of the mesh at ``config.density`` (at least ``config.min_mass``; or
+  ``config.mass``);
 - the hand's base sits at the contacts' centroid, welded softly to a mocap target there; each
   fingertip starts on the line of its contact normal, ``config.standoff`` clear of every hull.
 """
@@ -334,7 +335,10 @@ def _mass_properties(
         volume, com, unit = _hull_integrals(hulls)
     if volume <= 1e-15:
         raise TrialError("the object has no volume; cannot give it a mass")
-    density = config.density if config.mass is None else config.mass / volume
+    if config.mass is not None:
+        density = config.mass / volume
+    else:
+        density = max(config.density, config.min_mass / volume)
     mass = density * volume
     inertia = unit * density
     # keep it a valid inertia for MuJoCo (tiny isotropic floor)

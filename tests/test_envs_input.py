@@ -166,6 +166,25 @@ def test_hull_mass_properties_match_the_mesh() -> None:
     np.testing.assert_allclose(inertia, box.moment_inertia, rtol=1e-9, atol=1e-15)
 
 
+def test_light_objects_get_the_least_mass_and_heavy_ones_their_density() -> None:
+    import trimesh
+
+    from envs.scene import _mass_properties
+
+    config = envs.TrialConfig()
+    pencil = trimesh.creation.box(extents=(0.004, 0.004, 0.18))  # 1.4 g at 500 kg/m^3
+    brick = trimesh.creation.box(extents=(0.06, 0.06, 0.12))
+    mass, _, inertia = _mass_properties(pencil, (), config)
+    assert mass == pytest.approx(config.min_mass, rel=1e-9)
+    # the box's own inertia at the least mass, plus the scene's tiny isotropic floor (1e-9 m)
+    expected = config.min_mass * (2 * 0.004**2 / 12 + 1e-9)
+    assert inertia[2, 2] == pytest.approx(expected, rel=1e-9)
+    mass, _, _ = _mass_properties(brick, (), config)
+    assert mass == pytest.approx(brick.volume * config.density, rel=1e-9)
+    with pytest.raises(TrialError, match="min_mass"):
+        envs.TrialConfig(min_mass=-1.0)
+
+
 
 def _punctured(mesh, seed: int = 0):
     """``mesh`` cut into faces of at most PUNCTURE_EDGE, PUNCTURES of them deleted: open."""
