@@ -162,6 +162,15 @@ def test_a_flat_plate_gets_a_plan_or_a_clear_error() -> None:
         assert plan.force_closure["hull"]
 
 
+def test_a_single_part_that_no_superquadric_fits_is_still_the_handle() -> None:
+    # 0.1 mm thick: the fit is rejected, but with one part there is nothing to choose between
+    sheet = trimesh.creation.box((0.2, 0.05, 0.0001))
+    plan = plan_grasp(sheet, seed=0)
+    assert len(plan.parts) == 1 and plan.parts[0].superquadric is None
+    assert plan.handle == plan.grasp_part == 0
+    assert plan.force_closure["sufficient"] and plan.force_closure["hull"]
+
+
 def test_no_closing_grasp_raises_plan_error_saying_what_was_tried() -> None:
     # on a sphere every normal passes through the centre: with almost no friction nothing
     # resists a torque about it, so no grasp closes on any part

@@ -196,7 +196,7 @@ def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *
     MeshError
         The mesh cannot be used.
     PlanError
-        No part could be fitted.
+        No part of several could be fitted (a single part is the handle, fitted or not).
     """
     from handlegrasp.coding import part_codes
     from handlegrasp.handle import choose_handle
@@ -216,9 +216,13 @@ def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *
     with clock.stage("fit"):
         fitted = fit_parts(unit, part_faces, rng, int(fit_points))
     usable = [i for i, s in enumerate(fitted) if s is not None]
-    if not usable:
+    if not usable and len(part_faces) > 1:
         raise PlanError(f"no superquadric could be fitted to any of the {len(part_faces)} parts "
-                        "(all degenerate: flat or too few faces)")
+                        f"(each fit failed or spanned more than {MAX_MODEL_SPAN} times its part's "
+                        "points: flat or too few faces)")
+    if not usable:  # the whole object is one part: there is nothing to choose between
+        return Analysis(mesh, frame, size, unit, part_faces, areas, fitted,
+                        np.full((1, 8), np.nan), np.full(1, np.nan), [0], 0)
     with clock.stage("handle"):
         codes = np.full((len(part_faces), 8), np.nan)
         codes[usable] = part_codes([fitted[i] for i in usable])
