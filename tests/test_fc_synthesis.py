@@ -211,3 +211,20 @@ def test_flatness_ignores_the_far_side_of_a_thin_part_and_pinches_form_across_it
     curved = np.linspace(0.2, 0.6, 100)
     assert np.mean(curved >= flat_threshold(curved)) >= 0.2 - 1e-9
     assert flat_threshold(np.full(10, 0.95)) == FLAT_MIN
+
+
+def test_reach_needs_a_clear_way_in_along_the_normal() -> None:
+    # a floor under a ceiling 2.2 fingertip radii above it: a ball fits on the floor, but
+    # no fingertip can come down onto it along the floor's normal
+    r = RADIUS
+    floor = trimesh.creation.box((0.2, 0.2, 0.01))
+    floor.apply_translation([0, 0, -0.005])
+    ceiling = trimesh.creation.box((0.2, 0.2, 0.01))
+    ceiling.apply_translation([0, 0, 2.2 * r + 0.005])
+    open_floor = trimesh.creation.box((0.2, 0.2, 0.01))
+    open_floor.apply_translation([0.5, 0, -0.005])
+    mesh = trimesh.util.concatenate([floor, ceiling, open_floor])
+    reach = ReachFilter(mesh, r, np.random.default_rng(0), density=20000)
+    points = np.array([[0.0, 0.0, 0.0], [0.5, 0.0, 0.0]])
+    up = np.array([[0.0, 0, 1], [0.0, 0, 1]])
+    assert reach(points, up).tolist() == [False, True]

@@ -18,12 +18,16 @@ if TYPE_CHECKING:
     import trimesh
     from scipy.spatial import cKDTree
 
-__all__ = ["REACH_SLACK", "sample_contacts", "ReachFilter", "spread_seeds", "check_synthesis"]
+__all__ = ["REACH_SLACK", "APPROACH", "sample_contacts", "ReachFilter", "spread_seeds", "check_synthesis"]
 
 #: a fingertip ball of radius r touching at p (centre p + r n) may come this fraction of r
 #: closer to the rest of the surface than r before the contact counts as unreachable: the
 #: surface is known through samples only, and a flat face itself is at distance exactly r.
 REACH_SLACK = 0.1
+#: a fingertip also needs a clear way in: its ball must fit at these distances (fingertip
+#: radii) further out along the normal, where it comes from (a side of a mug's handle next to
+#: the body can be touched, but no fingertip gets there along the normal).
+APPROACH = (0.0, 0.5, 1.0)
 
 
 def sample_contacts(triangles: np.ndarray, normals: np.ndarray, count: int,
@@ -60,7 +64,8 @@ class ReachFilter:
 
     A ball of radius ``r`` touching at ``p`` with outward normal ``n`` has its centre at
     ``p + r n``; it fits when no other part of the surface is closer to that centre than
-    ``(1 - REACH_SLACK) r``. The surface is represented by the mesh's vertices, face centroids
+    ``(1 - REACH_SLACK) r``, and so does a ball moved out along ``n`` by each of ``APPROACH``
+    (times ``r``: the way the fingertip comes in). The surface is represented by the mesh's vertices, face centroids
     and ``density`` area-weighted samples of the *whole* mesh (other parts can block a crease
     too), so creases narrower than the fingertip are rejected up to the sample spacing.
 
@@ -89,9 +94,12 @@ class ReachFilter:
         """(k,) bool: which contacts (``(k, 3)`` points, unit normals) a fingertip reaches."""
         if len(points) == 0:
             return np.zeros(0, dtype=bool)
-        centres = points + self.radius * normals
-        dist, _ = self.tree.query(centres, k=1)
-        return dist >= (1.0 - REACH_SLACK) * self.radius
+        ok = np.ones(len(points), dtype=bool)
+        for out in APPROACH:
+            centres = points + (1.0 + out) * self.radius * normals
+            dist, _ = self.tree.query(centres, k=1)
+            ok &= dist >= (1.0 - REACH_SLACK) * self.radius
+        return ok
 
 
 def spread_seeds(points: np.ndarray, normals: np.ndarray, count: int, spacing: float,
