@@ -2,14 +2,16 @@
 
 The given contacts' wrenches ``W'`` do not change from candidate to candidate, so a small set
 of bases ``B_j`` (six independent columns of ``W'`` each, ``j < J``) and their inverses
-``X_j`` serve all of them. One product gives every candidate's axis wrench in every basis;
-each candidate keeps the ``FAST_PICKS`` bases its axis is least outside, a second product
-gives ``X_j w`` for its edge wrenches ``w`` in those, and by linearity a third gives
-``X_j gamma`` for its trial wrenches ``gamma`` (positive combinations of the edges, the first
-``FAST_TRIALS`` columns of :func:`.sufficient.gamma_weights`). A candidate with a trial whose
-coefficients are all negative is certified by Proposition 3: the best ``(basis, trial)`` pair
-is checked again by :func:`.sufficient.certify` (with its a-posteriori bound on round-off and
-on the inverse), and only that says True. Candidates not certified here go on to the walk.
+``X_j`` serve all of them (:class:`FastBases`). One product gives every candidate's axis
+wrench against the unit rows of every ``X_j``, which picks the basis its axis is least outside;
+a second gives ``X_j w`` for its edge wrenches ``w`` in that basis, and by linearity a third
+gives ``X_j gamma`` for its trial wrenches ``gamma`` (positive combinations of the edges, the
+first ``FAST_TRIALS`` columns of :func:`.sufficient.gamma_weights`). A candidate with a trial
+whose coefficients are all negative is certified by Proposition 3: the best trial is checked
+again by :func:`.sufficient.certify_bounded` (with the a-posteriori bound on round-off and on
+the inverse of :func:`.sufficient.certify`, its per-basis part computed once per basis), and
+only that says True. Candidates not certified here go on to the walk, which starts from the
+basis picked here.
 
 The bases come from the walks themselves: those with which earlier candidates were certified
 (:class:`BasisPool`), the most used first, plus the NNLS seed bases (:func:`seed_bases`).
@@ -17,49 +19,62 @@ The bases come from the walks themselves: those with which earlier candidates we
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 
-from .sufficient import FARKAS_TOL, certify, target_basis
+from .batched import max_mid, small_matmul
+from .sufficient import FARKAS_TOL, certify_bounded, inverse_bounds, target_basis
 
-__all__ = ["FAST_BASES", "FAST_TRIALS", "FAST_PICKS", "BasisPool", "fast_certify", "seed_bases",
+__all__ = ["FAST_BASES", "FastBases", "BasisPool", "fast_certify", "seed_bases",
            "small_matmul"]
 
 #: most bases tried by the fast path per candidate.
-FAST_BASES = 16
+FAST_BASES = 64
 
-#: bases per candidate that see all the trials (those its cone's axis is least outside).
-FAST_PICKS = 1
-
-#: trial wrenches tried by the fast path: the first columns of ``gamma_weights`` (the axis,
-#: the edges, then the midpoints of adjacent edges).
-FAST_TRIALS = 17
+#: bases with a condition number above this are not used by the fast path.
+_MAX_COND = 1e12
 
 
-def small_matmul(a: np.ndarray, b: np.ndarray, block: int = 64) -> np.ndarray:
-    """``a @ b`` for a tall ``a`` and a small ``b``, as a stack of products of ``block`` rows.
+class FastBases(NamedTuple):
+    """Fixed bases of ``W'`` with what the fast path needs of them (``J`` bases).
 
-    OpenBLAS runs such small products on one thread, while one big product starts threads that
-    on a busy machine cost far more than the product itself (measured 2-10x slower here).
-
-    Parameters
+    Attributes
     ----------
-    a : (n, p) float
-    b : (p, q) float
-    block : int
-
-    Returns
-    -------
-    (n, q) float
+    idx : (J, 6) int
+        Column indices into ``wp``.
+    mats, inv : (J, 6, 6) float
+        The bases and their inverses (LAPACK).
+    bound : (J,) float
+        :func:`.sufficient.inverse_bounds`' bound on ``|B^-1|`` (only usable bases are kept).
+    rows : (6, 6 J) float32
+        Row ``i`` of every ``X_j``, normalised, as column ``i J + j``: the sign pattern of
+        ``X_j x`` for all ``j`` in one product (float32: it only picks the basis, and
+        :func:`.sufficient.certify_bounded` decides).
     """
-    n, p = a.shape
-    full = n - n % block
-    out = np.empty((n, b.shape[1]), dtype=np.result_type(a, b))
-    if full:
-        np.matmul(a[:full].reshape(-1, block, p), b,
-                  out=out[:full].reshape(-1, block, b.shape[1]))
-    if n > full:
-        out[full:] = a[full:] @ b
-    return out
+
+    idx: np.ndarray
+    mats: np.ndarray
+    inv: np.ndarray
+    bound: np.ndarray
+    rows: np.ndarray
+
+    @classmethod
+    def build(cls, wp: np.ndarray, idx: np.ndarray) -> FastBases:
+        """The usable bases among ``idx`` (J, 6) int of the columns of ``wp`` (6, m)."""
+        idx = np.asarray(idx, dtype=int).reshape(-1, 6)
+        mats = wp.T[idx].transpose(0, 2, 1)  # (J, 6, 6)
+        if len(idx):
+            keep = np.linalg.cond(mats) < _MAX_COND
+            idx, mats = idx[keep], mats[keep]
+        if not len(idx):
+            return cls(idx, mats, np.zeros((0, 6, 6)), np.zeros(0), np.zeros((6, 0)))
+        inv = np.linalg.inv(mats)
+        good, bound = inverse_bounds(mats, inv)
+        idx, mats, inv, bound = idx[good], mats[good], inv[good], bound[good]
+        unit = inv / np.linalg.norm(inv, axis=2, keepdims=True)  # (J, 6, 6)
+        rows = unit.transpose(1, 0, 2).reshape(-1, 6).T.astype(np.float32)  # (6, 6 J)
+        return cls(idx, mats, inv, bound, rows)
 
 
 class BasisPool:
@@ -74,7 +89,7 @@ class BasisPool:
     def __init__(self, wp: np.ndarray) -> None:
         self.wp = wp
         self.counts: dict[tuple[int, ...], int] = {}
-        self._cache: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+        self._cache: tuple[int, FastBases] | None = None
 
     def add(self, bases: np.ndarray) -> None:
         """Count the bases ``(r, 6)`` int (each row's order does not matter)."""
@@ -86,26 +101,16 @@ class BasisPool:
             self.counts[key] = self.counts.get(key, 0) + int(f)
         self._cache = None
 
-    def top(self, count: int = FAST_BASES) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The ``J <= count`` most used bases: indices (J, 6), matrices and inverses (J, 6, 6).
-
-        Singular or badly conditioned bases (condition number above 1e12) are left out.
-        """
-        if self._cache is not None and len(self._cache[0]) <= count:
-            return self._cache
-        ranked = sorted(self.counts, key=self.counts.__getitem__, reverse=True)[:count]
-        idx = np.asarray(ranked, dtype=int).reshape(-1, 6)
-        mats = self.wp.T[idx].transpose(0, 2, 1)  # (J, 6, 6)
-        if len(idx):
-            keep = np.linalg.cond(mats) < 1e12
-            idx, mats = idx[keep], mats[keep]
-        inv = np.linalg.inv(mats) if len(idx) else np.zeros((0, 6, 6))
-        self._cache = (idx, mats, inv)
-        return self._cache
+    def top(self, count: int = FAST_BASES) -> FastBases:
+        """The ``J <= count`` most used usable bases (condition number below 1e12)."""
+        if self._cache is None or self._cache[0] != count:
+            ranked = sorted(self.counts, key=self.counts.__getitem__, reverse=True)[:count]
+            self._cache = (count, FastBases.build(self.wp, np.asarray(ranked, dtype=int)))
+        return self._cache[1]
 
 
-def fast_certify(cw: np.ndarray, weights: np.ndarray, mats: np.ndarray, inv: np.ndarray,
-                 ) -> np.ndarray:
+def fast_certify(cw: np.ndarray, weights: np.ndarray, bases: FastBases, target: np.ndarray,
+                 ) -> tuple[np.ndarray, np.ndarray]:
     """Candidates certified by one of the fixed bases, all at once.
 
     Parameters
@@ -113,48 +118,56 @@ def fast_certify(cw: np.ndarray, weights: np.ndarray, mats: np.ndarray, inv: np.
     cw : (k, 6, e) float
         Each candidate's edge wrenches.
     weights : (e, g) float
-        Trial combinations; the first ``FAST_TRIALS`` columns are tried.
-    mats, inv : (J, 6, 6) float
-        The bases (columns are given wrenches) and their inverses.
+        Trial combinations (:func:`.sufficient.gamma_weights`); all are tried.
+    bases : FastBases
+        ``J`` bases.
+    target : (k,) int
+        Each candidate's target trial (a column of ``weights``), which picks its basis.
 
     Returns
     -------
-    (k,) bool
-        True only where :func:`.sufficient.certify` accepts the best ``(basis, trial)``.
+    ok : (k,) bool
+        True only where :func:`.sufficient.certify_bounded` accepts the best trial in the
+        basis picked for the candidate.
+    pick : (k,) int
+        The basis (index into ``bases``) the target trial is least outside; -1 when ``J = 0``.
     """
     k, _, e = cw.shape
-    out = np.zeros(k, dtype=bool)
-    nb = len(inv)
+    nb = len(bases.idx)
+    ok = np.zeros(k, dtype=bool)
     if nb == 0 or k == 0:
-        return out
-    w = weights[:, :FAST_TRIALS]
-    g = w.shape[1]
-    # each candidate's axis wrench in every basis (one (J*6, 6) @ (6, k) product) picks the
-    # FAST_PICKS bases it is best inside (least outside); only those see all the trials
-    axis = cw.mean(axis=2)  # (k, 6)
-    ab = small_matmul(axis, inv.reshape(-1, 6).T).T.reshape(nb, 6, k)
-    score = np.max(ab, axis=1) / np.max(np.abs(ab), axis=1)  # (J, k): < 0 is inside
-    t = min(FAST_PICKS, nb)
-    if t == 1:
-        picks = np.argmin(score, axis=0)[:, None]  # (k, 1)
-    elif t < nb:
-        picks = np.argpartition(score, t - 1, axis=0)[:t].T  # (k, t)
-    else:
-        picks = np.broadcast_to(np.arange(nb), (k, nb))
-    edge_beta = inv[picks] @ cw[:, None]  # (k, t, 6, e)
-    # coefficient-major (6, k*t, e) so that the max over the 6 coefficients runs over rows
-    edge_beta = edge_beta.transpose(2, 0, 1, 3).reshape(6 * k * t, e)
-    beta = small_matmul(edge_beta, w).reshape(6, k * t * g)  # by linearity: the trials
-    worst = np.max(beta, axis=0).reshape(k, t * g)  # < 0: a candidate certificate
+        return ok, np.full(k, -1)
+    # the target wrench against the unit rows of every inverse: its worst coefficient per
+    # basis, (k, J); a negative one is a candidate certificate for the target itself
+    gamma = cw @ weights.T[target, :, None]  # (k, 6, 1)
+    worst = max_mid(small_matmul(gamma[:, :, 0].astype(np.float32), bases.rows).reshape(k, 6, nb))
+    pick = np.argmin(worst, axis=1)
+    hit = np.flatnonzero(worst[np.arange(k), pick] < 0.0)
+    if hit.size:
+        j = pick[hit]
+        ok[hit] = certify_bounded(bases.mats[j], gamma[hit], bases.inv[j], bases.bound[j])
+    # the others: every trial in the picked basis (by linearity, from the edges' coefficients)
+    rest = np.flatnonzero(~ok)
+    if rest.size:
+        ok[rest] = _all_trials(cw[rest], weights, bases, pick[rest])
+    return ok, pick
+
+
+def _all_trials(cw: np.ndarray, weights: np.ndarray, bases: FastBases, pick: np.ndarray,
+                ) -> np.ndarray:
+    """(k,) bool: some trial of candidate ``i`` certified in basis ``pick[i]``."""
+    k, _, e = cw.shape
+    ok = np.zeros(k, dtype=bool)
+    edge_beta = bases.inv[pick] @ cw  # (k, 6, e)
+    beta = small_matmul(edge_beta.reshape(-1, e), weights).reshape(k, 6, -1)  # the trials
+    worst = max_mid(beta)  # (k, g): < 0 is a candidate certificate
     best = np.argmin(worst, axis=1)
     hit = np.flatnonzero(worst[np.arange(k), best] < 0.0)
-    if hit.size == 0:
-        return out
-    jt, s = np.divmod(best[hit], g)
-    j = picks[hit, jt]
-    gamma = np.einsum("rie,re->ri", cw[hit], w.T[s])[:, :, None]  # (r, 6, 1)
-    out[hit] = certify(mats[j], gamma, inv[j])
-    return out
+    if hit.size:
+        j = pick[hit]
+        gamma = cw[hit] @ weights.T[best[hit], :, None]  # (r, 6, 1)
+        ok[hit] = certify_bounded(bases.mats[j], gamma, bases.inv[j], bases.bound[j])
+    return ok
 
 
 def seed_bases(wp: np.ndarray, targets: np.ndarray) -> tuple[list[np.ndarray], list[np.ndarray]]:

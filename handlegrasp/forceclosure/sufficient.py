@@ -38,8 +38,8 @@ import numpy as np
 from .cones import check_contacts, check_edges, check_mu
 from .wrenches import edge_wrenches, reference
 
-__all__ = ["CERT_TOL", "NNLS_TOL", "FARKAS_TOL", "certify", "is_force_closure_sufficient",
-           "target_basis", "gamma_weights"]
+__all__ = ["CERT_TOL", "NNLS_TOL", "FARKAS_TOL", "certify", "certify_bounded", "inverse_bounds",
+           "is_force_closure_sufficient", "target_basis", "gamma_weights"]
 
 #: ``beta = B^-1 gamma`` counts as strictly negative when ``max(beta) < -CERT_TOL * max|beta|``
 #: even after adding a bound on its round-off error (see :func:`certify`).
@@ -144,20 +144,59 @@ def certify(basis: np.ndarray, gammas: np.ndarray,
         fresh = True
     else:
         fresh = False
-    drift = np.linalg.norm(np.eye(6) - inverse @ basis, axis=(1, 2))  # (r,)
-    good = drift < 0.5  # also False for NaN
+    good, bound = inverse_bounds(basis, inverse)
     if not fresh and not np.all(good):  # a drifted inverse: start those again from LAPACK
         redo = np.flatnonzero(~good)
         out[redo] = certify(basis[redo], gammas[redo])
+    ok = certify_bounded(basis, gammas, inverse, bound)
+    out[good] = ok[good]
+    return out
+
+
+def inverse_bounds(basis: np.ndarray, inverse: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per basis, whether its approximate inverse is usable and the bound on ``|B^-1|``.
+
+    Parameters
+    ----------
+    basis, inverse : (r, 6, 6) float
+        Bases ``B`` and approximate inverses ``X``.
+
+    Returns
+    -------
+    good : (r,) bool
+        ``|I - X B|_F < 0.5`` (False for NaN): only then does the bound hold.
+    bound : (r,) float
+        ``|X|_F / max(1 - |I - X B|_F, 0.5) >= |B^-1|_2`` where ``good``.
+    """
+    drift = np.linalg.norm(np.eye(6) - inverse @ basis, axis=(1, 2))  # (r,)
+    good = drift < 0.5  # also False for NaN
+    bound = np.linalg.norm(inverse, axis=(1, 2)) / np.maximum(1.0 - drift, 0.5)
+    return good, bound
+
+
+def certify_bounded(basis: np.ndarray, gammas: np.ndarray, inverse: np.ndarray,
+                    bound: np.ndarray) -> np.ndarray:
+    """The check of :func:`certify` given :func:`inverse_bounds`' ``bound`` (only valid where
+    ``good``; the caller must drop the others).
+
+    Parameters
+    ----------
+    basis, inverse : (r, 6, 6) float
+    gammas : (r, 6, g) float
+    bound : (r,) float
+
+    Returns
+    -------
+    (r,) bool
+        Some ``beta = X gamma`` has ``max(beta) + err < -CERT_TOL * max|beta|``, ``err`` the
+        bound of :func:`certify` on ``|B^-1 gamma - beta|``.
+    """
     with np.errstate(invalid="ignore", over="ignore"):
         beta = inverse @ gammas  # (r, 6, g)
         resid = np.linalg.norm(basis @ beta - gammas, axis=1)  # (r, g)
         size = np.max(np.abs(beta), axis=1)  # (r, g)
-        bound = np.linalg.norm(inverse, axis=(1, 2)) / np.maximum(1.0 - drift, 0.5)
         err = bound[:, None] * resid + 1e-12 * size
-        ok = np.any(np.max(beta, axis=1) + err < -CERT_TOL * size, axis=1)
-    out[good] = ok[good]
-    return out
+        return np.any(np.max(beta, axis=1) + err < -CERT_TOL * size, axis=1)
 
 
 def _complete_basis(wp: np.ndarray, idx: np.ndarray) -> np.ndarray | None:

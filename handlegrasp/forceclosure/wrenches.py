@@ -20,10 +20,11 @@ import numpy as np
 
 from handlegrasp.errors import InputError
 
+from .batched import small_matmul
 from .cones import _circle, check_contacts, check_edges, check_mu, cross, tangent_frames
 
 __all__ = ["reference", "contact_wrenches", "edge_wrenches", "edge_wrench_columns",
-           "wrench_maps"]
+           "edge_coefficients", "wrench_maps"]
 
 #: a characteristic length below this (all contacts at the centre) falls back to 1.
 _SCALE_EPS = 1e-12
@@ -138,10 +139,11 @@ def edge_wrench_columns(points: np.ndarray, normals: np.ndarray, mu: float, edge
     m = np.empty((len(points), 6, 3))
     m[:, :3, 0], m[:, :3, 1], m[:, :3, 2] = t1, t2, normals
     m[:, 3:, 0], m[:, 3:, 1], m[:, 3:, 2] = cross(r, t1), cross(r, t2), cross(r, normals)
-    return (m.reshape(-1, 3) @ _edge_coefficients(mu, edges)).reshape(len(points), 6, edges)
+    coeff = edge_coefficients(mu, edges)  # blocked: one tall product would start BLAS threads
+    return small_matmul(m.reshape(-1, 3), coeff).reshape(len(points), 6, edges)
 
 
-def _edge_coefficients(mu: float, edges: int) -> np.ndarray:
+def edge_coefficients(mu: float, edges: int) -> np.ndarray:
     """(3, edges) float: edge forces in the contact frame ``(t1, t2, n)``."""
     scale = 1.0 / np.sqrt(1.0 + mu * mu)
     q = np.empty((3, edges))
