@@ -38,12 +38,12 @@ import numpy as np
 
 from .cones import check_contacts, check_edges, check_mu
 from .facets import FacetPool
-from .fastpath import BasisPool, FastBases, fast_certify, seed_bases
+from .fastpath import BasisPool, fast_certify, seed_bases
 from .sufficient import certify, gamma_weights
 from .walk import walk
 from .wrenches import edge_coefficients, edge_wrench_columns, reference
 
-__all__ = ["closing_candidates", "MAX_PIVOTS", "SEEDS", "CHUNK", "FIRST_CHUNK"]
+__all__ = ["closing_candidates", "MAX_PIVOTS", "SEEDS", "CHUNK", "FIRST_CHUNK", "WALK_BATCH"]
 
 #: pivots per candidate before its walk gives up (measured: walks of the benchmark's grasps
 #: end in a median of a few pivots; the cap only bounds degenerate cycling).
@@ -57,6 +57,9 @@ CHUNK = 4096
 
 #: size of the first chunk, whose walks supply the fast path's bases for the later ones.
 FIRST_CHUNK = 512
+
+#: walkers gathered from later chunks before their walks run together.
+WALK_BATCH = 4096
 
 
 def closing_candidates(points: object, normals: object, cand_points: object,
@@ -109,6 +112,7 @@ def closing_candidates(points: object, normals: object, cand_points: object,
     pool.add(np.asarray(bases))
     weights = gamma_weights(edges)
     coeff = edge_coefficients(mu, edges)
+    pending: list[tuple[np.ndarray, ...]] = []  # walks not yet run: ids, cw, bases, inverses
     lo = 0
     while lo < k:
         sl = slice(lo, min(lo + (FIRST_CHUNK if lo == 0 else CHUNK), k))
@@ -116,21 +120,28 @@ def closing_candidates(points: object, normals: object, cand_points: object,
         cw = edge_wrench_columns(cp[sl], cn[sl], mu, edges, c, length)  # (c, 6, e)
         alive, score = facets.screen(cw, weights, coeff)  # (a,), (a, g) float32
         target = np.argmax(score, axis=1)  # the deepest trial (the axis when no facet cuts)
-        if alive.size == 0:
-            continue
-        fast = pool.top()
-        ok, pick = fast_certify(cw[alive], weights, fast, target)
-        rest = np.flatnonzero(~ok)
-        ok[rest], found, used = _walk_rest(wp, cw[alive[rest]], weights, fast, pick[rest],
-                                           score[rest], max_pivots)
-        result[sl][alive] = ok
-        pool.add(used)
-        facets.add(found)
+        if alive.size:
+            fast = pool.top()
+            ok, pick = fast_certify(cw[alive], weights, fast, target)
+            result[sl.start + alive[ok]] = True
+            rest = np.flatnonzero(~ok)
+            pending.append((sl.start + alive[rest], cw[alive[rest]], fast.idx[pick[rest]],
+                            fast.inv[pick[rest]], score[rest]))
+        # walks go in batches (each walk step costs the same for one walker or many): the
+        # first chunk's at once, for the bases and facets they find; later ones together
+        if pending and (sl.start == 0 or lo >= k or
+                        sum(len(x[0]) for x in pending) >= WALK_BATCH):
+            ids, *walkers = (np.concatenate(x) for x in zip(*pending, strict=True))
+            pending = []
+            ok, found, used = _walk_rest(wp, *walkers, weights, max_pivots)
+            result[ids[ok]] = True
+            pool.add(used)
+            facets.add(found)
     return result
 
 
-def _walk_rest(wp: np.ndarray, cw: np.ndarray, weights: np.ndarray, fast: FastBases,
-               pick: np.ndarray, score: np.ndarray, max_pivots: int,
+def _walk_rest(wp: np.ndarray, cw: np.ndarray, bidx: np.ndarray, binv: np.ndarray,
+               score: np.ndarray, weights: np.ndarray, max_pivots: int,
                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Walks for the candidates the fast path left, from the bases it picked, and their
     certificates.
@@ -140,13 +151,13 @@ def _walk_rest(wp: np.ndarray, cw: np.ndarray, weights: np.ndarray, fast: FastBa
     wp : (6, m) float
     cw : (a, 6, e) float
         The walkers' edge wrenches.
-    weights : (e, g) float
-    fast : FastBases
-        The fast path's bases (at least one).
-    pick : (a,) int
-        Each walker's start basis, an index into ``fast``.
+    bidx : (a, 6) int
+        Start bases (the fast path's picks), column indices into ``wp``.
+    binv : (a, 6, 6) float
+        Their inverses.
     score : (a, g) float32
-        The walkers' trial scores (:meth:`.facets.FacetPool.scores`).
+        The walkers' trial scores (:meth:`.facets.FacetPool.screen`).
+    weights : (e, g) float
     max_pivots : int
 
     Returns
@@ -163,8 +174,8 @@ def _walk_rest(wp: np.ndarray, cw: np.ndarray, weights: np.ndarray, fast: FastBa
     if a == 0:
         return ok, np.zeros((0, 6)), used
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # see `sane` there
-        reached, basis_idx, inverse, trial, found = walk(wp, cw, weights, fast.idx[pick],
-                                                         fast.inv[pick], score, max_pivots)
+        reached, basis_idx, inverse, trial, found = walk(wp, cw, weights, bidx, binv, score,
+                                                         max_pivots)
     if reached.size:  # certificates: first the trial each walk reached, then all trials
         basis = wp.T[basis_idx].transpose(0, 2, 1)  # (r, 6, 6)
         gamma = cw[reached] @ weights.T[trial, :, None]  # (r, 6, 1)

@@ -121,7 +121,7 @@ class FacetPool:
         score = np.zeros((0, g), dtype=np.float32)
         if idx.size:  # every facet on the survivors, in the contact frames (see _facet_frames)
             z = _facet_frames(cw[idx], self.y, coeff)  # (F, 3, s)
-            far = np.max(coeff.T @ z, axis=1) <= FARKAS_TOL  # (F, s): every edge on the far side
+            far = _far(z, coeff)  # (F, s): every edge on the far side
             self.hits += np.count_nonzero(far, axis=1)
             live = ~np.any(far, axis=0)
             idx = idx[live]
@@ -144,6 +144,30 @@ def _facet_frames(cw: np.ndarray, y: np.ndarray, coeff: np.ndarray) -> np.ndarra
     s = len(cw)
     maps = small_matmul(cw.reshape(-1, cw.shape[2]), np.linalg.pinv(coeff)).reshape(s, 6, 3)
     return wide_matmul(y, maps.transpose(1, 2, 0).reshape(6, -1)).reshape(len(y), 3, s)
+
+
+def _far(z: np.ndarray, coeff: np.ndarray) -> np.ndarray:
+    """``(F, s)`` bool: ``max_j z . q_j <= FARKAS_TOL`` over the edges ``q_j`` (columns of
+    ``coeff``) for ``z`` (F, 3, s).
+
+    The edges lie on a circle, ``q_j = (r cos a_j, r sin a_j, -h)``, so with ``rho = |z_12|``
+    the max lies between ``r rho cos(gap / 2) - h z_3`` (``gap`` the widest angle between
+    neighbouring edges) and ``r rho - h z_3``: only pairs between the bounds take the ``e``
+    products (measured: faster above 8 edges). Edges off a common circle take them all.
+    """
+    r = np.hypot(coeff[0], coeff[1])
+    if coeff.shape[1] <= 8 or not (np.allclose(r, r[0]) and np.allclose(coeff[2], coeff[2, 0])):
+        return np.max(coeff.T @ z, axis=1) <= FARKAS_TOL
+    a = np.sort(np.arctan2(coeff[1], coeff[0]))
+    gap = float(np.max(np.diff(np.r_[a, a[0] + 2.0 * np.pi])))
+    base = coeff[2, 0] * z[:, 2]
+    rho = np.sqrt(z[:, 0] ** 2 + z[:, 1] ** 2) * r[0]
+    far = base + rho <= FARKAS_TOL
+    unsure = ~far & (base + rho * np.cos(gap / 2.0) <= FARKAS_TOL) if gap < np.pi else ~far
+    fi, si = np.nonzero(unsure)
+    if fi.size:
+        far[fi, si] = np.max(z[fi, :, si] @ coeff, axis=1) <= FARKAS_TOL
+    return far
 
 
 def _two_pass(z: np.ndarray, weights: np.ndarray, coeff: np.ndarray) -> np.ndarray:
