@@ -18,10 +18,14 @@ from handlegrasp.forceclosure.facets import (
     UNSCORED,
     FacetPool,
     _far,
-    _outside,
 )
 from handlegrasp.forceclosure.sufficient import FARKAS_TOL, gamma_weights, target_basis
-from handlegrasp.forceclosure.wrenches import edge_coefficients, edge_wrench_columns, reference
+from handlegrasp.forceclosure.wrenches import (
+    contact_maps,
+    edge_coefficients,
+    edge_wrench_columns,
+    reference,
+)
 
 #: float64 helpers agree with plain numpy to this (relative to the operands' size ~1).
 EXACT = 1e-12
@@ -54,7 +58,8 @@ def _setup(n: int, edges: int, mu: float, seed: int) -> dict:
     # Farkas directions of the candidates' axis targets (as the seeds and walks find them)
     pool.add(np.asarray([y for y in (target_basis(wp, -x.mean(axis=1))[1] for x in cw)
                          if y is not None]).reshape(-1, 6))
-    return {"wp": wp, "cw": cw, "pool": pool, "weights": gamma_weights(edges),
+    return {"wp": wp, "cw": cw, "maps": contact_maps(cp, cn, c, length), "pool": pool,
+            "weights": gamma_weights(edges),
             "coeff": edge_coefficients(mu, edges)}
 
 
@@ -77,9 +82,12 @@ def test_pool_keeps_only_new_proven_facets(setup: dict) -> None:
 
 def test_screened_out_candidates_have_no_certifiable_trial(setup: dict) -> None:
     pool, cw, w, wp = setup["pool"], setup["cw"], setup["weights"], setup["wp"]
-    keep, score = pool.screen(cw, w, setup["coeff"])
+    keep, score = pool.screen(setup["maps"], w, setup["coeff"])
     dropped = np.setdiff1d(np.arange(len(cw)), keep)
     assert dropped.size > 0 and keep.size > 0
+    # exact rejection: no kept candidate has every edge on the far side of a pool facet
+    far = np.einsum("fa,kae->kfe", pool.y, cw).max(axis=2) <= FARKAS_TOL
+    assert not np.any(far[keep])
     for i in dropped[:DROPPED_CHECKS]:
         for gamma in (cw[i] @ w).T:  # every trial: -gamma outside pos(W')
             _, res = nnls(wp, -gamma)
@@ -89,7 +97,7 @@ def test_screened_out_candidates_have_no_certifiable_trial(setup: dict) -> None:
 
 def test_scores_are_the_least_facet_product(setup: dict) -> None:
     pool, cw, w = setup["pool"], setup["cw"], setup["weights"]
-    keep, score = pool.screen(cw, w, setup["coeff"])
+    keep, score = pool.screen(setup["maps"], w, setup["coeff"])
     exact = np.einsum("fa,kag->kfg", pool.y, cw[keep] @ w).min(axis=1)  # (a, g)
     scored = score != UNSCORED
     assert np.allclose(score[scored], exact[scored], atol=SCORE32)
@@ -101,15 +109,8 @@ def test_scores_are_the_least_facet_product(setup: dict) -> None:
 def test_an_empty_pool_keeps_every_candidate_unrefuted() -> None:
     case = _setup(6, 8, 0.8, 3)  # every axis target lies in pos(W'): NNLS proves no facet
     assert len(case["pool"]) == 0
-    keep, score = case["pool"].screen(case["cw"], case["weights"], case["coeff"])
+    keep, score = case["pool"].screen(case["maps"], case["weights"], case["coeff"])
     assert np.array_equal(keep, np.arange(CANDIDATES)) and np.all(score == np.inf)
-
-
-def test_outside_matches_the_plain_edge_test(setup: dict) -> None:
-    pool, cw = setup["pool"], setup["cw"]
-    got = _outside(cw[:131], pool.y)  # not a multiple of the block
-    want = np.einsum("fa,kae->fke", pool.y, cw[:131]).max(axis=2) <= FARKAS_TOL
-    assert np.array_equal(got, want)
 
 
 @pytest.mark.parametrize("edges", [3, 8, 12, 16])

@@ -36,12 +36,13 @@ from __future__ import annotations
 
 import numpy as np
 
+from .batched import small_matmul
 from .cones import check_contacts, check_edges, check_mu
 from .facets import FacetPool
 from .fastpath import BasisPool, fast_certify, seed_bases
 from .sufficient import certify, gamma_weights
 from .walk import walk
-from .wrenches import edge_coefficients, edge_wrench_columns, reference
+from .wrenches import contact_maps, edge_coefficients, edge_wrench_columns, reference
 
 __all__ = ["closing_candidates", "MAX_PIVOTS", "SEEDS", "CHUNK", "FIRST_CHUNK", "WALK_BATCH"]
 
@@ -117,8 +118,9 @@ def closing_candidates(points: object, normals: object, cand_points: object,
     while lo < k:
         sl = slice(lo, min(lo + (FIRST_CHUNK if lo == 0 else CHUNK), k))
         lo = sl.stop
-        cw = edge_wrench_columns(cp[sl], cn[sl], mu, edges, c, length)  # (c, 6, e)
-        alive, score = facets.screen(cw, weights, coeff)  # (a,), (a, g) float32
+        maps = contact_maps(cp[sl], cn[sl], c, length)  # (c, 6, 3)
+        cw = small_matmul(maps.reshape(-1, 3), coeff).reshape(len(maps), 6, edges)  # edges
+        alive, score = facets.screen(maps, weights, coeff)  # (a,), (a, g) float32
         target = np.argmax(score, axis=1)  # the deepest trial (the axis when no facet cuts)
         if alive.size:
             fast = pool.top()

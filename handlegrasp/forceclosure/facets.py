@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .batched import SERIAL_FLOPS, small_matmul, wide_matmul
+from .batched import SERIAL_FLOPS, wide_matmul
 from .sufficient import FARKAS_TOL
 
 __all__ = ["MAX_FACETS", "STAGE", "SCORE_TOL", "FacetPool"]
@@ -46,9 +46,6 @@ COARSE = 2
 
 #: the score of a trial left unscored (see :func:`_two_pass`).
 UNSCORED = np.float32(-SCORE_TOL / 2)
-
-#: candidates per block of the first stage's stacked products.
-_BLOCK = 128
 
 #: two facets are the same when their unit normals' fingerprints agree to this many digits.
 _DIGITS = 9
@@ -88,16 +85,19 @@ class FacetPool:
         self.y = np.vstack([self.y, y[fresh]])
         self.hits = np.concatenate([self.hits, np.zeros(len(fresh), dtype=np.int64)])
 
-    def screen(self, cw: np.ndarray, weights: np.ndarray, coeff: np.ndarray,
+    def screen(self, maps: np.ndarray, weights: np.ndarray, coeff: np.ndarray,
                ) -> tuple[np.ndarray, np.ndarray]:
         """The candidates that some trial could still certify, and their trial scores.
 
-        Counts each facet's rejections and re-sorts the pool by them.
+        Counts each facet's rejections and re-sorts the pool by them. A candidate's wrenches
+        are ``M q`` for its map ``M`` (:func:`.wrenches.contact_maps`) and forces ``q`` in its
+        contact frame, so ``y . (M q) = z . q`` with ``z = M^T y``: three numbers per facet
+        and candidate, after which an edge or a trial costs 3 products.
 
         Parameters
         ----------
-        cw : (k, 6, e) float
-            Each candidate's edge wrenches.
+        maps : (k, 6, 3) float
+            Each candidate's map from contact-frame forces to wrenches.
         weights : (e, g) float
             Trial combinations (:func:`.sufficient.gamma_weights`).
         coeff : (3, e) float
@@ -110,18 +110,20 @@ class FacetPool:
         score : (a, g) float32
             Their trials' least ``y . gamma_s`` over the pool (``+inf`` when it is empty).
         """
-        k, _, e = cw.shape
-        g = weights.shape[1]
+        k, g = len(maps), weights.shape[1]
         idx = np.arange(k)
         if not len(self.y) or k == 0:
             return idx, np.full((k, g), np.inf, dtype=np.float32)
-        out = _outside(cw, self.y[:STAGE])  # (f, k)
+        cols = maps.transpose(1, 2, 0).reshape(6, -1)  # (6, 3 k), candidate-minor
+        first = wide_matmul(self.y[:STAGE], cols).reshape(-1, 3, k)
+        out = _far(first, coeff)  # (f, k): every edge on the far side
         self.hits[:STAGE] += np.count_nonzero(out, axis=1)
         idx = idx[~np.any(out, axis=0)]
         score = np.zeros((0, g), dtype=np.float32)
-        if idx.size:  # every facet on the survivors, in the contact frames (see _facet_frames)
-            z = _facet_frames(cw[idx], self.y, coeff)  # (F, 3, s)
-            far = _far(z, coeff)  # (F, s): every edge on the far side
+        if idx.size:  # every facet on the survivors
+            sub = cols.reshape(6, 3, k)[:, :, idx].reshape(6, -1)
+            z = wide_matmul(self.y, sub).reshape(len(self.y), 3, idx.size)  # (F, 3, s)
+            far = _far(z, coeff)
             self.hits += np.count_nonzero(far, axis=1)
             live = ~np.any(far, axis=0)
             idx = idx[live]
@@ -131,19 +133,6 @@ class FacetPool:
         self.y, self.hits = self.y[order], self.hits[order]
         keep = np.max(score, axis=1) >= -SCORE_TOL
         return idx[keep], score[keep]
-
-
-def _facet_frames(cw: np.ndarray, y: np.ndarray, coeff: np.ndarray) -> np.ndarray:
-    """``z = M^T y`` (F, 3, s) for every facet ``y`` (F, 6) and candidate.
-
-    A contact's wrenches are ``M q`` for its ``(6, 3)`` map ``M`` and forces ``q`` in the
-    contact frame, so ``y . (M q) = z . q``: an edge costs 3 products instead of 6 and a trial
-    3 instead of ``e``. ``M = C pinv(Q)`` from the edge wrenches ``C = M Q`` (``Q`` = ``coeff``,
-    (3, e), rank 3).
-    """
-    s = len(cw)
-    maps = small_matmul(cw.reshape(-1, cw.shape[2]), np.linalg.pinv(coeff)).reshape(s, 6, 3)
-    return wide_matmul(y, maps.transpose(1, 2, 0).reshape(6, -1)).reshape(len(y), 3, s)
 
 
 def _far(z: np.ndarray, coeff: np.ndarray) -> np.ndarray:
@@ -186,8 +175,9 @@ def _two_pass(z: np.ndarray, weights: np.ndarray, coeff: np.ndarray) -> np.ndarr
 
 def _scores(z: np.ndarray, weights: np.ndarray, coeff: np.ndarray) -> np.ndarray:
     """``(s, g)`` float32: each trial's least ``y . gamma`` over the facets, from their
-    :func:`_facet_frames` ``z`` (F, 3, s). One facet at a time into a buffer that stays in
-    cache, candidate-minor so that the running minimum runs over contiguous rows."""
+    ``z = M^T y`` (F, 3, s) of :meth:`FacetPool.screen`. One facet at a time into a buffer
+    that stays in cache, candidate-minor so that the running minimum runs over contiguous
+    rows."""
     nf, _, s = z.shape
     z = z.astype(np.float32)
     qt = np.ascontiguousarray((coeff @ weights).T, dtype=np.float32)  # (g, 3): trial forces
@@ -202,20 +192,3 @@ def _scores(z: np.ndarray, weights: np.ndarray, coeff: np.ndarray) -> np.ndarray
             np.minimum(part, buf, out=part)
         parts.append(part.T)
     return np.concatenate(parts)
-
-
-def _outside(cw: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """``(f, s)`` bool: facet ``y_f`` has every edge wrench of candidate ``s`` on its far side.
-
-    Candidates go in blocks of ``_BLOCK`` laid out edge-major, ``(6, e * block)``, so that the
-    max over the edges runs over contiguous rows of one stacked product's output.
-    """
-    s, _, e = cw.shape
-    blk = min(_BLOCK, s)
-    nb = -(-s // blk)
-    if nb * blk > s:  # padding candidates, dropped below
-        cw = np.concatenate([cw, np.zeros((nb * blk - s, 6, e))])
-    cols = cw.reshape(nb, blk, 6, e).transpose(0, 2, 3, 1).reshape(nb, 6, e * blk)
-    side = (y @ cols).reshape(nb, len(y), e, blk)
-    out = np.max(side, axis=2) <= FARKAS_TOL  # (nb, f, blk)
-    return out.transpose(1, 0, 2).reshape(len(y), -1)[:, :s]

@@ -68,10 +68,15 @@ class FastBases(NamedTuple):
             keep = np.linalg.cond(mats) < _MAX_COND
             idx, mats = idx[keep], mats[keep]
         if not len(idx):
-            return cls(idx, mats, np.zeros((0, 6, 6)), np.zeros(0), np.zeros((6, 0)))
+            return cls(idx, mats, np.zeros((0, 6, 6)), np.zeros(0), np.zeros((6, 0), np.float32))
         inv = np.linalg.inv(mats)
         good, bound = inverse_bounds(mats, inv)
-        idx, mats, inv, bound = idx[good], mats[good], inv[good], bound[good]
+        return cls.stack(idx[good], mats[good], inv[good], bound[good])
+
+    @classmethod
+    def stack(cls, idx: np.ndarray, mats: np.ndarray, inv: np.ndarray,
+              bound: np.ndarray) -> FastBases:
+        """Usable bases with their inverses and bounds, and the fast path's rows of them."""
         unit = inv / np.linalg.norm(inv, axis=2, keepdims=True)  # (J, 6, 6)
         rows = unit.transpose(1, 0, 2).reshape(-1, 6).T.astype(np.float32)  # (6, 6 J)
         return cls(idx, mats, inv, bound, rows)
@@ -89,7 +94,9 @@ class BasisPool:
     def __init__(self, wp: np.ndarray) -> None:
         self.wp = wp
         self.counts: dict[tuple[int, ...], int] = {}
-        self._cache: tuple[int, FastBases] | None = None
+        # each basis built once: (idx, mat, inverse, bound), leading axis 1; None if unusable
+        self._ready: dict[tuple[int, ...], tuple[np.ndarray, ...] | None] = {}
+        self._cache: tuple[list[tuple[int, ...]], FastBases] | None = None
 
     def add(self, bases: np.ndarray) -> None:
         """Count the bases ``(r, 6)`` int (each row's order does not matter)."""
@@ -99,14 +106,25 @@ class BasisPool:
         for row, f in zip(rows.tolist(), freq.tolist(), strict=True):
             key = tuple(row)
             self.counts[key] = self.counts.get(key, 0) + int(f)
-        self._cache = None
 
     def top(self, count: int = FAST_BASES) -> FastBases:
-        """The ``J <= count`` most used usable bases (condition number below 1e12)."""
-        if self._cache is None or self._cache[0] != count:
-            ranked = sorted(self.counts, key=self.counts.__getitem__, reverse=True)[:count]
-            self._cache = (count, FastBases.build(self.wp, np.asarray(ranked, dtype=int)))
-        return self._cache[1]
+        """The most used usable bases (condition number below 1e12), at most ``count``."""
+        ranked = sorted(self.counts, key=self.counts.__getitem__, reverse=True)[:count]
+        if self._cache is not None and self._cache[0] == ranked:
+            return self._cache[1]
+        new = [key for key in ranked if key not in self._ready]
+        if new:
+            built = FastBases.build(self.wp, np.asarray(new, dtype=int))
+            self._ready.update(dict.fromkeys(new))
+            for j, key in enumerate(map(tuple, built.idx.tolist())):
+                self._ready[key] = tuple(x[j:j + 1] for x in built[:4])
+        parts = [b for b in (self._ready[key] for key in ranked) if b is not None]
+        if parts:
+            fast = FastBases.stack(*(np.concatenate([b[i] for b in parts]) for i in range(4)))
+        else:
+            fast = FastBases.build(self.wp, np.zeros((0, 6), dtype=int))
+        self._cache = (ranked, fast)
+        return fast
 
 
 def fast_certify(cw: np.ndarray, weights: np.ndarray, bases: FastBases, target: np.ndarray,

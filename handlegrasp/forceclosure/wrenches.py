@@ -24,7 +24,7 @@ from .batched import small_matmul
 from .cones import _circle, check_contacts, check_edges, check_mu, cross, tangent_frames
 
 __all__ = ["reference", "contact_wrenches", "edge_wrenches", "edge_wrench_columns",
-           "edge_coefficients", "wrench_maps"]
+           "edge_coefficients", "contact_maps", "wrench_maps"]
 
 #: a characteristic length below this (all contacts at the centre) falls back to 1.
 _SCALE_EPS = 1e-12
@@ -131,16 +131,27 @@ def edge_wrench_columns(points: np.ndarray, normals: np.ndarray, mu: float, edge
     """Edge wrenches as columns, ``(n, 6, edges)`` float, in one matrix product.
 
     Edge ``j`` is ``f_j = a_j t1 + b_j t2 - c n`` (see :func:`~.cones.friction_cone`), so its
-    wrench is ``M_i q_j`` with ``M_i = [t1, t2, n; r x t1, r x t2, r x n]`` (6 x 3) per contact
-    and ``q_j = (a_j, b_j, -c)``: a (6n, 3) @ (3, edges) product.
+    wrench is ``M_i q_j`` with ``M_i`` of :func:`contact_maps` and ``q_j = (a_j, b_j, -c)``
+    (:func:`edge_coefficients`): a (6n, 3) @ (3, edges) product.
+    """
+    m = contact_maps(points, normals, center, scale)
+    coeff = edge_coefficients(mu, edges)  # blocked: one tall product would start BLAS threads
+    return small_matmul(m.reshape(-1, 3), coeff).reshape(len(points), 6, edges)
+
+
+def contact_maps(points: np.ndarray, normals: np.ndarray, center: np.ndarray,
+                 scale: float) -> np.ndarray:
+    """``M_i = [t1, t2, n; r x t1, r x t2, r x n]`` (n, 6, 3) float, ``r = (p_i - c) / L``.
+
+    The wrench of a force ``a t1 + b t2 + c n`` at contact ``i`` is ``M_i (a, b, c)``: the map
+    from forces in the contact frame (:func:`~.cones.tangent_frames`) to wrenches.
     """
     t1, t2 = tangent_frames(normals)
     r = (points - center) / scale
     m = np.empty((len(points), 6, 3))
     m[:, :3, 0], m[:, :3, 1], m[:, :3, 2] = t1, t2, normals
     m[:, 3:, 0], m[:, 3:, 1], m[:, 3:, 2] = cross(r, t1), cross(r, t2), cross(r, normals)
-    coeff = edge_coefficients(mu, edges)  # blocked: one tall product would start BLAS threads
-    return small_matmul(m.reshape(-1, 3), coeff).reshape(len(points), 6, edges)
+    return m
 
 
 def edge_coefficients(mu: float, edges: int) -> np.ndarray:
