@@ -13,7 +13,13 @@ import pytest
 from handlegrasp.forceclosure.exact import lp_test
 from handlegrasp.forceclosure.fastpath import BasisPool, FastBases, fast_certify, seed_bases
 from handlegrasp.forceclosure.sufficient import FARKAS_TOL, certify, gamma_weights, target_basis
-from handlegrasp.forceclosure.wrenches import contact_wrenches, edge_wrench_columns, reference
+from handlegrasp.forceclosure.wrenches import (
+    contact_maps,
+    contact_wrenches,
+    edge_coefficients,
+    edge_wrench_columns,
+    reference,
+)
 
 #: given sets x candidates per configuration.
 SETS = 4
@@ -86,6 +92,19 @@ def test_fast_certify_agrees_with_certify(cases: list[dict]) -> None:
             assert ok[again].mean() >= AGREEMENT
         certified += int(ok.sum())
     assert certified >= MIN_CERTIFIED
+
+
+def test_contact_frame_screening_finds_the_same_certificates(cases: list[dict]) -> None:
+    for case in cases:
+        ok, pick = _run(case)
+        c, length = reference(case["p"])
+        maps = contact_maps(case["cp"], case["cn"], c, length)
+        coeff = edge_coefficients(case["mu"], case["edges"])
+        assert np.allclose(maps @ coeff, case["cw"], atol=BOUND_TOL)
+        ok2, pick2 = fast_certify(case["cw"], case["weights"], case["fast"],
+                                  np.zeros(len(ok), dtype=int), maps=maps, coeff=coeff)
+        assert np.array_equal(pick, pick2)
+        assert np.sum(ok != ok2) <= (1.0 - AGREEMENT) * max(ok.sum(), 1)
 
 
 def test_fast_certify_never_true_where_the_lp_says_not_closure(cases: list[dict]) -> None:

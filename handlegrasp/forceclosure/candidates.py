@@ -124,7 +124,8 @@ def closing_candidates(points: object, normals: object, cand_points: object,
         target = np.argmax(score, axis=1)  # the deepest trial (the axis when no facet cuts)
         if alive.size:
             fast = pool.top()
-            ok, pick = fast_certify(cw[alive], weights, fast, target)
+            ok, pick = fast_certify(cw[alive], weights, fast, target, maps=maps[alive],
+                                    coeff=coeff)
             result[sl.start + alive[ok]] = True
             rest = np.flatnonzero(~ok)
             pending.append((sl.start + alive[rest], cw[alive[rest]], fast.idx[pick[rest]],

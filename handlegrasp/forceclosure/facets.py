@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .batched import SERIAL_FLOPS, wide_matmul
+from .batched import SERIAL_FLOPS, small_matmul, wide_matmul
 from .sufficient import FARKAS_TOL
 
 __all__ = ["MAX_FACETS", "STAGE", "SCORE_TOL", "FacetPool"]
@@ -155,7 +155,7 @@ def _far(z: np.ndarray, coeff: np.ndarray) -> np.ndarray:
     unsure = ~far & (base + rho * np.cos(gap / 2.0) <= FARKAS_TOL) if gap < np.pi else ~far
     fi, si = np.nonzero(unsure)
     if fi.size:
-        far[fi, si] = np.max(z[fi, :, si] @ coeff, axis=1) <= FARKAS_TOL
+        far[fi, si] = np.max(small_matmul(z[fi, :, si], coeff), axis=1) <= FARKAS_TOL
     return far
 
 

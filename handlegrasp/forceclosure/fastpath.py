@@ -127,7 +127,8 @@ class BasisPool:
         return fast
 
 
-def fast_certify(cw: np.ndarray, weights: np.ndarray, bases: FastBases, target: np.ndarray,
+def fast_certify(cw: np.ndarray, weights: np.ndarray, bases: FastBases, target: np.ndarray, *,
+                 maps: np.ndarray | None = None, coeff: np.ndarray | None = None,
                  ) -> tuple[np.ndarray, np.ndarray]:
     """Candidates certified by one of the fixed bases, all at once.
 
@@ -141,6 +142,11 @@ def fast_certify(cw: np.ndarray, weights: np.ndarray, bases: FastBases, target: 
         ``J`` bases.
     target : (k,) int
         Each candidate's target trial (a column of ``weights``), which picks its basis.
+    maps, coeff : (k, 6, 3) and (3, e) float, optional
+        The candidates' contact maps and the edge forces (``cw = maps @ coeff``,
+        :func:`.wrenches.contact_maps`, :func:`.wrenches.edge_coefficients`): with them the
+        trials are screened in the basis as ``(X M) (Q w)``, 3 products per coefficient instead
+        of ``e``. The certificates themselves always use ``gamma = cw @ w``.
 
     Returns
     -------
@@ -167,17 +173,24 @@ def fast_certify(cw: np.ndarray, weights: np.ndarray, bases: FastBases, target: 
     # the others: every trial in the picked basis (by linearity, from the edges' coefficients)
     rest = np.flatnonzero(~ok)
     if rest.size:
-        ok[rest] = _all_trials(cw[rest], weights, bases, pick[rest])
+        sub = None if maps is None or coeff is None else (maps[rest], coeff)
+        ok[rest] = _all_trials(cw[rest], weights, bases, pick[rest], sub)
     return ok, pick
 
 
 def _all_trials(cw: np.ndarray, weights: np.ndarray, bases: FastBases, pick: np.ndarray,
-                ) -> np.ndarray:
-    """(k,) bool: some trial of candidate ``i`` certified in basis ``pick[i]``."""
+                frames: tuple[np.ndarray, np.ndarray] | None) -> np.ndarray:
+    """(k,) bool: some trial of candidate ``i`` certified in basis ``pick[i]``; ``frames`` is
+    ``(maps, coeff)`` or None (see :func:`fast_certify`)."""
     k, _, e = cw.shape
     ok = np.zeros(k, dtype=bool)
-    edge_beta = bases.inv[pick] @ cw  # (k, 6, e)
-    beta = small_matmul(edge_beta.reshape(-1, e), weights).reshape(k, 6, -1)  # the trials
+    if frames is None:  # by linearity, from the edges' coefficients
+        edge_beta = bases.inv[pick] @ cw  # (k, 6, e)
+        beta = small_matmul(edge_beta.reshape(-1, e), weights).reshape(k, 6, -1)
+    else:  # from the contact frame: X M (k, 6, 3) times the trial forces Q w (3, g)
+        maps, coeff = frames
+        beta = small_matmul((bases.inv[pick] @ maps).reshape(-1, 3), coeff @ weights)
+        beta = beta.reshape(k, 6, -1)
     worst = max_mid(beta)  # (k, g): < 0 is a candidate certificate
     best = np.argmin(worst, axis=1)
     hit = np.flatnonzero(worst[np.arange(k), best] < 0.0)

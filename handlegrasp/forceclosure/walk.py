@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .batched import small_matmul
 from .facets import SCORE_TOL
 from .sufficient import FARKAS_TOL
 
@@ -105,7 +106,7 @@ def walk(wp: np.ndarray, cw: np.ndarray, weights: np.ndarray, bidx: np.ndarray,
         lam = np.maximum(lam + step[:, None] * delta, 0.0)
         lam[rows, leave] = 0.0
         row = binv[rows, leave]  # (r, 6)
-        across = (row @ wp) / colnorm  # (r, m): coefficient `leave` of each given wrench
+        across = small_matmul(row, wp) / colnorm  # (r, m): coefficient `leave` of each
         np.put_along_axis(across, bidx, np.inf, axis=1)
         enter = np.argmin(across, axis=1)
         blocked = keep & (across[rows, enter] >= -1e-12)
@@ -114,11 +115,11 @@ def walk(wp: np.ndarray, cw: np.ndarray, weights: np.ndarray, bidx: np.ndarray,
             # The blocked walker rescores its trials against it and retargets.
             y = -row[blocked]
             y /= np.linalg.norm(y, axis=1, keepdims=True)
-            proven = np.max(y @ wp, axis=1) <= FARKAS_TOL
+            proven = np.max(small_matmul(y, wp), axis=1) <= FARKAS_TOL
             bl = np.flatnonzero(blocked)[proven]
             yp = y[proven]
             who = cid[bl]
-            own = np.einsum("bj,bje->be", yp, cw[who]) @ weights  # (b, g)
+            own = small_matmul(np.einsum("bj,bje->be", yp, cw[who]), weights)  # (b, g)
             score[who] = np.minimum(score[who], own)
             facets.append(yp)  # FacetPool.add drops those already known
             # unproven facets are ignored: the walker gives up below (its target unrefuted)
