@@ -10,7 +10,7 @@ from handlegrasp import forceclosure as fc
 from handlegrasp.errors import GraspError, InputError
 from handlegrasp.forceclosure.pinch import END_MARGIN
 from handlegrasp.forceclosure.surface import ReachFilter
-from handlegrasp.forceclosure.synthesis import SCORE_EDGES, task_directions
+from handlegrasp.forceclosure.synthesis import task_directions
 from handlegrasp.forceclosure.wrenches import edge_wrenches
 
 #: a contact lies on its face's plane to this distance (mesh units, parts ~0.1 long).
@@ -77,30 +77,29 @@ def test_contacts_stay_on_the_given_part() -> None:
     assert np.abs(grasp.contacts[:, 2]).max() <= 0.015 + PLANE_TOL
 
 
-def _lp_reach(wrenches: np.ndarray, direction: np.ndarray) -> float:
-    """max s with s * direction in the convex hull of the wrenches, by linear programming."""
+def _lp_finger_reach(wrenches: np.ndarray, direction: np.ndarray) -> float:
+    """max s with s * direction made by edge forces of normal force <= 1 at each finger."""
     from scipy.optimize import linprog
 
-    w = wrenches.reshape(-1, 6)
-    m = len(w)
-    a_eq = np.zeros((7, m + 1))
-    a_eq[:6, :m], a_eq[:6, m], a_eq[6, :m] = w.T, -direction, 1.0
-    res = linprog(np.r_[np.zeros(m), -1.0], A_eq=a_eq, b_eq=np.r_[np.zeros(6), 1.0],
-                  bounds=[(0, None)] * m + [(None, None)], method="highs")
+    n, e, _ = wrenches.shape
+    a_ub = np.zeros((n, n * e + 1))
+    for i in range(n):
+        a_ub[i, i * e:(i + 1) * e] = 1.0
+    a_eq = np.hstack([wrenches.reshape(-1, 6).T, -direction[:, None]])
+    res = linprog(np.r_[np.zeros(n * e), -1.0], A_ub=a_ub, b_ub=np.full(n, np.sqrt(1 + MU**2)),
+                  A_eq=a_eq, b_eq=np.zeros(6), bounds=(0, None), method="highs")
     assert res.status == 0
     return float(res.x[-1])
 
 
-def test_gravity_score_is_the_weight_held_per_unit_force() -> None:
+def test_gravity_score_is_the_weight_held_with_unit_force_per_finger() -> None:
     mesh = HANDLES["box"]()
     down = np.array([0.0, 0.0, -1.0])
     grasp = fc.synthesize(mesh, _all(mesh), 4, MU, np.random.default_rng(2), gravity=down,
                           center=np.zeros(3))
     assert grasp.gravity and fc.is_force_closure(*grasp, MU, method="lp")
-    sub = np.arange(SCORE_EDGES) * grasp.edges // SCORE_EDGES
-    w = edge_wrenches(grasp.contacts, grasp.normals, MU, grasp.edges, grasp.center,
-                      grasp.scale)[:, sub]
-    reach = min(_lp_reach(w, d) for d in task_directions(down))
+    w = edge_wrenches(grasp.contacts, grasp.normals, MU, grasp.edges, grasp.center, grasp.scale)
+    reach = min(_lp_finger_reach(w, d) for d in task_directions(down))
     assert grasp.quality == pytest.approx(reach, rel=SCORE_RTOL)
 
 

@@ -33,13 +33,15 @@ from .pinch import (
 )
 from .sufficient import is_force_closure_sufficient
 from .surface import ReachFilter, sample_contacts
+from .task import finger_limited_reach
 from .wrenches import edge_wrenches
 
 if TYPE_CHECKING:
     import trimesh
 
 __all__ = ["pinch_grasp", "task_directions", "balance", "SHAKE", "TORQUE", "SCORE_EDGES",
-           "PINCH_SETS", "BALANCED_SETS", "BALANCE_MAX", "PINCH_CERTIFY", "SCORE_SLACK"]
+           "PINCH_SETS", "BALANCED_SETS", "BALANCE_MAX", "PINCH_CERTIFY", "SCORE_SLACK",
+           "LIMITED_SETS"]
 
 #: pyramid edges per contact in the ranking hull (a subset of the cone's edges).
 SCORE_EDGES = 4
@@ -55,6 +57,9 @@ BALANCED_SETS = 24
 #: others are below it (an unbalanced grasp pushes the part until the fingers give way).
 BALANCE_MAX = 0.2
 PINCH_CERTIFY = 8
+#: with gravity, the sets with the best hull scores re-ranked by the finger-limited task reach
+#: (:func:`.task.finger_limited_reach`, one small linear program each).
+LIMITED_SETS = 24
 #: sets scoring within this fraction of the best count as equally good (the widest wins).
 SCORE_SLACK = 0.15
 #: extra surface samples of the part for the flatness of the contacts' patches.
@@ -154,6 +159,12 @@ def pinch_grasp(mesh: trimesh.Trimesh, face_ids: np.ndarray, tri: np.ndarray, fn
                            else float(reaches.min()), idx))
     if not scored:
         return None
+    if g_hat is not None:  # rank by the load held with a force limit per finger (module .task)
+        scored.sort(key=lambda sc: -sc[0])
+        forces = task_directions(g_hat)
+        scored = [(reach, reach, idx) for reach, idx in
+                  ((finger_limited_reach(pts[idx], nrm[idx], mu, edges, center, scale, forces),
+                    idx) for _, _, idx in scored[:LIMITED_SETS])]
     # scores within SCORE_SLACK of the best are as good: the widest along the axis goes first
     top = max(sc[0] for sc in scored)
     scored.sort(key=lambda sc: (sc[0] < (1.0 - SCORE_SLACK) * top,

@@ -18,7 +18,8 @@ if TYPE_CHECKING:
     import trimesh
     from scipy.spatial import cKDTree
 
-__all__ = ["REACH_SLACK", "APPROACH", "sample_contacts", "ReachFilter", "spread_seeds", "check_synthesis"]
+__all__ = ["REACH_SLACK", "APPROACH", "sample_contacts", "ReachFilter", "spread_seeds",
+           "check_synthesis"]
 
 #: a fingertip ball of radius r touching at p (centre p + r n) may come this fraction of r
 #: closer to the rest of the surface than r before the contact counts as unreachable: the
@@ -65,9 +66,10 @@ class ReachFilter:
     A ball of radius ``r`` touching at ``p`` with outward normal ``n`` has its centre at
     ``p + r n``; it fits when no other part of the surface is closer to that centre than
     ``(1 - REACH_SLACK) r``, and so does a ball moved out along ``n`` by each of ``APPROACH``
-    (times ``r``: the way the fingertip comes in). The surface is represented by the mesh's vertices, face centroids
-    and ``density`` area-weighted samples of the *whole* mesh (other parts can block a crease
-    too), so creases narrower than the fingertip are rejected up to the sample spacing.
+    (times ``r``: the way the fingertip comes in). The surface is represented by the mesh's
+    vertices, face centroids and ``density`` area-weighted samples of the *whole* mesh (other
+    parts can block a crease too), so creases narrower than the fingertip are rejected up to
+    the sample spacing.
 
     Parameters
     ----------

@@ -19,11 +19,11 @@ The rule that picks the grasp (documented, deterministic for a given ``rng`` sta
   about ``center``, divided by the part's radius about ``center``);
 * with ``gravity``: every force-closure grasp resists the weight *if squeezed hard enough*, so
   what matters physically is how hard: the score is the largest weight (plus a shake of
-  ``SHAKE`` g along each axis) that a total contact force of one holds, the weight acting at
-  ``center`` (the object's centroid). It is the hull's reach along the task wrenches
-  ``(-g_hat + SHAKE u, 0)`` and does not depend on the length scale. Half of the tries start
-  their antipodal pair at a contact whose force pushes up (a finger under the part), so
-  pinches across gravity are among the candidates.
+  ``SHAKE`` g along each axis) held when no finger pushes with a normal force above one, the
+  weight acting at ``center`` (the object's centroid): :func:`.task.finger_limited_reach`
+  along the task wrenches ``(-g_hat + SHAKE u, 0)``, which does not depend on the length
+  scale. Half of the tries start their antipodal pair at a contact whose force pushes up (a
+  finger under the part), so pinches across gravity are among the candidates.
 """
 
 from __future__ import annotations
@@ -38,9 +38,10 @@ from handlegrasp.errors import GraspError
 
 from .candidates import closing_candidates
 from .cones import check_edges, check_mu
-from .exact import HULL_TOL, hull_epsilon, hull_equations, ray_exits
+from .exact import HULL_TOL, hull_epsilon, hull_equations
 from .robust import SCORE_EDGES, SHAKE, balance, pinch_grasp, task_directions
 from .surface import ReachFilter, check_synthesis, sample_contacts, spread_seeds
+from .task import finger_limited_reach
 from .wrenches import edge_wrenches
 
 if TYPE_CHECKING:
@@ -78,9 +79,9 @@ class Grasp:
     faces : (n,) int
         Mesh face of each contact.
     quality : float
-        The score the grasp was chosen by (module docstring), a lower bound computed with
-        ``SCORE_EDGES`` edges per pyramid: of ``epsilon`` without gravity, else of the task
-        reach (the largest weight plus shake held per unit total contact force).
+        The score the grasp was chosen by (module docstring): without gravity a lower bound of
+        ``epsilon`` (``SCORE_EDGES`` edges per pyramid), else the task reach (the largest
+        weight plus shake held with a normal force of at most one per finger).
     gravity : bool
         Whether ``quality`` is the gravity score.
     tries : int
@@ -226,11 +227,12 @@ def synthesize(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: float,
 
 def _score(points: np.ndarray, normals: np.ndarray, mu: float, edges: int, center: np.ndarray,
            scale: float, g_hat: np.ndarray | None) -> float:
-    """Lower bound of a grasp's epsilon (or, with gravity, of its task reach) from one hull.
+    """Lower bound of a grasp's epsilon from one hull, or with gravity its finger-limited task
+    reach (0 when even the hull test fails).
 
     The hull is that of a ``SCORE_EDGES``-edge subset of each pyramid: it lies inside the full
-    hull, so its facet distances and reaches bound the full ones from below, at a fraction of
-    qhull's cost in 6-D (the facet count grows fast with the number of wrenches).
+    hull, so its facet distances bound the full ones from below, at a fraction of qhull's cost
+    in 6-D (the facet count grows fast with the number of wrenches).
     """
     sub = np.unique(np.arange(SCORE_EDGES) * edges // SCORE_EDGES)
     eq = hull_equations(edge_wrenches(points, normals, mu, edges, center, scale)[:, sub])
@@ -238,4 +240,4 @@ def _score(points: np.ndarray, normals: np.ndarray, mu: float, edges: int, cente
         return 0.0
     if g_hat is None:
         return float(-np.max(eq[:, 6]))
-    return float(np.min(ray_exits(eq, task_directions(g_hat))))
+    return finger_limited_reach(points, normals, mu, edges, center, scale, task_directions(g_hat))
