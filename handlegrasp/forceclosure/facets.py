@@ -14,11 +14,13 @@ score negative can never be certified (by any basis) and is dropped, and the bes
 
 :meth:`FacetPool.screen` does both in two stages. The pool is kept sorted by how many
 candidates each facet rejected (a few reject most: on the benchmark's grasps the best four
-reject 70-85% of the candidates), and the first ``STAGE`` facets are applied to every
-candidate. For the survivors all facets are evaluated on the edge wrenches (``(s, e, F)``);
-only the pairs (candidate, facet) whose half-space cuts the candidate's cone (some edge on
-either side) can lower a trial's score, so the scores are formed for those pairs only and
-reduced per candidate.
+facets reject over half of all candidates), and the first ``STAGE`` facets are applied to
+every candidate; the survivors meet all facets. Everything is computed in the candidates'
+contact frames: a contact's wrenches are ``M q`` (``M`` its (6, 3) map, ``q`` a force in
+its frame), so ``y . (M q) = z . q`` with ``z = M^T y``, three numbers per facet and
+candidate, after which an edge or a trial costs three products. Trials are scored in two
+passes (the axis, edges and edge midpoints first; all of them only where none of those
+scores >= 0).
 """
 
 from __future__ import annotations

@@ -1,17 +1,18 @@
 """Batched fast path of the n-th finger search: a few fixed bases tried on every candidate.
 
-The given contacts' wrenches ``W'`` do not change from candidate to candidate, so a small set
-of bases ``B_j`` (six independent columns of ``W'`` each, ``j < J``) and their inverses
-``X_j`` serve all of them (:class:`FastBases`). One product gives every candidate's axis
-wrench against the unit rows of every ``X_j``, which picks the basis its axis is least outside;
-a second gives ``X_j w`` for its edge wrenches ``w`` in that basis, and by linearity a third
-gives ``X_j gamma`` for its trial wrenches ``gamma`` (positive combinations of the edges, the
-first ``FAST_TRIALS`` columns of :func:`.sufficient.gamma_weights`). A candidate with a trial
-whose coefficients are all negative is certified by Proposition 3: the best trial is checked
-again by :func:`.sufficient.certify_bounded` (with the a-posteriori bound on round-off and on
-the inverse of :func:`.sufficient.certify`, its per-basis part computed once per basis), and
-only that says True. Candidates not certified here go on to the walk, which starts from the
-basis picked here.
+The given contacts' wrenches ``W'`` do not change from candidate to candidate, so a set of
+bases ``B_j`` (six independent columns of ``W'`` each, ``j < J``) and their inverses ``X_j``
+serve all of them (:class:`FastBases`). One product gives every candidate's target trial
+wrench (the one :meth:`.facets.FacetPool.screen` found deepest inside the known facets)
+against the unit rows of every ``X_j``: the basis it is least outside is picked, and if it is
+inside that basis's cone the target itself is a candidate certificate. For the others every
+trial (:func:`.sufficient.gamma_weights`) is tried in the picked basis at once, by linearity
+(``X_j C w`` from ``X_j C``, or from the contact frame as ``(X_j M) (Q w)``). A candidate
+with a trial whose coefficients are all negative is certified by Proposition 3: that trial's
+``gamma = C w`` is checked again by :func:`.sufficient.certify_bounded` (the a-posteriori
+bound of :func:`.sufficient.certify` on round-off and on the inverse, its per-basis part
+computed once per basis), and only that says True. Candidates not certified here go on to
+the walk, which starts from the basis picked here.
 
 The bases come from the walks themselves: those with which earlier candidates were certified
 (:class:`BasisPool`), the most used first, plus the NNLS seed bases (:func:`seed_bases`).
