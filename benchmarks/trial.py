@@ -141,7 +141,7 @@ def perturb_hand(mesh: trimesh.Trimesh, contacts: np.ndarray, normals: np.ndarra
     Returns (n, 3) contacts and (n, 3) unit approach directions (outward, the harness's
     ``normals``).
     """
-    from envs.geometry import line_crossings
+    from handlegrasp.geometry import line_crossings
 
     c = np.asarray(contacts, dtype=float)
     n = np.asarray(normals, dtype=float)

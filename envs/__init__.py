@@ -24,11 +24,11 @@ if TYPE_CHECKING:  # pragma: no cover
     from envs.config import Phases, TrialConfig
     from envs.decompose import Decomposition, cache_dir
     from envs.env import GraspEnv
-    from envs.geometry import closest_point, signed_distance, surface_normals, winding_number
     from envs.reach import fingertip_radius, reachable
     from envs.replay import open_replay, snapshot
     from envs.scene import Scene, build_scene, check_grasp
     from envs.trial import REASONS, ScriptedPolicy, TrialResult, run_trial
+    from handlegrasp.geometry import closest_point, signed_distance, surface_normals, winding_number
 
 _WHERE = {
     "run_trial": "envs.trial",
@@ -45,10 +45,10 @@ _WHERE = {
     "cache_dir": "envs.decompose",
     "open_replay": "envs.replay",
     "snapshot": "envs.replay",
-    "closest_point": "envs.geometry",
-    "signed_distance": "envs.geometry",
-    "surface_normals": "envs.geometry",
-    "winding_number": "envs.geometry",
+    "closest_point": "handlegrasp.geometry",
+    "signed_distance": "handlegrasp.geometry",
+    "surface_normals": "handlegrasp.geometry",
+    "winding_number": "handlegrasp.geometry",
     "reachable": "envs.reach",
     "fingertip_radius": "envs.reach",
 }

@@ -111,7 +111,7 @@ def pinch_grasp(
     contacts, normals : (4, 3) float
         Ordered a1, b1, a2, b2. Raises ValueError when the mesh has no such pairs.
     """
-    from envs.geometry import winding_number
+    from handlegrasp.geometry import winding_number
 
     rng = np.random.default_rng(seed)
     points, faces = trimesh.sample.sample_surface(mesh, samples, seed=rng)

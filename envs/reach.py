@@ -45,8 +45,8 @@ def reachable(
     A start is clear when the sphere centre lies at least radius + standoff from the surface
     (exact distance to the mesh) for some gap in [standoff, standoff + 3 cm], as in the scene.
     """
-    from envs.geometry import closest_point, winding_number
     from envs.scene import check_grasp, load_object
+    from handlegrasp.geometry import closest_point, winding_number
 
     config = config or TrialConfig()
     obj = load_object(mesh)

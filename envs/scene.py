@@ -86,7 +86,7 @@ def check_grasp(
         raise TrialError(f"normals must be non-zero, rows {np.flatnonzero(length < 1e-9).tolist()}")
     n = n / length[:, None]
     if mesh is not None:
-        from envs.geometry import closest_point
+        from handlegrasp.geometry import closest_point
 
         _, dist, _ = closest_point(mesh, c)
         far = np.flatnonzero(dist > tolerance)

@@ -9,9 +9,9 @@ from benchmarks.corpora import get_corpus
 from benchmarks.planners import PLANNERS, Budget, get_planner, planner_names
 from benchmarks.trial import closest_faces, handle_contact_rate, perturb_hand, trial_seed
 from envs.examples import box, box_pinch
-from envs.geometry import closest_point, line_crossings
 from handlegrasp import forceclosure as fc
 from handlegrasp.errors import BenchError
+from handlegrasp.geometry import closest_point, line_crossings
 
 FINGERS = 4
 MU = 0.5

@@ -137,7 +137,7 @@ COARSE_THRESHOLD = 0.4
 
 
 def test_hulls_that_fill_a_gap_of_the_mesh_are_refined(tmp_path) -> None:
-    from envs.geometry import closest_point
+    from handlegrasp.geometry import closest_point
 
     mesh = examples.mug()
     point, _, face = closest_point(mesh, np.array([[examples.MUG_RADIUS, 0, 0]]))

@@ -9,8 +9,8 @@ import trimesh
 import envs
 import handlegrasp
 from envs import examples
-from envs.geometry import closest_point, signed_distance
 from handlegrasp.assets import bundled_path
+from handlegrasp.geometry import closest_point, signed_distance
 
 # A held object still sits where it sat in the hand: well inside the 3 cm / 30 degree success
 # limits. Measured here: ~1.5 mm and < 1 degree for the box pinch, ~0.5 cm and ~5 degrees for the

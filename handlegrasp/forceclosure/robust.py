@@ -105,7 +105,9 @@ def pinch_grasp(mesh: trimesh.Trimesh, face_ids: np.ndarray, tri: np.ndarray, fn
     about a straight handle limits every set alike; the average then rewards the moment arm).
     Sets within ``SCORE_SLACK`` of the best score go first, widest along the long axis first
     (the moment arm against torques the task directions underestimate), then the rest by
-    score; the first certified by the sufficient test (at most ``PINCH_CERTIFY`` tried) wins.
+    score; the first whose contacts a fingertip reaches on the exact surface
+    (:meth:`.surface.ReachFilter.exact`) and that the sufficient test certifies (at most
+    ``PINCH_CERTIFY`` tried) wins.
 
     Returns
     -------
@@ -162,14 +164,21 @@ def pinch_grasp(mesh: trimesh.Trimesh, face_ids: np.ndarray, tri: np.ndarray, fn
     if g_hat is not None:  # rank by the load held with a force limit per finger (module .task)
         scored.sort(key=lambda sc: -sc[0])
         forces = task_directions(g_hat)
-        scored = [(reach, reach, idx) for reach, idx in
+        scored = [(load, load, idx) for load, idx in
                   ((finger_limited_reach(pts[idx], nrm[idx], mu, edges, center, scale, forces),
                     idx) for _, _, idx in scored[:LIMITED_SETS])]
     # scores within SCORE_SLACK of the best are as good: the widest along the axis goes first
     top = max(sc[0] for sc in scored)
     scored.sort(key=lambda sc: (sc[0] < (1.0 - SCORE_SLACK) * top,
                                 -float(np.ptp(pts[sc[2]] @ axis)), -sc[0]))
+    exact: dict[int, bool] = {}  # sample -> reached on the exact surface (a few per set)
     for _, quality, idx in scored[:PINCH_CERTIFY]:
+        if reach is not None:
+            todo = [int(i) for i in idx if int(i) not in exact]
+            if todo:
+                exact.update(zip(todo, reach.exact(pts[todo], nrm[todo]).tolist(), strict=True))
+            if not all(exact[int(i)] for i in idx):
+                continue
         if is_force_closure_sufficient(pts[idx], nrm[idx], mu, edges=edges, center=center,
                                        scale=scale):
             return quality, pts[idx], nrm[idx], rows[idx]

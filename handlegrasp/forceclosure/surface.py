@@ -91,6 +91,7 @@ class ReachFilter:
         cloud = np.vstack([np.asarray(mesh.vertices, dtype=float), tri.mean(axis=1), extra])
         self.radius = float(radius)
         self.tree: cKDTree = cKDTree(cloud)
+        self.mesh = mesh
 
     def __call__(self, points: np.ndarray, normals: np.ndarray) -> np.ndarray:
         """(k,) bool: which contacts (``(k, 3)`` points, unit normals) a fingertip reaches."""
@@ -102,6 +103,20 @@ class ReachFilter:
             dist, _ = self.tree.query(centres, k=1)
             ok &= dist >= (1.0 - REACH_SLACK) * self.radius
         return ok
+
+    def exact(self, points: np.ndarray, normals: np.ndarray) -> np.ndarray:
+        """(k,) bool: the same test against every triangle instead of the samples, for the few
+        contacts of a chosen grasp, and each ball's centre must lie outside the surface (a
+        scanned can's inner lid faces point into the solid, and samples cannot tell)."""
+        from handlegrasp.geometry import closest_point, winding_number
+
+        k = len(points)
+        centres = np.concatenate([points + (1.0 + out) * self.radius * normals
+                                  for out in APPROACH])
+        _, dist, _ = closest_point(self.mesh, centres)
+        outside = winding_number(self.mesh, centres) < 0.5
+        ok = (dist >= (1.0 - REACH_SLACK) * self.radius) & outside
+        return ok.reshape(len(APPROACH), k).all(axis=0)
 
 
 def spread_seeds(points: np.ndarray, normals: np.ndarray, count: int, spacing: float,

@@ -10,8 +10,10 @@ those a fingertip cannot reach, picks ``n - 1`` well-spread seeds (an antipodal 
 farthest points: :func:`.surface.spread_seeds`) and asks :func:`.candidates.closing_candidates`
 which of the other samples close the grasp as the n-th finger: one batched call per try, every
 True carrying a Proposition 3 certificate. The closing grasps are ranked by a cheap balance
-proxy, and the best ``EVALUATE`` are scored by one small convex hull each (``SCORE_EDGES``
-edges per pyramid: a lower bound of the full score, several times cheaper in 6-D).
+proxy, the few best kept only when a fingertip reaches each of their contacts on the exact
+surface (:meth:`.surface.ReachFilter.exact`), and the best ``EVALUATE`` are scored: without
+gravity by one small convex hull each (``SCORE_EDGES`` edges per pyramid: a lower bound of the
+full epsilon, several times cheaper in 6-D), with gravity by one small linear program each.
 
 The rule that picks the grasp (documented, deterministic for a given ``rng`` state):
 
@@ -175,7 +177,7 @@ def synthesize(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: float,
                      mu, edges, c, scale)
     found: list[tuple[float, int, np.ndarray]] = []  # (proxy, pool, (n,) rows in that pool)
     pools: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
-    closing = unreachable = unspread = tries = hits = 0
+    closing = unreachable = inexact = unspread = tries = hits = 0
     for tries in range(1, budget + 1):
         pts, nrm, rows = sample_contacts(tri, fn, POOL, rng)
         if reach is not None:
@@ -199,10 +201,18 @@ def synthesize(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: float,
         if closers.size == 0:
             continue
         closing += closers.size
+        proxy = balance(pts[seeds], nrm[seeds], pts[closers], nrm[closers], c, scale)
+        best = np.argsort(proxy)[:2 * PER_TRY]
+        if reach is not None:  # the few contacts kept must also be reached on the exact surface
+            near = reach.exact(np.vstack([pts[seeds], pts[closers[best]]]),
+                               np.vstack([nrm[seeds], nrm[closers[best]]]))
+            best = best[near[fingers - 1:]] if near[:fingers - 1].all() else best[:0]
+            inexact += int(np.count_nonzero(~near))
+        if best.size == 0:
+            continue
         hits += 1
         pools.append((pts, nrm, rows))
-        proxy = balance(pts[seeds], nrm[seeds], pts[closers], nrm[closers], c, scale)
-        for j in np.argsort(proxy)[:PER_TRY]:
+        for j in best[:PER_TRY]:
             found.append((float(proxy[j]), len(pools) - 1,
                           np.concatenate([seeds, [closers[j]]])))
         if hits >= ENOUGH:
@@ -211,9 +221,12 @@ def synthesize(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: float,
         raise GraspError(
             f"no force-closure grasp of {fingers} fingers (mu={mu}, {edges} cone edges) on "
             f"{len(face_ids)} faces in {tries} tries of {POOL} samples: "
-            f"{tries - unspread} seed sets tested, none closed; {unspread} tries could not "
-            f"spread {fingers - 1} seeds {spacing:.3g} apart; {unreachable} samples "
-            f"unreachable by the fingertip; best epsilon seen 0 (no certificate)")
+            f"{tries - unspread} seed sets tested, "
+            + (f"{closing} closing n-th contacts found but none with every contact reached on "
+               f"the exact surface ({inexact} contacts refused there)" if closing else
+               "none closed (best epsilon seen 0: no certificate)")
+            + f"; {unspread} tries could not spread {fingers - 1} seeds {spacing:.3g} apart; "
+            f"{unreachable} samples unreachable by the fingertip")
     best = None
     for _, pool, idx in sorted(found, key=lambda f: f[0])[:EVALUATE]:
         pts, nrm, rows = pools[pool]
