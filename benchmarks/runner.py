@@ -43,6 +43,10 @@ DEFAULT_CORPORA = ("synthetic", "ycb")
 HARNESS_DEFAULTS: dict[str, Any] = {"coacd_timeout": 120.0, "coacd_attempts": 1}
 #: settings that change a trial's outcome: a resumed run must use the same ones
 IDENTITY = ("seed", "fingers", "mu", "sets", "edges", "perturbation", "harness")
+#: version of the trial protocol, part of a run's identity (a folder of older trials is refused):
+#: 2 = the hand's placement is perturbed rigidly (1 moved each contact independently) and the
+#: harness simulates objects of at least 20 g.
+PROTOCOL = 2
 
 
 @dataclass(frozen=True)
@@ -104,7 +108,7 @@ class BenchConfig:
         return envs.TrialConfig(**self.harness)
 
     def identity(self) -> dict[str, Any]:
-        return {k: getattr(self, k) for k in IDENTITY}
+        return {**{k: getattr(self, k) for k in IDENTITY}, "protocol": PROTOCOL}
 
     def to_dict(self) -> dict[str, Any]:
         out = dataclasses.asdict(self)

@@ -123,6 +123,12 @@ def test_resume_refuses_other_settings(run, tmp_path: Path) -> None:
     shutil.copytree(out, copy)
     with pytest.raises(BenchError, match="mu"):
         run_bench(_config(copy, mu=0.3), progress=False, log=lambda _: None)
+    # trials of an older protocol (its run.json has no protocol version) are refused too
+    old = json.loads((copy / "run.json").read_text())
+    old["identity"].pop("protocol")
+    (copy / "run.json").write_text(json.dumps(old))
+    with pytest.raises(BenchError, match="protocol"):
+        run_bench(_config(copy), progress=False, log=lambda _: None)
 
 
 def test_cli_bad_input_is_one_error_line(capsys: pytest.CaptureFixture, tmp_path: Path) -> None:
