@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from benchmarks.forceclosure import ellipsoid_contacts
 from handlegrasp.forceclosure.exact import lp_test
 from handlegrasp.forceclosure.fastpath import BasisPool, FastBases, fast_certify, seed_bases
 from handlegrasp.forceclosure.sufficient import FARKAS_TOL, certify, gamma_weights, target_basis
@@ -37,22 +38,12 @@ BOUND_TOL = 1e-12
 SINGULAR_COND = 1e15
 
 
-def _ellipsoid(n: int, rng: np.random.Generator, axes: np.ndarray) -> tuple[np.ndarray, ...]:
-    """``n`` contacts on an ellipsoid, outward normals tilted ~20 degrees at random."""
-    d = rng.normal(size=(n, 3))
-    d /= np.linalg.norm(d, axis=1, keepdims=True)
-    normals = d / axes
-    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
-    normals += rng.normal(scale=0.35, size=(n, 3))
-    return d * axes, normals / np.linalg.norm(normals, axis=1, keepdims=True)
-
-
 def _case(n: int, edges: int, mu: float, seed: int) -> dict:
     """Given contacts, their wrenches, candidates' edge wrenches and NNLS bases for them."""
     rng = np.random.default_rng(seed)
     axes = rng.uniform(0.5, 2.0, 3)
-    p, nrm = _ellipsoid(n - 1, rng, axes)
-    cp, cn = _ellipsoid(CANDIDATES, rng, axes)
+    p, nrm = ellipsoid_contacts(n - 1, rng, axes)
+    cp, cn = ellipsoid_contacts(CANDIDATES, rng, axes)
     c, length = reference(p)
     wp = edge_wrench_columns(p, nrm, mu, edges, c, length).transpose(1, 0, 2).reshape(6, -1)
     cw = edge_wrench_columns(cp, cn, mu, edges, c, length)

@@ -84,24 +84,16 @@ def max_mid(x: np.ndarray) -> np.ndarray:
     -------
     (k, ...) float
     """
-    out = x[:, 0].copy()
-    for i in range(1, x.shape[1]):
-        np.maximum(out, x[:, i], out=out)
-    return out
+    return _chained(x, np.maximum)
 
 
 def min_mid(x: np.ndarray) -> np.ndarray:
-    """``x.min(axis=1)`` for a ``(k, m, ...)`` array with a short axis 1 (chained minima).
+    """``x.min(axis=1)`` for a ``(k, m, ...)`` array with a short axis 1 (chained minima)."""
+    return _chained(x, np.minimum)
 
-    Parameters
-    ----------
-    x : (k, m, ...) float, m >= 1
 
-    Returns
-    -------
-    (k, ...) float
-    """
+def _chained(x: np.ndarray, op: np.ufunc) -> np.ndarray:
     out = x[:, 0].copy()
     for i in range(1, x.shape[1]):
-        np.minimum(out, x[:, i], out=out)
+        op(out, x[:, i], out=out)
     return out
