@@ -51,3 +51,20 @@ def test_contacts_on_one_face_cannot_hold_a_pull_away_from_it() -> None:
     nrm = np.repeat([[0, -1.0, 0]], 4, axis=0)
     pull = np.array([[0, -1.0, 0, 0, 0, 0]])  # fingers on the -y face only push toward +y
     assert finger_limited_reach(pts, nrm, MU, EDGES, np.zeros(3), SCALE, pull) <= LP_TOL
+
+
+def test_task_quality_per_finger_is_the_finger_limited_reach() -> None:
+    from handlegrasp import forceclosure as fc
+
+    down = np.array([0, 0, -1.0])
+    centre = PINCH.mean(axis=0)
+    scale = float(np.max(np.linalg.norm(PINCH - centre, axis=1)))
+    want = finger_limited_reach(PINCH, PINCH_N, MU, EDGES, centre, scale,
+                                task_directions(down))
+    assert abs(fc.task_quality(PINCH, PINCH_N, MU, down, per_finger=True) - want) <= LP_TOL
+    # a total force bound s = sqrt(1 + mu^2) per edge set lies inside the per-finger bound,
+    # which lies inside n times it: s * total <= per finger <= n * s * total (here the four
+    # fingers share the load equally, the upper end)
+    total = fc.task_quality(PINCH, PINCH_N, MU, down)
+    s = np.sqrt(1 + MU**2)
+    assert s * total - LP_TOL <= want <= len(PINCH) * s * total + LP_TOL

@@ -13,7 +13,7 @@ Public API::
     is_force_closure(points, normals, mu, *, edges=8, method="sufficient") -> bool
     closing_candidates(points, normals, cand_points, cand_normals, mu, *, edges=8) -> (k,) bool
     epsilon_quality(points, normals, mu, *, edges=8) -> float
-    task_quality(points, normals, mu, gravity, *, edges=8, center=None) -> float
+    task_quality(points, normals, mu, gravity, *, edges=8, center=None, per_finger=False)
     friction_cone(normals, mu, edges=8) -> (n, edges, 3)
     synthesize(mesh, faces, fingers, mu, rng, ...) -> Grasp
 """
@@ -116,8 +116,10 @@ def epsilon_quality(points: object, normals: object, mu: float, *, edges: int = 
 
 
 def task_quality(points: object, normals: object, mu: float, gravity: object, *,
-                 edges: int = 8, center: object = None) -> float:
-    """How much weight the grasp holds per unit of total contact force (0 if not closure).
+                 edges: int = 8, center: object = None, per_finger: bool = False) -> float:
+    """How much weight the grasp holds per unit of total contact force (0 if not closure);
+    with ``per_finger``, per unit of normal force at each finger (the score ``synthesize``
+    ranks grasps by under gravity: :func:`.task.finger_limited_reach`).
 
     The weight acts at ``center`` (the object's centroid; default the mean of the contacts)
     along ``gravity``; the score is the smallest reach of the primitive wrenches' hull along
@@ -133,6 +135,8 @@ def task_quality(points: object, normals: object, mu: float, gravity: object, *,
         Direction of gravity (any non-zero length).
     edges : int
     center : (3,) float or None
+    per_finger : bool
+        Bound each finger's normal force by one instead of the total force.
 
     Returns
     -------
@@ -152,7 +156,12 @@ def task_quality(points: object, normals: object, mu: float, gravity: object, *,
     eq = hull_equations(edge_wrenches(p, nrm, mu, edges, c, length))
     if eq is None or not -np.max(eq[:, 6]) > HULL_TOL:
         return 0.0
-    return float(np.min(ray_exits(eq, task_directions(g / np.linalg.norm(g)))))
+    dirs = task_directions(g / np.linalg.norm(g))
+    if per_finger:
+        from .task import finger_limited_reach
+
+        return finger_limited_reach(p, nrm, mu, edges, c, length, dirs)
+    return float(np.min(ray_exits(eq, dirs)))
 
 
 def __getattr__(name: str) -> Any:
