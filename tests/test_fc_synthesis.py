@@ -227,3 +227,19 @@ def test_reach_needs_a_clear_way_in_along_the_normal() -> None:
     points = np.array([[0.0, 0.0, 0.0], [0.5, 0.0, 0.0]])
     up = np.array([[0.0, 0, 1], [0.0, 0, 1]])
     assert reach(points, up).tolist() == [False, True]
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_random_search_keeps_a_balanced_grasp_when_it_finds_one(monkeypatch, seed: int) -> None:
+    # the structured pinch search switched off, so the random search answers alone
+    import handlegrasp.forceclosure.synthesis as synthesis
+    from handlegrasp.forceclosure.robust import BALANCE_MAX, balance
+
+    monkeypatch.setattr(synthesis, "pinch_grasp", lambda *args, **kwargs: None)
+    mesh = HANDLES["box"]()
+    grasp = fc.synthesize(mesh, _all(mesh), 4, MU, np.random.default_rng(seed),
+                          gravity=np.array([0.0, 0.0, -1.0]), center=np.zeros(3))
+    assert grasp.tries > 0
+    p, n = grasp.contacts, grasp.normals
+    off = balance(p[:-1], n[:-1], p[-1:], n[-1:], grasp.center, grasp.scale)
+    assert float(off[0]) <= BALANCE_MAX

@@ -41,7 +41,7 @@ from handlegrasp.errors import GraspError
 from .candidates import closing_candidates
 from .cones import check_edges, check_mu
 from .exact import HULL_TOL, hull_epsilon, hull_equations
-from .robust import SCORE_EDGES, SHAKE, balance, pinch_grasp, task_directions
+from .robust import BALANCE_MAX, SCORE_EDGES, SHAKE, balance, pinch_grasp, task_directions
 from .surface import ReachFilter, check_synthesis, sample_contacts, spread_seeds
 from .task import finger_limited_reach
 from .wrenches import edge_wrenches
@@ -56,8 +56,10 @@ __all__ = ["Grasp", "synthesize", "task_directions", "BUDGET", "POOL", "EVALUATE
 BUDGET = 24
 #: contact samples per try.
 POOL = 300
-#: stop once this many tries found closing grasps (more only polish the score).
+#: stop once this many tries found closing grasps (more only polish the score) and one of them
+#: is balanced (``BALANCE_MAX``), or once ``MAX_HITS`` tries found some.
 ENOUGH = 2
+MAX_HITS = 8
 #: closing grasps kept per try for the exact score, and scored exactly in total.
 PER_TRY = 3
 EVALUATE = 4
@@ -178,6 +180,7 @@ def synthesize(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: float,
     found: list[tuple[float, int, np.ndarray]] = []  # (proxy, pool, (n,) rows in that pool)
     pools: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
     closing = unreachable = inexact = unspread = tries = hits = 0
+    balanced = False
     for tries in range(1, budget + 1):
         pts, nrm, rows = sample_contacts(tri, fn, POOL, rng)
         if reach is not None:
@@ -215,7 +218,8 @@ def synthesize(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: float,
         for j in best[:PER_TRY]:
             found.append((float(proxy[j]), len(pools) - 1,
                           np.concatenate([seeds, [closers[j]]])))
-        if hits >= ENOUGH:
+        balanced = balanced or bool(np.min(proxy[best]) <= BALANCE_MAX)
+        if (hits >= ENOUGH and balanced) or hits >= MAX_HITS:
             break
     if not found:
         raise GraspError(
@@ -228,6 +232,8 @@ def synthesize(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: float,
             + f"; {unspread} tries could not spread {fingers - 1} seeds {spacing:.3g} apart; "
             f"{unreachable} samples unreachable by the fingertip")
     best = None
+    if balanced:  # equal squeezes that nearly balance, if there are any (as in the pinch search)
+        found = [f for f in found if f[0] <= BALANCE_MAX]
     for _, pool, idx in sorted(found, key=lambda f: f[0])[:EVALUATE]:
         pts, nrm, rows = pools[pool]
         quality = _score(pts[idx], nrm[idx], mu, edges, c, scale, g_hat)
