@@ -96,20 +96,15 @@ def _time_limit(seconds: float) -> Iterator[None]:
 
 
 def closest_faces(mesh: trimesh.Trimesh, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Closest surface point and its face for each of a few points (exact, brute force over the
-    faces: trimesh's proximity queries need the optional ``rtree``).
+    """Closest surface point and its face for each of a few points (exact:
+    :func:`handlegrasp.geometry.closest_point`).
 
     Returns (k, 3) points and (k,) int faces.
     """
-    p = np.asarray(points, dtype=float).reshape(-1, 3)
-    tri = np.asarray(mesh.triangles, dtype=float)
-    out = np.zeros_like(p)
-    faces = np.zeros(len(p), dtype=np.int64)
-    for i, q in enumerate(p):
-        near = trimesh.triangles.closest_point(tri, np.broadcast_to(q, (len(tri), 3)))
-        faces[i] = int(np.argmin(np.einsum("ij,ij->i", near - q, near - q)))
-        out[i] = near[faces[i]]
-    return out, faces
+    from handlegrasp.geometry import closest_point
+
+    near, _, faces = closest_point(mesh, points)
+    return near, faces
 
 
 def handle_contact_rate(obj: BenchObject, mesh: trimesh.Trimesh,

@@ -12,6 +12,7 @@ from scipy.spatial.transform import Rotation
 
 from handlegrasp import plan_grasp
 from handlegrasp.errors import InputError, PlanError
+from handlegrasp.geometry import closest_point
 from handlegrasp.synth import make_object
 
 # Contacts are points on the mesh surface: allow float noise, relative to the object's size.
@@ -37,41 +38,9 @@ def mug_plan(mug):
 
 
 def closest_faces(mesh: trimesh.Trimesh, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Distance from each point to the mesh surface and the nearest face (brute force).
-
-    (trimesh.proximity needs rtree, which is not installed.)
-    """
-    tri = np.asarray(mesh.triangles)  # (m, 3, 3)
-    a, b, c = tri[:, 0], tri[:, 1], tri[:, 2]
-    distance, face = [], []
-    for p in np.asarray(points, dtype=float):
-        # Ericson's closest point on a triangle, vectorised over the triangles
-        ab, ac, ap = b - a, c - a, p - a
-        d1, d2 = np.einsum("ij,ij->i", ab, ap), np.einsum("ij,ij->i", ac, ap)
-        bp, cp = p - b, p - c
-        d3, d4 = np.einsum("ij,ij->i", ab, bp), np.einsum("ij,ij->i", ac, bp)
-        d5, d6 = np.einsum("ij,ij->i", ab, cp), np.einsum("ij,ij->i", ac, cp)
-        va, vb, vc = d3 * d6 - d5 * d4, d5 * d2 - d1 * d6, d1 * d4 - d3 * d2
-        denom = np.where(np.abs(va + vb + vc) > 0, va + vb + vc, 1.0)
-        v, w = vb / denom, vc / denom
-        q = a + ab * v[:, None] + ac * w[:, None]  # interior
-        with np.errstate(divide="ignore", invalid="ignore"):
-            cases = [
-                (d1 <= 0) & (d2 <= 0), (d3 >= 0) & (d4 <= d3), (d6 >= 0) & (d5 <= d6),
-                (vc <= 0) & (d1 >= 0) & (d3 <= 0), (vb <= 0) & (d2 >= 0) & (d6 <= 0),
-                (va <= 0) & (d4 - d3 >= 0) & (d5 - d6 >= 0),
-            ]
-            edge_ab = a + ab * np.nan_to_num(d1 / (d1 - d3))[:, None]
-            edge_ac = a + ac * np.nan_to_num(d2 / (d2 - d6))[:, None]
-            t = np.nan_to_num((d4 - d3) / ((d4 - d3) + (d5 - d6)))
-            edge_bc = b + (c - b) * t[:, None]
-        for mask, value in reversed(list(zip(cases, [a, b, c, edge_ab, edge_ac, edge_bc],
-                                                strict=True))):
-            q = np.where(mask[:, None], value, q)
-        dist = np.linalg.norm(q - p, axis=1)
-        face.append(int(np.argmin(dist)))
-        distance.append(float(dist[face[-1]]))
-    return np.array(distance), np.array(face)
+    """Distance from each point to the mesh surface and the nearest face (exact, brute force)."""
+    _, distance, face = closest_point(mesh, points)
+    return distance, face
 
 
 def _handle_share(obj, faces: np.ndarray) -> float:
