@@ -46,7 +46,7 @@ def reachable(
     (exact distance to the mesh) for some gap in [standoff, standoff + 3 cm], as in the scene.
     """
     from envs.scene import check_grasp, load_object
-    from handlegrasp.geometry import closest_point, winding_number
+    from handlegrasp.geometry import signed_distance
 
     config = config or TrialConfig()
     obj = load_object(mesh)
@@ -69,9 +69,7 @@ def reachable(
         if not len(todo):
             break
         centres = c[todo, None, :] + (r + standoff + gaps)[None, :, None] * n[todo, None, :]
-        flat = centres.reshape(-1, 3)
-        _, dist, _ = closest_point(scaled, flat)
-        outside = winding_number(scaled, flat) < 0.5
-        clear = (outside & (dist >= r + standoff - 1e-9)).reshape(len(todo), len(gaps))
+        clear = (signed_distance(scaled, centres.reshape(-1, 3)) >= r + standoff - 1e-9)
+        clear = clear.reshape(len(todo), len(gaps))
         ok[todo[clear.any(axis=1)]] = True
     return ok

@@ -108,15 +108,12 @@ class ReachFilter:
         """(k,) bool: the same test against every triangle instead of the samples, for the few
         contacts of a chosen grasp, and each ball's centre must lie outside the surface (a
         scanned can's inner lid faces point into the solid, and samples cannot tell)."""
-        from handlegrasp.geometry import closest_point, winding_number
+        from handlegrasp.geometry import signed_distance
 
-        k = len(points)
         centres = np.concatenate([points + (1.0 + out) * self.radius * normals
                                   for out in APPROACH])
-        _, dist, _ = closest_point(self.mesh, centres)
-        outside = winding_number(self.mesh, centres) < 0.5
-        ok = (dist >= (1.0 - REACH_SLACK) * self.radius) & outside
-        return ok.reshape(len(APPROACH), k).all(axis=0)
+        ok = signed_distance(self.mesh, centres) >= (1.0 - REACH_SLACK) * self.radius
+        return ok.reshape(len(APPROACH), len(points)).all(axis=0)
 
 
 def spread_seeds(points: np.ndarray, normals: np.ndarray, count: int, spacing: float,
