@@ -25,6 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
+from benchmarks.publish import publish
 from handlegrasp import forceclosure as fc
 from handlegrasp.forceclosure.exact import hull_test, lp_feasible, lp_test
 from handlegrasp.forceclosure.wrenches import contact_wrenches
@@ -204,10 +205,7 @@ def main(argv: list[str] | None = None) -> int:
               f">= {TARGETS['recall']:.0%}); closing_candidates {fastest:.1f} us/candidate at "
               f"best, speedups {', '.join(f'{v[1]:.0f}x' for v in cand.values())}; "
               f"wall {time.perf_counter() - t0:.0f} s", ""]
-    text = "\n".join(lines)
-    print(text)
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text(text)
+    publish("\n".join(lines), args.out)
     return 0
 
 

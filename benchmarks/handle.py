@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from benchmarks.handle_ycb import plan_times, ycb_rows, ycb_table
+from benchmarks.publish import publish
 from handlegrasp.handle import choose_handle, find_handle, load_weights, weights_meta
 from handlegrasp.handle.data import ideal_codes, object_codes, pairs, recovered_codes
 from handlegrasp.synth import specs
@@ -170,11 +171,7 @@ def main(argv: list[str] | None = None) -> int:
                   "weights bit-identical to "
                   f"the shipped file: {'yes' if t['identical'] else 'NO'}; {t['metrics']}", ""]
     parts.append(f"Total benchmark time {time.perf_counter() - start:.0f} s.")
-    text = "\n".join(parts) + "\n"
-    print(text)
-    out = Path(args.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(text)
+    publish("\n".join(parts) + "\n", args.out)
     return 0
 
 

@@ -25,6 +25,8 @@ from pathlib import Path
 
 import numpy as np
 
+from benchmarks.publish import publish
+
 __all__ = ["main", "time_trials", "objects"]
 
 TARGET = 0.5  # s per trial (issue 7)
@@ -211,9 +213,7 @@ def main(argv: list[str] | None = None) -> int:
             f"- `{p}`: {what}\n" for p, what in replays(args.out.parent / "replays"))
     if args.fairness:
         text += "\n## Fairness: which contact sets hold\n\n" + fairness() + "\n"
-    print(text)
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text(text)
+    publish(text, args.out)
     return 0
 
 

@@ -25,6 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
+from benchmarks.publish import publish
 from handlegrasp.errors import HandleGraspError
 from handlegrasp.segmentation import cut_discrepancy, handle_iou, rand_index_error, segment
 
@@ -250,10 +251,7 @@ def main(argv: list[str] | None = None) -> int:
     else:
         print(f"no Princeton data at {args.data}: synthetic part only")
     synth = run_synthetic(args.synthetic, opts) if args.synthetic > 0 else {}
-    text = table(rows, synth, args.method, extra, failures)
-    print(text)
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text(text)
+    publish(table(rows, synth, args.method, extra, failures), args.out)
     return 0
 
 

@@ -28,6 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
+from benchmarks.publish import publish
 from handlegrasp.superquadric import (
     FitConfig,
     Superquadric,
@@ -210,9 +211,7 @@ def main(argv: list[str] | None = None) -> str:
         "",
     ]
     text = "\n".join(lines)
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text(text)
-    print(text)
+    publish(text, args.out)
     return text
 
 
