@@ -62,9 +62,7 @@ def write_plots(out: Path, summary: dict[str, Any],
           planners)
     ax.set_title("Success by planner and corpus (95% Wilson intervals)")
     ax.legend(fontsize=8, ncol=min(len(planners), 5))
-    fig.tight_layout()
-    fig.savefig(out / "success_by_planner.png", dpi=110)
-    plt.close(fig)
+    _save(plt, fig, out / "success_by_planner.png")
     files["plot: success by planner"] = "success_by_planner.png"
 
     cats = summary["categories"]
@@ -73,9 +71,7 @@ def write_plots(out: Path, summary: dict[str, Any],
         _bars(ax, cats, planners)
         ax.set_title("Success by category (95% Wilson intervals)")
         ax.legend(fontsize=7, ncol=min(len(planners), 5))
-        fig.tight_layout()
-        fig.savefig(out / "success_by_category.png", dpi=110)
-        plt.close(fig)
+        _save(plt, fig, out / "success_by_category.png")
         files["plot: success by category"] = "success_by_category.png"
 
     times = [[float(r["plan_time"]) for r in records
@@ -91,8 +87,13 @@ def write_plots(out: Path, summary: dict[str, Any],
         ax.axhline(1.0, color="grey", ls="--", lw=0.8)
         ax.set_title("Planning time (target: median <= 1 s)")
         ax.grid(axis="y", alpha=0.3, which="both")
-        fig.tight_layout()
-        fig.savefig(out / "plan_time.png", dpi=110)
-        plt.close(fig)
+        _save(plt, fig, out / "plan_time.png")
         files["plot: planning time"] = "plan_time.png"
     return files
+
+
+def _save(plt: Any, fig: Any, path: Path) -> None:
+    """Lay out, write (PNG, 110 dpi) and close one figure."""
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
