@@ -205,20 +205,20 @@ def synthesize(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: float,
             continue
         closing += closers.size
         proxy = balance(pts[seeds], nrm[seeds], pts[closers], nrm[closers], c, scale)
-        best = np.argsort(proxy)[:2 * PER_TRY]
+        keep = np.argsort(proxy)[:2 * PER_TRY]  # most balanced first
         if reach is not None:  # the few contacts kept must also be reached on the exact surface
-            near = reach.exact(np.vstack([pts[seeds], pts[closers[best]]]),
-                               np.vstack([nrm[seeds], nrm[closers[best]]]))
-            best = best[near[fingers - 1:]] if near[:fingers - 1].all() else best[:0]
+            near = reach.exact(np.vstack([pts[seeds], pts[closers[keep]]]),
+                               np.vstack([nrm[seeds], nrm[closers[keep]]]))
+            keep = keep[near[fingers - 1:]] if near[:fingers - 1].all() else keep[:0]
             inexact += int(np.count_nonzero(~near))
-        if best.size == 0:
+        if keep.size == 0:
             continue
         hits += 1
         pools.append((pts, nrm, rows))
-        for j in best[:PER_TRY]:
+        for j in keep[:PER_TRY]:
             found.append((float(proxy[j]), len(pools) - 1,
                           np.concatenate([seeds, [closers[j]]])))
-        balanced = balanced or bool(np.min(proxy[best]) <= BALANCE_MAX)
+        balanced = balanced or bool(proxy[keep[0]] <= BALANCE_MAX)
         if (hits >= ENOUGH and balanced) or hits >= MAX_HITS:
             break
     if not found:
