@@ -1,7 +1,8 @@
 """Prepare a mesh and run CoACD on it, in a child process (``python _coacd_worker.py IN OUT``).
 
 Run by file path, not as ``envs._coacd_worker``, so the child imports only numpy, coacd and (for
-the preparation) manifold3d, trimesh and scipy, never the project: CoACD can abort the whole
+the preparation) manifold3d, trimesh, scipy and the library's small ``handlegrasp.manifold``
+(never the harness, MuJoCo or torch): CoACD can abort the whole
 process with a C++ assertion, and the parent (envs.decompose) survives that, reads the exit
 status, and retries or falls back. The preparation runs here too, so the parent's time limit
 covers it.
@@ -26,23 +27,13 @@ import sys
 import time
 from typing import Any
 
+from handlegrasp.manifold import build_solid, mesh_solid
+
 BLUR_SIGMA = 0.5  # cells; smooths the voxel staircase, keeps a one-cell-thick shell (peak ~0.8)
 # Occupancy level meshed: 0.5 puts the surface half a cell outside the cells the surface touches
 # (+12 % volume on a mug); higher shrinks it back, but above ~0.65 a thin blade (YCB knife) breaks.
 LEVEL = 0.6
 PAD = 2  # empty cells around the occupancy grid, so the level set closes
-
-
-def _manifold(vertices: Any, faces: Any) -> Any:
-    import manifold3d
-    import numpy as np
-
-    solid = manifold3d.Manifold(manifold3d.Mesh(
-        vert_properties=np.asarray(vertices, dtype=np.float32),
-        tri_verts=np.asarray(faces, dtype=np.uint32),
-    ))
-    ok = solid.status() == manifold3d.Error.NoError and solid.num_tri() >= 4
-    return solid if ok else None
 
 
 def _shrink(solid: Any, max_faces: int, diagonal: float) -> Any:
@@ -58,8 +49,9 @@ def _shrink(solid: Any, max_faces: int, diagonal: float) -> Any:
     return solid
 
 
-def _voxel_remesh(vertices: Any, faces: Any, voxels: int) -> tuple[Any, float]:
-    """A closed manifold around the mesh's solid: (manifold3d.Manifold or None, cell size)."""
+def _voxel_remesh(vertices: Any, faces: Any, voxels: int) -> tuple[Any, str, float]:
+    """A closed manifold around the mesh's solid: (manifold3d.Manifold or None, why not, cell
+    size)."""
     import manifold3d
     import numpy as np
     import trimesh
@@ -89,9 +81,9 @@ def _voxel_remesh(vertices: Any, faces: Any, voxels: int) -> tuple[Any, float]:
         return (c00 * (1 - b) + c10 * b) * (1 - c) + (c01 * (1 - b) + c11 * b) * c - LEVEL
 
     top = origin + pitch * (np.asarray(occ.shape) - 1)
-    solid = manifold3d.Manifold.level_set(level, [*origin.tolist(), *top.tolist()], pitch)
-    ok = solid.status() == manifold3d.Error.NoError and solid.num_tri() >= 4
-    return (solid if ok else None), pitch
+    bounds = [*origin.tolist(), *top.tolist()]
+    solid, why = build_solid(lambda: manifold3d.Manifold.level_set(level, bounds, pitch))
+    return solid, why, pitch
 
 
 def prepare(vertices: Any, faces: Any, max_faces: int, voxels: int) -> tuple[Any, Any, dict]:
@@ -101,12 +93,15 @@ def prepare(vertices: Any, faces: Any, max_faces: int, voxels: int) -> tuple[Any
     start = time.perf_counter()
     info: dict[str, Any] = {"faces_in": int(len(faces))}
     diagonal = float(np.linalg.norm(np.ptp(vertices, axis=0)))
-    solid = _manifold(vertices, faces)
+    solid, why = mesh_solid(vertices, faces)
     method = "manifold3d"
     if solid is None:
         method = "voxel_remesh"
+        info["not_manifold"] = why
         try:
-            solid, info["voxel_size"] = _voxel_remesh(vertices, faces, voxels)
+            solid, why, info["voxel_size"] = _voxel_remesh(vertices, faces, voxels)
+            if solid is None:
+                info["remesh_error"] = why
         except (ValueError, IndexError, MemoryError) as exc:
             solid, info["remesh_error"] = None, f"{type(exc).__name__}: {exc}"
     if solid is not None:

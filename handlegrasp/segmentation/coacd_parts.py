@@ -24,6 +24,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from handlegrasp.errors import DecompositionError, InputError, MissingExtraError
+from handlegrasp.manifold import mesh_solid
 from handlegrasp.segmentation.adjacency import MeshGraph
 from handlegrasp.segmentation.api import MergingSegmenter, register
 
@@ -42,14 +43,8 @@ def simplify(
     """
     if len(faces) <= max_faces:
         return vertices, faces
-    import manifold3d
-
-    mesh = manifold3d.Mesh(
-        vert_properties=np.asarray(vertices, dtype=np.float32),
-        tri_verts=np.asarray(faces, dtype=np.uint32),
-    )
-    solid = manifold3d.Manifold(mesh)
-    if solid.status() == manifold3d.Error.NoError and solid.num_tri() > 0:
+    solid, _ = mesh_solid(vertices, faces)
+    if solid is not None:
         # One large tolerance is not the way down (manifold3d then refuses many collapses and
         # keeps more triangles); repeated passes at a moderate, slowly growing one are.
         tolerance = 0.003 * float(np.linalg.norm(np.ptp(vertices, axis=0)))

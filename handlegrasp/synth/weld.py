@@ -16,23 +16,17 @@ import numpy as np
 import trimesh
 
 from handlegrasp.errors import MeshError
+from handlegrasp.manifold import mesh_solid
 
 __all__ = ["weld"]
 
 
 def _to_manifold(mesh: trimesh.Trimesh, index: int):  # -> manifold3d.Manifold
-    import manifold3d
-
     if not mesh.is_watertight:
         raise MeshError(f"primitive {index} is not watertight; only closed meshes can be welded")
-    solid = manifold3d.Manifold(
-        manifold3d.Mesh(
-            vert_properties=np.ascontiguousarray(mesh.vertices, dtype=np.float32),
-            tri_verts=np.ascontiguousarray(mesh.faces, dtype=np.uint32),
-        )
-    )
-    if solid.status() != manifold3d.Error.NoError or solid.is_empty():
-        raise MeshError(f"primitive {index} is not a valid manifold solid ({solid.status()})")
+    solid, why = mesh_solid(mesh.vertices, mesh.faces)
+    if solid is None:
+        raise MeshError(f"primitive {index} is not a valid manifold solid ({why})")
     return solid.as_original()
 
 
