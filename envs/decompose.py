@@ -3,7 +3,8 @@
 CoACD takes seconds per mesh (minutes on big ones) and can abort the whole process with a C++
 assertion, so :func:`decompose`
 
-1. looks the result up in an on-disk cache keyed by a hash of the mesh and the parameters;
+1. looks the result up in an on-disk cache keyed by a hash of the mesh, the parameters and the
+   versions of the tools that make a decomposition (:data:`TOOLS`), so an upgrade recomputes;
 2. otherwise, in a child process with a time limit (``envs/_coacd_worker.py``), brings the mesh
    to about ``simplify_faces`` faces *watertight* (manifold3d; voxel-remeshed first when it is
    not watertight) and runs CoACD without its own remeshing, which on an open mesh makes ~100k
@@ -11,11 +12,13 @@ assertion, so :func:`decompose`
 3. retries with another seed when the child crashes or times out, and only then falls back to
    the convex hull of the whole mesh, recording the fallback and the errors in the
    :class:`Decomposition` (or raises :class:`~handlegrasp.errors.DecompositionError` when the
-   fallback is not allowed).
+   fallback is not allowed). A fallback is never written to the cache: the next call tries
+   CoACD again.
 """
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import os
@@ -33,9 +36,11 @@ import trimesh
 from envs.config import TrialConfig
 from handlegrasp.errors import DecompositionError, InputError
 
-__all__ = ["Decomposition", "decompose", "cache_dir", "simplify"]
+__all__ = ["Decomposition", "decompose", "cache_dir", "simplify", "tool_versions", "TOOLS"]
 
-CACHE_VERSION = 2
+CACHE_VERSION = 3
+# the packages whose versions can change a decomposition; their versions join the cache key
+TOOLS = ("coacd", "manifold3d", "trimesh", "scipy", "numpy")
 _WORKER = Path(__file__).with_name("_coacd_worker.py")
 METHODS = ("coacd", "convex_hull")
 
@@ -194,7 +199,8 @@ def decompose(mesh: trimesh.Trimesh, config: TrialConfig | None = None) -> Decom
         key=key,
         prepared=prepared,
     )
-    _write_cache(path, dec)
+    if not dec.fallback:
+        _write_cache(path, dec)
     return dec
 
 
@@ -219,9 +225,28 @@ def simplify(mesh: trimesh.Trimesh, max_faces: int) -> trimesh.Trimesh:
     return trimesh.Trimesh(v, f, process=True)
 
 
+def tool_versions() -> dict[str, str]:
+    """The installed version of each of :data:`TOOLS` (``"missing"`` where not installed)."""
+    return dict(_tool_versions())
+
+
+@functools.cache
+def _tool_versions() -> tuple[tuple[str, str], ...]:
+    from importlib import metadata
+
+    versions = []
+    for name in TOOLS:
+        try:
+            versions.append((name, metadata.version(name)))
+        except metadata.PackageNotFoundError:
+            versions.append((name, "missing"))
+    return tuple(versions)
+
+
 def _key(vertices: np.ndarray, faces: np.ndarray, params: dict[str, object]) -> str:
     h = hashlib.sha256()
     h.update(f"v{CACHE_VERSION}".encode())
+    h.update(json.dumps(tool_versions(), sort_keys=True).encode())
     h.update(np.ascontiguousarray(np.round(vertices, 9)).tobytes())
     h.update(np.ascontiguousarray(faces).tobytes())
     h.update(json.dumps(params, sort_keys=True).encode())
@@ -284,6 +309,8 @@ def _read_cache(path: Path, key: str) -> Decomposition | None:
     try:
         with np.load(path) as data:
             meta = json.loads(str(data["meta"]))
+            if meta["method"] != "coacd":
+                return None  # a fallback is never served from the cache
             hulls = _split(data)
         return Decomposition(
             vertices=tuple(v for v, _ in hulls),
