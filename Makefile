@@ -9,25 +9,33 @@ VENV := .venv
 PY := $(VENV)/bin/python
 PIP := $(PY) -m pip
 STAMP := $(VENV)/.installed
+LOCK := requirements.lock
+TORCH := 2.13.0
 BENCH_OUT ?= results/bench
 export MUJOCO_GL ?= osmesa
 export PYOPENGL_PLATFORM ?= osmesa
 export RAY_USAGE_STATS_ENABLED := 0
 
-.PHONY: help setup system-deps test bench bench-quick bench-components lint clean
+.PHONY: help setup system-deps lock test bench bench-quick bench-components lint clean
 
 help: ## list the targets
 	@grep -E '^[a-zA-Z_-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-18s %s\n", $$1, $$2}'
 
-$(STAMP): pyproject.toml
+$(STAMP): pyproject.toml $(LOCK)
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PIP) install --quiet --upgrade pip
 	# the CPU build of torch lies on this disk; a bare `torch` requirement would pull CUDA
-	$(PIP) install --quiet torch==2.13.0
-	$(PIP) install --quiet -e '.[dev,ycb,distributed]'
+	$(PIP) install --quiet torch==$(TORCH)
+	# exactly the locked versions, then the project itself without resolving anything more
+	$(PIP) install --quiet -r $(LOCK)
+	$(PIP) install --quiet --no-deps -e .
+	$(PIP) check
 	@touch $(STAMP)
 
-setup: system-deps $(STAMP) ## create .venv and install the project (idempotent)
+setup: system-deps $(STAMP) ## create .venv and install the project and the locked versions (idempotent)
+
+lock: ## re-resolve pyproject.toml's ranges into requirements.lock (then run make test)
+	PYTHON=$(PYTHON) tools/lock.sh
 
 system-deps: ## off-screen GL for MuJoCo snapshots (Debian's libosmesa6), when root and missing
 	@if ! ldconfig -p 2>/dev/null | grep -q libOSMesa; then \
