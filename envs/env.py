@@ -17,6 +17,10 @@ is 1 while at least two fingertips touch the object, else 0.
 
 from __future__ import annotations
 
+import sys
+import warnings
+from os import PathLike
+from pathlib import Path
 from typing import Any
 
 import dm_env
@@ -27,9 +31,50 @@ from dm_env import specs
 from envs.config import GRAVITY, TrialConfig
 from envs.decompose import Decomposition
 from envs.scene import Scene, build_scene, check_grasp, load_object
-from handlegrasp.errors import TrialError
+from handlegrasp.errors import DecompositionError, HandleGraspWarning, TrialError
 
-__all__ = ["GraspEnv", "UNSTABLE_WARNINGS"]
+__all__ = ["GraspEnv", "UNSTABLE_WARNINGS", "DecompositionFallbackWarning", "fallback_message"]
+
+_ENVS_DIR = str(Path(__file__).resolve().parent)
+
+
+class DecompositionFallbackWarning(HandleGraspWarning, UserWarning):
+    """The scene's object is ONE convex hull of the whole mesh because CoACD failed
+    (``Decomposition.fallback``): every concavity is filled (a mug's handle loop), so the trial
+    does not test the grasp that was planned. Issued when a scene is loaded (so by
+    :func:`envs.run_trial` too) and recorded in ``TrialResult.fallback``; escalate it with
+    ``warnings.simplefilter("error", DecompositionFallbackWarning)``."""
+
+
+def fallback_message(mesh: str, decomposition: Decomposition) -> str:
+    """The text of a :class:`DecompositionFallbackWarning`: which mesh, why (the recorded
+    CoACD errors) and what it means."""
+    why = "; ".join(decomposition.errors) or "no error was recorded"
+    cached = " (read back from the decomposition cache)" if decomposition.cached else ""
+    return (f"CoACD failed on {mesh}{cached}, so ONE convex hull of the whole mesh stands in "
+            f"for the object: its concavities (a handle's loop) are filled and the trial does "
+            f"not test the planned grasp. CoACD errors: {why}")
+
+
+def _mesh_label(mesh_or_path: Any, mesh: Any) -> str:
+    """How a warning names a mesh: its path, else its file name, else its size (the
+    decomposition's cache key is added by the caller where it helps)."""
+    if isinstance(mesh_or_path, str | PathLike):
+        return str(mesh_or_path)
+    meta = getattr(mesh, "metadata", None) or {}
+    for key in ("file_path", "file_name", "name"):
+        if meta.get(key):
+            return str(meta[key])
+    faces = getattr(mesh, "faces", None)
+    return f"a mesh of {0 if faces is None else len(faces)} faces"
+
+
+def _stacklevel() -> int:
+    """The ``stacklevel`` that points a warning at the first caller outside ``envs``."""
+    level, frame = 1, sys._getframe(1)  # noqa: SLF001 - the frame of the function that warns
+    while frame is not None and frame.f_code.co_filename.startswith(_ENVS_DIR):
+        level, frame = level + 1, frame.f_back
+    return level
 
 UNSTABLE_WARNINGS = (
     mujoco.mjtWarning.mjWARN_BADQACC,
@@ -73,7 +118,11 @@ class GraspEnv(dm_env.Environment):
         self, mesh: Any, contacts: Any, normals: Any, *, mu: float = 0.5,
         decomposition: Decomposition | None = None,
     ) -> Scene:
-        """Load a task: validate the grasp against the mesh, decompose, build the scene."""
+        """Load a task: validate the grasp against the mesh, decompose, build the scene.
+
+        Warns :class:`DecompositionFallbackWarning` when the scene's object is the single-hull
+        fallback (CoACD failed).
+        """
         if contacts is None or normals is None:
             raise TrialError("a task needs a mesh, contacts (n, 3) and normals (n, 3)")
         obj = load_object(mesh)
@@ -83,6 +132,11 @@ class GraspEnv(dm_env.Environment):
         scene = build_scene(obj, c, n, mu=mu, config=self.config, decomposition=decomposition)
         if decomposition is None:
             scene = self._refine(obj, c, n, mu, scene)
+        dec = scene.decomposition
+        if dec.fallback:
+            label = f"{_mesh_label(mesh, obj)} (decomposition {dec.key or 'not cached'})"
+            warnings.warn(fallback_message(label, dec), DecompositionFallbackWarning,
+                          stacklevel=_stacklevel())
         self._scene = scene
         self._data = mujoco.MjData(self._scene.model)
         model = self._scene.model
@@ -97,7 +151,13 @@ class GraspEnv(dm_env.Environment):
         self, obj: Any, c: np.ndarray, n: np.ndarray, mu: float, scene: Scene
     ) -> Scene:
         """Decompose more finely while a fingertip is blocked by the hulls but not by the mesh
-        (the hulls fill a gap of the object, such as a handle's loop); see TrialConfig."""
+        (the hulls fill a gap of the object, such as a handle's loop); see TrialConfig.
+
+        A finer decomposition is only taken when CoACD really made it: it is asked for without
+        the single-hull fallback, and when it fails the scene keeps the coarser CoACD hulls
+        (the failure is recorded in ``scene.meta["refine_errors"]``) instead of one hull that
+        would fill the gap completely.
+        """
         from envs.decompose import decompose
         from envs.reach import reachable
 
@@ -110,7 +170,16 @@ class GraspEnv(dm_env.Environment):
             if not reachable(obj, c[blocked], n[blocked], cfg).any():
                 break  # blocked on the mesh itself: the trial reports penetration_at_start
             threshold = max(threshold / 2, cfg.refine_min_threshold)
-            dec = decompose(obj, cfg.replace(coacd_threshold=threshold))
+            finer = cfg.replace(coacd_threshold=threshold, allow_fallback=False)
+            try:
+                dec = decompose(obj, finer)
+            except DecompositionError as exc:
+                scene.meta["refine_errors"] = [f"threshold {threshold:g}: {exc}"]
+                break
+            if dec.fallback:  # a fallback read back from the cache (allow_fallback is not keyed)
+                why = "; ".join(dec.errors) or "a cached fallback"
+                scene.meta["refine_errors"] = [f"threshold {threshold:g}: {why}"]
+                break
             scene = build_scene(obj, c, n, mu=mu, config=cfg, decomposition=dec)
             scene.meta["coacd_threshold"] = threshold
         return scene

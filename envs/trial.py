@@ -48,6 +48,16 @@ class TrialResult:
         Simulated seconds and wall-clock seconds of the whole trial (scene building included).
     final_pose : (7,) float
         Object position and quaternion (w, x, y, z) at the end, world frame.
+    n_hulls : int
+        Convex hulls the simulated object is made of.
+    fallback : bool
+        True when CoACD failed and ONE convex hull of the whole mesh stood in for the object
+        (its concavities filled: the trial did not test the planned grasp). Such a trial also
+        warns :class:`~envs.env.DecompositionFallbackWarning`.
+    decomposition : dict
+        :meth:`envs.decompose.Decomposition.info` of the simulated hulls (``method``,
+        ``errors``...), the CoACD ``threshold`` used and, when a finer decomposition was asked
+        for and failed (the coarser hulls were kept), its ``refine_errors``.
     fingertip_radii : tuple of float
         Radius of each fingertip (m); smaller than the nominal one where a finger had to be made
         thinner to start clear of the object (``TrialConfig.adapt_radius``).
@@ -190,6 +200,12 @@ def run_trial(
     rrd
         Write a rerun recording of the trial to this path.
 
+    Warns
+    -----
+    DecompositionFallbackWarning
+        CoACD failed and one convex hull of the whole mesh stands in for the object (the
+        result's ``fallback`` is True); the message names the mesh and CoACD's errors.
+
     Raises
     ------
     TrialError
@@ -216,7 +232,10 @@ def run_trial(
     base = {
         "n_hulls": scene.n_hulls, "fallback": scene.decomposition.fallback,
         "decomposition": {**scene.decomposition.info(),
-                          "threshold": scene.meta["coacd_threshold"]}, "n_fingers": scene.n_fingers,
+                          "threshold": scene.meta["coacd_threshold"],
+                          **({"refine_errors": list(scene.meta["refine_errors"])}
+                             if scene.meta.get("refine_errors") else {})},
+        "n_fingers": scene.n_fingers,
         "mass": scene.mass, "force_limit": scene.hand.force_limit, "mu": float(mu),
         "seed": int(seed), "rrd": None if rrd is None else str(rrd),
         "fingertip_radii": tuple(float(r) for r in scene.hand.radii),

@@ -4,6 +4,12 @@ Every error the library raises on purpose derives from :class:`HandleGraspError`
 can catch the whole family with one ``except``. Errors about bad *input* also derive from
 ``ValueError`` so that generic code that expects ``ValueError`` for bad arguments keeps working.
 Messages say what is wrong and, where it helps, what would have been valid.
+
+Where a stage carries on with something weaker than it was asked for (a convex hull standing in
+for a failed decomposition...), it warns with a subclass of :class:`HandleGraspWarning` defined
+next to the stage, so a caller can filter or escalate the whole family
+(``warnings.simplefilter("error", HandleGraspWarning)``), and records the substitution in its
+result.
 """
 
 from __future__ import annotations
@@ -21,6 +27,7 @@ __all__ = [
     "DecompositionError",
     "BenchError",
     "MissingExtraError",
+    "HandleGraspWarning",
 ]
 
 
@@ -70,6 +77,11 @@ class BenchError(InputError):
 
 class MissingExtraError(HandleGraspError, ImportError):
     """An optional dependency is not installed; the message names the extra to install."""
+
+
+class HandleGraspWarning(Warning):
+    """Root of every warning handlegrasp issues on purpose: a stage substituted something weaker
+    for what it was asked to do and carried on (the result records it too)."""
 
 
 def choices(valid: object) -> str:

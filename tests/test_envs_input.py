@@ -109,9 +109,10 @@ def test_failing_coacd_falls_back_to_the_hull_and_says_so(tmp_path) -> None:
     assert dec.fallback and dec.method == "convex_hull" and dec.n_hulls == 1
     assert dec.attempts == cfg.coacd_attempts and len(dec.errors) == cfg.coacd_attempts
     assert all("timed out" in e for e in dec.errors)
-    # the fallback is recorded in the trial result too, never silent
+    # the fallback is recorded in the trial result too, and warned about: never silent
     contacts, normals = _pinch()
-    r = envs.run_trial(examples.box(), contacts, normals, mu=0.8, config=cfg)
+    with pytest.warns(envs.DecompositionFallbackWarning, match="timed out"):
+        r = envs.run_trial(examples.box(), contacts, normals, mu=0.8, config=cfg)
     assert r.fallback and r.decomposition["method"] == "convex_hull" and r.decomposition["errors"]
 
 

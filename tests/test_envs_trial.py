@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import re
+import warnings
+
 import numpy as np
 import pytest
 import trimesh
@@ -10,6 +13,7 @@ import envs
 import handlegrasp
 from envs import examples
 from handlegrasp.assets import bundled_path
+from handlegrasp.errors import HandleGraspWarning
 from handlegrasp.geometry import closest_point, signed_distance
 
 # A held object still sits where it sat in the hand: well inside the 3 cm / 30 degree success
@@ -29,6 +33,9 @@ START_CLEARANCE_SLACK = 1e-4  # m
 SLIPPERY_MU = 0.02
 GRIPPY_MU = 0.8
 PLANNER_MU = 0.5  # the benchmark's friction
+# CoACD runs in a child Python process, which takes far longer than this to start: a trial with
+# this per-attempt limit really times out and really falls back to one convex hull.
+NO_TIME_FOR_COACD = 0.01  # s
 
 
 @pytest.fixture(scope="module")
@@ -172,3 +179,67 @@ def test_mug_pinched_near_the_handle_root_drops_in_the_shake(config) -> None:
     contacts, normals = examples.mug_handle_grasp(mesh, angle=np.radians(20.0))
     r = envs.run_trial(mesh, contacts, normals, mu=PLANNER_MU, seed=0, config=config)
     assert r.lifted and not r.success and r.reason == "dropped_on_shake"
+
+
+@pytest.fixture(scope="module")
+def starved(tmp_path_factory: pytest.TempPathFactory) -> envs.TrialConfig:
+    """A config whose CoACD attempt cannot finish: the harness falls back to one hull."""
+    return envs.TrialConfig(cache_dir=str(tmp_path_factory.mktemp("coacd-starved")),
+                            coacd_timeout=NO_TIME_FOR_COACD, coacd_attempts=1)
+
+
+def test_fallback_warns_and_is_recorded(box, starved) -> None:
+    contacts, normals = examples.box_pinch()
+    with pytest.warns(envs.DecompositionFallbackWarning) as caught:
+        r = envs.run_trial(box, contacts, normals, mu=GRIPPY_MU, seed=0, config=starved)
+    assert r.fallback and r.n_hulls == 1
+    assert r.decomposition["method"] == "convex_hull" and r.decomposition["fallback"]
+    assert r.to_dict()["fallback"] is True
+    fell = [w for w in caught if issubclass(w.category, envs.DecompositionFallbackWarning)]
+    assert len(fell) == 1  # one scene, one warning
+    text = str(fell[0].message)
+    assert "ONE convex hull of the whole mesh stands in for the object" in text  # what it means
+    assert "timed out" in text  # why: CoACD's recorded error
+    assert r.decomposition["errors"] and r.decomposition["errors"][0] in text
+    assert r.decomposition["key"] in text  # which mesh (an in-memory mesh has no path)
+    assert fell[0].filename == __file__  # it points at the caller, not at envs' internals
+
+
+def test_fallback_warning_names_the_mesh_file(starved) -> None:
+    path = bundled_path("mug")
+    contacts, normals = examples.mug_handle_grasp(handlegrasp.load_mesh(path))
+    with pytest.warns(envs.DecompositionFallbackWarning, match=re.escape(str(path))):
+        r = envs.run_trial(path, contacts, normals, mu=GRIPPY_MU, seed=0, config=starved)
+    assert r.fallback
+
+
+def test_fallback_warning_is_one_family_and_can_be_escalated(box, starved) -> None:
+    assert issubclass(envs.DecompositionFallbackWarning, HandleGraspWarning)
+    assert issubclass(envs.DecompositionFallbackWarning, UserWarning)
+    contacts, normals = examples.box_pinch()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", HandleGraspWarning)
+        with pytest.raises(envs.DecompositionFallbackWarning):
+            envs.run_trial(box, contacts, normals, mu=GRIPPY_MU, seed=0, config=starved)
+
+
+def test_clean_decomposition_does_not_warn(box, config) -> None:
+    contacts, normals = examples.box_pinch()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", HandleGraspWarning)
+        r = envs.run_trial(box, contacts, normals, mu=GRIPPY_MU, seed=0, config=config)
+    assert not r.fallback and r.decomposition["method"] == "coacd"
+
+
+def test_failed_refinement_is_recorded_not_replaced_by_another_hull(starved) -> None:
+    # the single fallback hull fills the mug's loop, so the finger in it is blocked by the hull
+    # though not by the mesh: the harness asks CoACD for a finer decomposition, which times out
+    # too. That failure is recorded, and the finer try never substitutes a hull of its own.
+    mesh = examples.mug()
+    contacts, normals = _inside_the_loop(mesh)
+    assert envs.reachable(mesh, contacts, normals, starved).all()
+    with pytest.warns(envs.DecompositionFallbackWarning):
+        r = envs.run_trial(mesh, contacts, normals, mu=GRIPPY_MU, config=starved)
+    assert r.fallback and r.decomposition["threshold"] == starved.coacd_threshold
+    (error,) = r.decomposition["refine_errors"]
+    assert f"threshold {starved.coacd_threshold / 2:g}" in error and "timed out" in error

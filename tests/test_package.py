@@ -27,5 +27,8 @@ def test_errors_form_one_family() -> None:
 
     for name in errors.__all__:
         obj = getattr(errors, name)
-        if isinstance(obj, type):
+        if isinstance(obj, type) and issubclass(obj, Warning):
+            assert issubclass(obj, errors.HandleGraspWarning), name
+            assert not issubclass(obj, errors.HandleGraspError), name  # not caught as an error
+        elif isinstance(obj, type):
             assert issubclass(obj, errors.HandleGraspError), name
