@@ -16,7 +16,7 @@ import numpy as np
 from .summary import summarize
 
 __all__ = ["write_outputs", "machine_info", "summary_table", "render_report", "list_replays",
-           "SUMMARY_FILE", "REPORT_FILE"]
+           "fallback_section", "SUMMARY_FILE", "REPORT_FILE"]
 
 SUMMARY_FILE = "summary.json"
 REPORT_FILE = "report.md"
@@ -85,6 +85,29 @@ def _grid(blocks: dict[str, dict[str, Any]], planners: Sequence[str], head: str)
     return lines
 
 
+def fallback_section(summary: dict[str, Any]) -> list[str]:
+    """``## Decomposition fallbacks``: the objects simulated on one convex hull (CoACD failed),
+    with their trial counts and CoACD's errors; always present, so its absence is not a doubt."""
+    dec = summary.get("decompositions") or {}
+    counts = summary.get("fallbacks") or {}
+    hulls = [v["n_hulls"] for v in dec.values() if v.get("n_hulls")]
+    out = ["", "## Decomposition fallbacks", ""]
+    if dec:
+        out.append(f"{len(dec)} objects simulated, {int(np.median(hulls)) if hulls else 0} "
+                   "hulls per object (median).")
+    if not counts:
+        return out + ["", "No decomposition fell back to a single convex hull."]
+    out += ["", f"{summary.get('fallbacks_total', sum(counts.values()))} trial(s) of "
+            f"{len(counts)} object(s) were simulated on ONE convex hull of the whole mesh, "
+            "because CoACD failed or timed out: their concavities (a mug's handle loop) were "
+            "filled, so those trials do not test the planned grasps (they still count in every "
+            "rate above).", "", "| object | trials on one hull | CoACD errors |", "|---|---|---|"]
+    for uid, k in counts.items():
+        errors = "; ".join(str(e) for e in (dec.get(uid) or {}).get("errors") or []) or "-"
+        out.append(f"| {uid} | {k} | {errors.replace('|', '/')} |")
+    return out
+
+
 def render_report(summary: dict[str, Any]) -> str:
     """``report.md``: headline, per corpus, per category, handle contacts, stages, failures."""
     planners = list(summary["planners"])
@@ -99,6 +122,11 @@ def render_report(summary: dict[str, Any]) -> str:
            *([f"**Incomplete run: {summary['trials_done']} of {summary['trials_expected']} "
               "trials done** (run the same command again to finish it).", ""]
              if summary.get("trials_done", 0) < summary.get("trials_expected", 0) else []),
+           *([f"**Decomposition fallbacks: {summary['fallbacks_total']} trial(s) of "
+              f"{len(summary['fallbacks'])} object(s) were simulated on ONE convex hull** "
+              "(CoACD failed): those trials do not test the planned grasps; see "
+              "[Decomposition fallbacks](#decomposition-fallbacks).", ""]
+             if summary.get("fallbacks") else []),
            "Success is lift-and-shake (held within 3 cm and 30 degrees to the end); every "
            "trial counts, a planner that found no grasp or a trial that failed counts as a "
            "failure. Intervals are 95% Wilson score intervals.", "",
@@ -137,16 +165,7 @@ def render_report(summary: dict[str, Any]) -> str:
     for name, b in summary["planners"].items():
         out.append(f"| {name} | " + " | ".join(str(b["reasons"].get(r, 0)) for r in reasons)
                    + " |")
-    dec = summary.get("decompositions") or {}
-    if dec:
-        fallback = sorted(k for k, v in dec.items() if v.get("fallback"))
-        hulls = [v["n_hulls"] for v in dec.values() if v.get("n_hulls")]
-        out += ["", "## Harness decompositions", "",
-                f"{len(dec)} objects simulated, {int(np.median(hulls)) if hulls else 0} CoACD "
-                f"hulls (median). " + (f"{len(fallback)} fell back to one convex hull (CoACD "
-                                       f"failed or timed out), so their concavities (a mug's "
-                                       f"handle loop) are filled: {', '.join(fallback)}."
-                                       if fallback else "None fell back to a single hull.")]
+    out += fallback_section(summary)
     if summary.get("files"):
         out += ["", "## Files", ""]
         for label, path in summary["files"].items():
@@ -157,6 +176,23 @@ def render_report(summary: dict[str, Any]) -> str:
                        "`replays/`: list them with `handlegrasp replay OUT`, open the K-th with "
                        "`handlegrasp replay OUT --open K`.")
     return "\n".join(out) + "\n"
+
+
+def _decompositions(records: Sequence[dict[str, Any]]) -> dict[str, dict[str, Any]]:
+    """``corpus/name -> {n_hulls, fallback, errors}`` of the simulated objects: the last
+    simulated trial's hulls, and whether (and why, CoACD's errors) any trial fell back."""
+    out: dict[str, dict[str, Any]] = {}
+    for r in records:
+        sim = r.get("sim")
+        if not sim:
+            continue
+        entry = out.setdefault(f"{r['corpus']}/{r['object']}",
+                               {"n_hulls": None, "fallback": False, "errors": []})
+        entry["n_hulls"] = sim.get("n_hulls")
+        if r.get("fallback", sim.get("fallback")):
+            entry["fallback"] = True
+            entry["errors"] = list((sim.get("decomposition") or {}).get("errors") or [])
+    return out
 
 
 def write_outputs(out: Path, config: Any, records: Sequence[dict[str, Any]],
@@ -173,10 +209,7 @@ def write_outputs(out: Path, config: Any, records: Sequence[dict[str, Any]],
                    trials_done=len(records), trials_expected=len(tasks) or len(records),
                    objects=len(objects), generated=time.strftime("%Y-%m-%dT%H:%M:%SZ",
                                                                  time.gmtime()))
-    summary["decompositions"] = {
-        f"{r['corpus']}/{r['object']}": {"n_hulls": r["sim"].get("n_hulls"),
-                                         "fallback": bool(r["sim"].get("fallback"))}
-        for r in records if r.get("sim")}
+    summary["decompositions"] = _decompositions(records)
     files: dict[str, str] = {"trials": "trials.jsonl", "summary": SUMMARY_FILE,
                              "report": REPORT_FILE, "objects": "objects.json"}
     (out / "objects.json").write_text(json.dumps(list(objects), indent=1, default=str) + "\n")

@@ -7,6 +7,11 @@ settings are kept in ``OUT/run.json``; resuming with settings that would change 
 decomposed once (CoACD, cached on disk by the harness) before their trials, then the trials run
 on the executor; a trial that raises, times out or kills its worker is recorded and the run goes
 on. At the end the report (:mod:`benchmarks.report`), plots and snapshot gallery are written.
+
+Nothing weaker is substituted silently: an object whose decomposition fell back to one convex
+hull (CoACD failed) gets one line on stderr when it happens (above the progress bar, which is
+redrawn under it) and again in the closing summary, and the trials, the summary and the report
+count it (the gates fail on it: :mod:`benchmarks.gates`).
 """
 
 from __future__ import annotations
@@ -16,6 +21,7 @@ import json
 import os
 import sys
 import time
+from collections import Counter
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from fnmatch import fnmatch
@@ -31,7 +37,7 @@ from .trial import TrialTask, prepare_pair, run_task, trial_seed
 
 __all__ = ["BenchConfig", "RunResult", "run_bench", "read_records", "append_record",
            "make_tasks", "drop_torn_tail", "HARNESS_DEFAULTS", "TRIALS_FILE", "RUN_FILE",
-           "DEFAULT_CORPORA"]
+           "DEFAULT_CORPORA", "fallback_lines"]
 
 TRIALS_FILE = "trials.jsonl"
 RUN_FILE = "run.json"
@@ -214,7 +220,37 @@ def _crash_record(task: TrialTask, exc: BaseException) -> dict[str, Any]:
             "has_handle": obj.has_handle, "labelled": obj.labelled, "planner": task.planner.name,
             "trial": task.trial, "seed": task.seed, "status": "error", "success": False,
             "lifted": False, "reason": "crash", "error": f"{type(exc).__name__}: {exc}",
-            "stage": "worker", "plan_time": None, "timings": {}, "handle_contact_rate": None}
+            "stage": "worker", "plan_time": None, "timings": {}, "handle_contact_rate": None,
+            "sim": {}, "fallback": False, "warnings": []}
+
+
+def _write_above_bars(msg: str) -> None:
+    """Print a line to stderr above any progress bar (tqdm clears and redraws it)."""
+    from tqdm import tqdm
+
+    tqdm.write(msg, file=sys.stderr)
+
+
+def _fallback_line(uid: str, errors: Any) -> str:
+    why = "; ".join(str(e) for e in errors or []) or "no error recorded"
+    return (f"bench: WARNING {uid}: CoACD failed, ONE convex hull stands in for the object "
+            f"(its concavities filled: its trials do not test the planned grasps): {why}")
+
+
+def fallback_lines(records: Iterable[dict[str, Any]]) -> list[str]:
+    """The closing summary's lines about decomposition fallbacks (one per object)."""
+    from .summary import fallback_counts
+
+    records = list(records)
+    counts = fallback_counts(records)
+    if not counts:
+        return ["bench: no decomposition fell back to a single convex hull"]
+    simulated = Counter(f"{r['corpus']}/{r['object']}" for r in records if r.get("sim"))
+    lines = [f"bench: WARNING decomposition fallbacks: {len(counts)} object(s), "
+             f"{sum(counts.values())} trial(s) simulated on ONE convex hull instead of CoACD's "
+             "parts (see report.md):"]
+    lines += [f"  {uid}: {k} of {simulated[uid]} simulated trials" for uid, k in counts.items()]
+    return lines
 
 
 def _progress(total: int, desc: str, enabled: bool) -> Any:
@@ -234,7 +270,7 @@ def run_bench(config: BenchConfig, *, progress: bool = True,
     """
     from .report import write_outputs
 
-    say = log or (lambda msg: print(msg, file=sys.stderr))
+    say = log or _write_above_bars
     out = Path(config.out)
     out.mkdir(parents=True, exist_ok=True)
     _check_resume(out, config)
@@ -257,15 +293,20 @@ def run_bench(config: BenchConfig, *, progress: bool = True,
     objects_info: dict[str, dict[str, Any]] = {o.uid: o.describe() for o in objects}
     with make_executor(config.executor, workers=config.workers, address=config.address) as ex:
         pending = list({t.obj.uid: t.obj for t in todo}.values())
+        warned: set[str] = set()  # objects whose fallback was already printed
         harness = config.trial_config()
         with _progress(len(pending), "decompose", progress) as bar:
             for i, info in ex.map_unordered(prepare_pair, [(o, harness) for o in pending]):
                 if isinstance(info, BaseException):
                     info = {"ok": False, "error": f"{type(info).__name__}: {info}"}
-                objects_info[pending[i].uid]["decomposition"] = info
+                uid = pending[i].uid
+                objects_info[uid]["decomposition"] = info
                 if not info.get("ok"):
-                    say(f"bench: decomposing {pending[i].uid} failed ({info.get('error')}); "
+                    say(f"bench: decomposing {uid} failed ({info.get('error')}); "
                         "its trials will record the same problem")
+                elif info.get("fallback"):
+                    say(_fallback_line(uid, info.get("errors")))
+                    warned.add(uid)
                 bar.update(1)
         successes = 0
         with (out / TRIALS_FILE).open("a") as fh, _progress(len(todo), "trials", progress) as bar:
@@ -274,6 +315,11 @@ def run_bench(config: BenchConfig, *, progress: bool = True,
                     record = _crash_record(todo[i], record)
                 append_record(fh, record)
                 done[record["key"]] = record
+                uid = f"{record['corpus']}/{record['object']}"
+                if record.get("fallback") and uid not in warned:  # e.g. a finer refinement
+                    errors = (record.get("sim") or {}).get("decomposition", {}).get("errors")
+                    say(_fallback_line(uid, errors))
+                    warned.add(uid)
                 successes += bool(record.get("success"))
                 bar.update(1)
                 bar.set_postfix_str(f"held {successes}/{bar.n}")
@@ -286,6 +332,8 @@ def run_bench(config: BenchConfig, *, progress: bool = True,
         except (ValueError, TypeError):
             pass
     records = [done[t.key] for t in tasks if t.key in done]
+    for line in fallback_lines(records):
+        say(line)
     files, summary = write_outputs(out, config, records, list(objects_info.values()), machine,
                                    wall, tasks=tasks)
     return RunResult(records, list(objects_info.values()), len(todo), len(tasks) - len(todo),

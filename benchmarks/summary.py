@@ -3,6 +3,9 @@ category; handle-contact rates; planning time per stage; the issue's targets.
 
 A trial counts in the denominator whatever happened to it: a planner that finds no grasp, a
 trial that crashed or timed out, all count as failures (their numbers are listed separately).
+Trials simulated on the single-hull decomposition fallback are counted per object
+(``fallbacks``): they stay in the rates, but the rates of those objects do not measure the
+planned grasps.
 """
 
 from __future__ import annotations
@@ -14,7 +17,8 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["wilson", "rate_block", "summarize", "check_targets", "TARGETS", "Z95"]
+__all__ = ["wilson", "rate_block", "summarize", "check_targets", "fallback_counts", "TARGETS",
+           "Z95"]
 
 Z95 = 1.959963984540054  # two-sided 95% normal quantile
 
@@ -86,9 +90,24 @@ def _group(records: Iterable[dict[str, Any]], *keys: str) -> dict[tuple[Any, ...
     return out
 
 
+def fallback_counts(records: Iterable[dict[str, Any]]) -> dict[str, int]:
+    """``corpus/name -> trials simulated on the single-hull decomposition fallback``, for every
+    object with one or more, sorted (``summary.json["fallbacks"]``). Records written before the
+    top-level ``fallback`` field existed are read from ``sim.fallback``."""
+    out: dict[str, int] = {}
+    for r in records:
+        sim = r.get("sim") or {}
+        if sim and r.get("fallback", sim.get("fallback")):
+            uid = f"{r['corpus']}/{r['object']}"
+            out[uid] = out.get(uid, 0) + 1
+    return dict(sorted(out.items()))
+
+
 def summarize(records: Sequence[dict[str, Any]], planners: Sequence[str]) -> dict[str, Any]:
-    """The ``planners``, ``corpora``, ``categories``, ``handled``, ``stages`` and ``targets``
-    blocks of ``summary.json`` (planners in the given order; unknown ones appended)."""
+    """The ``planners``, ``corpora``, ``categories``, ``handled``, ``stages``, ``targets``,
+    ``fallbacks`` (``{corpus/name: trials on the single-hull fallback}``) and
+    ``fallbacks_total`` blocks of ``summary.json`` (planners in the given order; unknown ones
+    appended)."""
     order = list(planners) + sorted({r["planner"] for r in records} - set(planners))
     by_planner = _group(records, "planner")
     out: dict[str, Any] = {"planners": {}, "corpora": {}, "categories": {}, "handled": {},
@@ -108,6 +127,8 @@ def summarize(records: Sequence[dict[str, Any]], planners: Sequence[str]) -> dic
         label = {True: "with handle", False: "without handle"}.get(handled, "unknown")
         out["handled"].setdefault(label, {})[name] = rate_block(group)
     out["targets"] = check_targets(out["planners"])
+    out["fallbacks"] = fallback_counts(records)
+    out["fallbacks_total"] = sum(out["fallbacks"].values())
     return out
 
 

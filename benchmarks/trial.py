@@ -15,6 +15,7 @@ import platform
 import signal
 import time
 import traceback
+import warnings
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -23,7 +24,7 @@ from typing import Any
 import numpy as np
 import trimesh
 
-from handlegrasp.errors import HandleGraspError
+from handlegrasp.errors import HandleGraspError, HandleGraspWarning
 
 from .corpora.base import BenchObject
 from .planners.base import Planner
@@ -31,7 +32,7 @@ from .planners.base import Planner
 __all__ = ["TrialTask", "TrialTimeout", "run_task", "prepare_object",
            "handle_contact_rate", "closest_faces", "perturb_hand", "ROTATION_SIGMA",
            "prepare_pair", "fingertip_radius",
-           "trial_seed", "STATUSES"]
+           "trial_seed", "STATUSES", "caught_warnings"]
 
 STATUSES = ("ok", "plan_failed", "error", "timeout")
 
@@ -60,6 +61,29 @@ class TrialTask:
     rrd: str | None = None
     simulator: Callable[..., Any] | None = None  # default envs.run_trial
     extra: dict[str, Any] = field(default_factory=dict)
+
+
+@contextmanager
+def caught_warnings(into: list[dict[str, str]]) -> Iterator[None]:
+    """Collect the :class:`~handlegrasp.errors.HandleGraspWarning` family issued inside the
+    block into ``into`` (``{"category", "message"}`` each) instead of printing them: in a
+    worker process a printed warning would garble the bench's progress bar and repeat once per
+    trial; the runner prints each once, and the record keeps them. Other warnings pass on."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", HandleGraspWarning)
+        try:
+            yield
+        finally:
+            others = []
+            for w in caught:
+                if issubclass(w.category, HandleGraspWarning):
+                    item = {"category": w.category.__name__, "message": str(w.message)}
+                    if item not in into:
+                        into.append(item)
+                else:
+                    others.append(w)
+    for w in others:  # outside the block: through the caller's own filters
+        warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
 
 
 def trial_seed(base: int, uid: str, trial: int) -> int:
@@ -167,17 +191,20 @@ def prepare_object(obj: BenchObject, trial_config: Any = None) -> dict[str, Any]
     """Decompose the object once (the harness caches it on disk) before its trials run, so
     parallel trials of one object do not all run CoACD. Returns the decomposition's facts."""
     start = time.perf_counter()
+    caught: list[dict[str, str]] = []
     try:
         import envs
         from envs.decompose import decompose  # not envs.decompose: that name is also a module
         from handlegrasp.mesh import load_mesh
 
         config = trial_config if trial_config is not None else envs.TrialConfig()
-        dec = decompose(load_mesh(obj.mesh()), config)
+        with caught_warnings(caught):
+            dec = decompose(load_mesh(obj.mesh()), config)
         info = dict(dec.info())
         info["ok"] = True
     except Exception as exc:  # recorded; the trials will meet (and record) the same problem
         info = {"ok": False, "error": f"{type(exc).__name__}: {exc}"}
+    info["warnings"] = caught
     info["object"] = obj.uid
     info["wall_time"] = time.perf_counter() - start
     return info
@@ -204,6 +231,11 @@ def _json_array(a: Any) -> list[list[float]]:
     return np.round(np.asarray(a, dtype=float), 6).tolist()
 
 
+#: what a record keeps of the harness's decomposition (``TrialResult.decomposition``)
+DECOMPOSITION_FIELDS = ("method", "n_hulls", "fallback", "errors", "cached", "threshold",
+                        "refine_errors")
+
+
 def _sim_fields(result: Any) -> dict[str, Any]:
     out: dict[str, Any] = {}
     for name in ("displacement", "rotation", "sim_time", "wall_time", "n_hulls", "fallback",
@@ -213,11 +245,19 @@ def _sim_fields(result: Any) -> dict[str, Any]:
             out[name] = bool(value)
         elif isinstance(value, (int, float, np.integer, np.floating)):
             out[name] = float(value) if isinstance(value, (float, np.floating)) else int(value)
+    dec = getattr(result, "decomposition", None)
+    if isinstance(dec, dict) and dec:
+        out["decomposition"] = {k: dec[k] for k in DECOMPOSITION_FIELDS if k in dec}
     return out
 
 
 def run_task(task: TrialTask) -> dict[str, Any]:
-    """Run one trial and return its JSON-ready record (never raises)."""
+    """Run one trial and return its JSON-ready record (never raises).
+
+    Besides the outcome, the record says whether the simulated object was the single-hull
+    decomposition fallback (``fallback``, top level: False when nothing was simulated) and keeps
+    the handlegrasp warnings the trial issued (``warnings``), which are not printed here.
+    """
     start = time.perf_counter()
     obj = task.obj
     record: dict[str, Any] = {
@@ -227,11 +267,11 @@ def run_task(task: TrialTask) -> dict[str, Any]:
         "lifted": False, "reason": None, "error": None, "stage": "plan",
         "plan_time": None, "timings": {}, "plan_info": {}, "handle_contact_rate": None,
         "contacts": None, "normals": None, "executed_contacts": None,
-        "executed_normals": None, "sim": {}, "rrd": None,
+        "executed_normals": None, "sim": {}, "fallback": False, "warnings": [], "rrd": None,
         "host": platform.node(), "pid": os.getpid(),
     }
     try:
-        with _time_limit(task.timeout):
+        with _time_limit(task.timeout), caught_warnings(record["warnings"]):
             mesh = obj.mesh()
             rng = np.random.default_rng(task.seed)
             radius = fingertip_radius(mesh, task.trial_config)
@@ -269,7 +309,8 @@ def run_task(task: TrialTask) -> dict[str, Any]:
                               config=task.trial_config, rrd=task.rrd)
             record.update(status="ok", success=bool(result.success),
                           lifted=bool(result.lifted), reason=str(result.reason),
-                          sim=_sim_fields(result), stage="done")
+                          sim=_sim_fields(result), stage="done",
+                          fallback=bool(getattr(result, "fallback", False)))
             record["rrd"] = task.rrd if task.rrd and os.path.exists(task.rrd) else None
     except TrialTimeout as exc:
         record.update(status="timeout", reason="timeout", error=str(exc))
