@@ -1,6 +1,6 @@
 """No silent fallback in the bench: an object whose CoACD decomposition fails is simulated on
 one convex hull, and the run says so everywhere (stderr once per object, trials.jsonl,
-summary.json, report.md). Real parts: a synthetic object, the `random` planner and
+summary.json, report.md, the gates). Real parts: a synthetic object, the `random` planner and
 the MuJoCo harness with too little time for CoACD's child process, so it really falls back."""
 
 from __future__ import annotations
@@ -13,6 +13,7 @@ from pathlib import Path
 import pytest
 
 import envs
+from benchmarks.gates import GATES_FILE, check_gates, load_gates
 from benchmarks.runner import TRIALS_FILE, BenchConfig, run_bench
 from handlegrasp.errors import HandleGraspWarning
 
@@ -73,6 +74,15 @@ def test_summary_and_report_count_fallbacks_per_object(starved) -> None:
     assert f"**Decomposition fallbacks: {TRIALS} trial(s) of 1 object(s)" in report
     section = report.split("## Decomposition fallbacks", 1)[1]
     assert re.search(rf"\| {re.escape(uid)} \| {TRIALS} \| [^|]*timed out", section)
+
+
+def test_gates_fail_on_a_fallback_and_name_the_object(starved) -> None:
+    _, result, _ = starved
+    uid = f"synthetic/{result.records[0]['object']}"
+    for section in ("ci", "full"):
+        failures = check_gates(result.summary, load_gates(GATES_FILE, section))
+        fell = [f for f in failures if f.startswith("decomposition fell back")]
+        assert len(fell) == 1 and f"{uid} ({TRIALS} trials)" in fell[0], failures
 
 
 def test_progress_bar_lines_are_whole(tmp_path: Path, capfd: pytest.CaptureFixture) -> None:

@@ -40,6 +40,28 @@ def test_check_gates_reports_each_shortfall(tmp_path: Path) -> None:
         load_gates(bad, "ci")
 
 
+def test_gates_fail_on_fallbacks_of_the_gated_corpora_only(tmp_path: Path) -> None:
+    # the summary's fallback counts (summary.json["fallbacks"]): trials on one convex hull
+    block = {"trials": 10, "success_rate": 0.9}
+    summary = {"planners": {"handle": block},
+               "fallbacks": {"ycb/025_mug": 3, "ycb/019_pitcher_base": 1, "mine/teapot": 2}}
+    rates = {"success_rate": {"handle": 0.5}}
+    (failure,) = check_gates(summary, rates)  # default: the bench's default corpora
+    assert failure.startswith("decomposition fell back to ONE convex hull for 2 object(s)")
+    assert "ycb/025_mug (3 trials)" in failure and "ycb/019_pitcher_base (1 trial)" in failure
+    assert "mine/teapot" not in failure  # a folder corpus outside the gated ones
+    (failure,) = check_gates(summary, {**rates, "no_fallback": ["mine"]})
+    assert "mine/teapot (2 trials)" in failure and "ycb/" not in failure
+    assert check_gates(summary, {**rates, "no_fallback": []}) == []  # explicitly off
+    assert check_gates({**summary, "fallbacks": {}}, rates) == []
+    for section in ("ci", "full"):  # the checked-in gates cover the default corpora
+        assert set(load_gates(GATES_FILE, section)["no_fallback"]) == {"synthetic", "ycb"}
+    bad = tmp_path / "gates.toml"
+    bad.write_text('[full]\nno_fallback = "ycb"\n')
+    with pytest.raises(BenchError, match="no_fallback"):
+        load_gates(bad, "full")
+
+
 def test_ci_bench_meets_its_gates(tmp_path: Path) -> None:
     gates = load_gates(GATES_FILE, "ci")
     run = dict(gates["run"])
