@@ -1,7 +1,9 @@
 """A PNG snapshot gallery of a few trials: each trial replayed in MuJoCo to the end of its lift
 (the executed contacts, the same seed and harness) and rendered off-screen, then tiled with its
 outcome as the caption. Needs an OpenGL context (``MUJOCO_GL=osmesa`` on a CPU machine); where
-there is none the gallery is skipped with a message, the rest of the report is unaffected."""
+there is none the gallery is skipped with a message (and the report says so), the rest of the
+report is unaffected. A trial simulated on the single-hull decomposition fallback says so in its
+caption."""
 
 from __future__ import annotations
 
@@ -11,6 +13,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from .trial import caught_warnings
 
 __all__ = ["pick_trials", "snapshot_trial", "write_gallery", "GALLERY_FILE"]
 
@@ -67,7 +71,8 @@ def write_gallery(out: Path, records: Sequence[dict[str, Any]], tasks: Sequence[
             continue
         name = record["key"].replace("/", "_").replace("|", "__") + ".png"
         try:
-            path = snapshot_trial(task, record, out / "snapshots" / name)
+            with caught_warnings([]):  # a fallback was already reported with its trial
+                path = snapshot_trial(task, record, out / "snapshots" / name)
         except Exception as exc:  # a snapshot is an illustration: never fail the report
             log.warning("no snapshot of %s: %s: %s", record["key"], type(exc).__name__, exc)
             continue
@@ -89,7 +94,8 @@ def write_gallery(out: Path, records: Sequence[dict[str, Any]], tasks: Sequence[
         ax.axis("off")
     for ax, (path, r) in zip(axes.ravel(), shots, strict=False):
         ax.imshow(np.asarray(Image.open(path)))
-        verdict = "held" if r["success"] else r.get("reason")
+        verdict = ("held" if r["success"] else r.get("reason")) + (
+            " [ONE hull: CoACD failed]" if r.get("fallback") else "")
         ax.set_title(f"{r['corpus']}/{r['object']}\n{r['planner']} #{r['trial']}: {verdict}",
                      fontsize=9, color="green" if r["success"] else "firebrick")
     fig.suptitle("Trials at the end of the lift", fontsize=11)

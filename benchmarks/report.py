@@ -168,6 +168,8 @@ def render_report(summary: dict[str, Any]) -> str:
     out += fallback_section(summary)
     if summary.get("files"):
         out += ["", "## Files", ""]
+        if summary.get("gallery_skipped"):
+            out.append(f"- gallery: not written: {summary['gallery_skipped']}")
         for label, path in summary["files"].items():
             out.append(f"- {label}: `{path}`" + (f"\n\n  ![{label}]({path})"
                                                  if path.endswith(".png") else ""))
@@ -220,6 +222,10 @@ def write_outputs(out: Path, config: Any, records: Sequence[dict[str, Any]],
         gallery = write_gallery(out, records, tasks, config.gallery)
         if gallery:
             files["gallery"] = gallery
+        else:  # said in the report, not only in the log
+            summary["gallery_skipped"] = (
+                f"{config.gallery} snapshot(s) asked for, none rendered: no OpenGL context (set "
+                "MUJOCO_GL=osmesa or egl) or every snapshot failed (the log says why)")
     replays = list_replays(out)
     if replays:
         files["replays"] = "replays"

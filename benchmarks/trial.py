@@ -245,6 +245,10 @@ def _sim_fields(result: Any) -> dict[str, Any]:
             out[name] = bool(value)
         elif isinstance(value, (int, float, np.integer, np.floating)):
             out[name] = float(value) if isinstance(value, (float, np.floating)) else int(value)
+    radii = getattr(result, "fingertip_radii", None)
+    if radii:  # a finger made thinner to start clear (TrialConfig.adapt_radius) tested less
+        out["fingertip_radii"] = [round(float(r), 6) for r in radii]
+        out["thinned_fingers"] = int(getattr(result, "thinned_fingers", 0))
     dec = getattr(result, "decomposition", None)
     if isinstance(dec, dict) and dec:
         out["decomposition"] = {k: dec[k] for k in DECOMPOSITION_FIELDS if k in dec}

@@ -61,7 +61,7 @@ def _mesh_label(mesh_or_path: Any, mesh: Any) -> str:
     decomposition's cache key is added by the caller where it helps)."""
     if isinstance(mesh_or_path, str | PathLike):
         return str(mesh_or_path)
-    meta = getattr(mesh, "metadata", None) or {}
+    meta = getattr(mesh_or_path, "metadata", None) or {}  # the caller's own mesh's names
     for key in ("file_path", "file_name", "name"):
         if meta.get(key):
             return str(meta[key])

@@ -61,6 +61,8 @@ class TrialResult:
     fingertip_radii : tuple of float
         Radius of each fingertip (m); smaller than the nominal one where a finger had to be made
         thinner to start clear of the object (``TrialConfig.adapt_radius``).
+    fingertip_radius : float
+        The nominal fingertip radius (m) of the trial, which ``fingertip_radii`` are compared to.
     """
 
     success: bool
@@ -82,6 +84,12 @@ class TrialResult:
     seed: int = 0
     rrd: str | None = None
     fingertip_radii: tuple[float, ...] = ()
+    fingertip_radius: float = 0.0
+
+    @property
+    def thinned_fingers(self) -> int:
+        """How many fingertips were made thinner than the nominal radius to start clear."""
+        return sum(r < self.fingertip_radius - 1e-12 for r in self.fingertip_radii)
 
     def __post_init__(self) -> None:
         if self.reason not in REASONS:
@@ -239,6 +247,7 @@ def run_trial(
         "mass": scene.mass, "force_limit": scene.hand.force_limit, "mu": float(mu),
         "seed": int(seed), "rrd": None if rrd is None else str(rrd),
         "fingertip_radii": tuple(float(r) for r in scene.hand.radii),
+        "fingertip_radius": float(scene.hand.radius),
     }
 
     def finish(reason: str, lifted: bool, disp: float, rot: float, fingers: int) -> TrialResult:

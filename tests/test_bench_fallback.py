@@ -51,6 +51,9 @@ def test_every_trial_record_says_it_fell_back(starved) -> None:
         assert r["fallback"] is True and r["sim"]["fallback"] is True and r["sim"]["n_hulls"] == 1
         assert r["sim"]["decomposition"]["method"] == "convex_hull"
         assert "timed out" in r["sim"]["decomposition"]["errors"][0]
+        # a thinner finger is recorded too (TrialConfig.adapt_radius), one radius per finger
+        radii = r["sim"]["fingertip_radii"]
+        assert len(radii) == 4 and 0 <= r["sim"]["thinned_fingers"] <= len(radii)
         (w,) = r["warnings"]  # kept in the record, not printed by the worker
         assert w["category"] == envs.DecompositionFallbackWarning.__name__
         assert "ONE convex hull" in w["message"]

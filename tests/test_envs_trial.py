@@ -156,6 +156,8 @@ def test_finger_is_made_thinner_where_the_nominal_one_does_not_fit(config) -> No
     r = envs.run_trial(mesh, np.r_[contacts, pinch], np.r_[normals, pinch_normals],
                        mu=GRIPPY_MU, config=config)
     np.testing.assert_allclose(r.fingertip_radii, radii)  # recorded in the result
+    assert r.fingertip_radius == pytest.approx(env.scene.hand.radius)
+    assert r.thinned_fingers == 1  # the finger in the loop, and only it
 
 
 @pytest.mark.parametrize("mu", [GRIPPY_MU, PLANNER_MU])
