@@ -96,7 +96,8 @@ def time_trials(mesh, contacts, normals, config, trials: int) -> dict:  # noqa: 
         walls.append(r.wall_time)
         results.append(r)
     return {
-        "hulls": dec.n_hulls, "faces": len(mesh.faces), "decompose_s": decompose_s,
+        "hulls": dec.n_hulls, "fallback": dec.fallback, "faces": len(mesh.faces),
+        "decompose_s": decompose_s,
         "cached": dec.cached, "coacd_s": dec.seconds, "wall": statistics.median(walls),
         "cpu": statistics.median(cpus), "sim": statistics.median(r.sim_time for r in results),
         "held": sum(r.success for r in results), "trials": trials,
@@ -112,8 +113,10 @@ def _timing_table(rows: list[tuple[str, dict]]) -> str:
     ]
     for label, r in rows:
         ok = "yes" if r["cpu"] <= TARGET else "NO"
+        hulls = f"{r['hulls']}" + (" (FALLBACK: one convex hull, CoACD failed)"
+                                   if r.get("fallback") else "")
         lines.append(
-            f"| {label} | {r['hulls']} | {r['faces']} | {r['mass']:.3f} | "
+            f"| {label} | {hulls} | {r['faces']} | {r['mass']:.3f} | "
             f"{r['coacd_s']:.1f} ({'yes' if r['cached'] else 'no'}) | {r['wall']:.3f} | "
             f"{r['cpu']:.3f} | {r['sim']:.2f} | {r['sim'] / r['cpu']:.1f}x | "
             f"{r['held']}/{r['trials']} ({', '.join(r['reasons'])}) | {ok} |"
