@@ -10,6 +10,9 @@ to repair:
 - degenerate (zero-area) and duplicate faces are dropped;
 - winding is made consistent and, for a closed mesh, normals point outward.
 
+"Degenerate" is judged relative to the mesh's size (:data:`DEGENERATE_RTOL`), never in absolute
+units, so the same shape keeps the same faces at any scale and pose.
+
 A mesh that needed none of this keeps its faces exactly, in order: segmentation results are
 compared face by face. What was changed is listed in ``mesh.metadata["repairs"]`` (a list of
 strings) and logged at INFO level on the ``handlegrasp.mesh`` logger.
@@ -26,7 +29,8 @@ import trimesh
 
 from handlegrasp.errors import MeshError, choices
 
-__all__ = ["load_mesh", "SUPPORTED_FORMATS", "MAX_FACES", "MIN_EXTENT", "MAX_EXTENT"]
+__all__ = ["load_mesh", "SUPPORTED_FORMATS", "MAX_FACES", "MIN_EXTENT", "MAX_EXTENT",
+           "DEGENERATE_RTOL"]
 
 log = logging.getLogger(__name__)
 
@@ -35,6 +39,15 @@ MAX_FACES = 2_000_000
 # Longest bounding-box extent outside this range is taken for a unit error (metres vs microns).
 MIN_EXTENT = 1e-6
 MAX_EXTENT = 1e6
+# A face is degenerate when it has fewer than three distinct vertices or its height (twice its
+# area over its longest edge) is below this share of the longest extent. 1e-10 lies ~450x above
+# the rounding of coordinates 1000 extents from the origin (1000 * 2.2e-16: a collinear face is
+# dropped in any pose) and ~350x below real slivers, which a closed mesh needs to stay closed (the
+# boolean unions of the synthetic objects leave faces down to 3.5e-8 of the extent high).
+# trimesh's nondegenerate_faces compares heights with an absolute 1e-8 instead: it dropped such
+# slivers once an object was scaled below ~0.1 units, which opened the mesh and made its frame,
+# parts and handle depend on the scale.
+DEGENERATE_RTOL = 1e-10
 
 MeshSource = str | PathLike[str] | trimesh.Trimesh | trimesh.Scene
 
@@ -192,7 +205,7 @@ def _repair(mesh: trimesh.Trimesh) -> list[str]:
     mesh.merge_vertices(merge_tex=True, merge_norm=True)
     if len(mesh.vertices) != n_vertices:
         repairs.append(f"merged {n_vertices - len(mesh.vertices)} duplicate vertices")
-    keep = mesh.nondegenerate_faces(height=None) & _nonzero_area(mesh)
+    keep = _nondegenerate(mesh)
     unique = np.zeros(len(mesh.faces), dtype=bool)
     unique[mesh.unique_faces()] = True
     dropped = not (keep & unique).all()
@@ -217,6 +230,13 @@ def _repair(mesh: trimesh.Trimesh) -> list[str]:
     return repairs
 
 
-def _nonzero_area(mesh: trimesh.Trimesh) -> np.ndarray:
-    extent = float(np.ptp(mesh.vertices, axis=0).max())
-    return np.asarray(mesh.area_faces) > (extent * 1e-12) ** 2
+def _nondegenerate(mesh: trimesh.Trimesh) -> np.ndarray:
+    """(n_faces,) bool: three distinct vertices and a height over DEGENERATE_RTOL of the extent."""
+    faces = np.asarray(mesh.faces)
+    distinct = (faces[:, 0] != faces[:, 1]) & (faces[:, 1] != faces[:, 2]) \
+        & (faces[:, 2] != faces[:, 0])
+    tri = np.asarray(mesh.vertices)[faces]
+    longest = np.linalg.norm(tri - np.roll(tri, 1, axis=1), axis=2).max(axis=1)
+    extent = float(np.ptp(np.asarray(mesh.vertices)[np.unique(faces)], axis=0).max())
+    height = 2.0 * np.asarray(mesh.area_faces) / np.maximum(longest, np.finfo(float).tiny)
+    return distinct & (height > DEGENERATE_RTOL * extent)

@@ -9,10 +9,12 @@ import pytest
 import trimesh
 
 from handlegrasp import MeshError, load_mesh
-from handlegrasp.mesh import SUPPORTED_FORMATS
+from handlegrasp.mesh import DEGENERATE_RTOL, SUPPORTED_FORMATS
 
 # Coordinates survive a text format round trip to this (OFF/OBJ/PLY write ~8 significant digits).
 ROUND_TRIP_ATOL = 1e-6
+# A sliver as thin as the thinnest that boolean unions leave (a share of the extent): a real face.
+SLIVER_HEIGHT = 1e-7
 
 
 def _shape() -> trimesh.Trimesh:
@@ -59,6 +61,46 @@ def test_repairs_degenerate_duplicate_and_inverted_faces() -> None:
     assert len(mesh.faces) == 12
     assert np.array_equal(mesh.metadata["face_index"], np.arange(12))
     assert mesh.is_watertight and mesh.volume == pytest.approx(1.0)
+
+
+def _box_with_sliver(height: float) -> trimesh.Trimesh:
+    """A closed unit cube whose top face is a fan around a point ``height`` inside one edge.
+
+    The fan's face on that edge, face 10, is a sliver of that height (collinear for 0); the mesh
+    is closed only with it.
+    """
+    box = trimesh.creation.box()
+    top = np.flatnonzero(np.isclose(box.triangles_center[:, 2], 0.5))
+    corner = {tuple(np.round(v[:2] * 2).astype(int)): i for i, v in enumerate(box.vertices)
+              if v[2] > 0}
+    a, b, c, d = corner[(-1, -1)], corner[(1, -1)], corner[(1, 1)], corner[(-1, 1)]
+    p = len(box.vertices)
+    vertices = np.vstack([box.vertices, [0.0, -0.5 + height, 0.5]])
+    fan = [[a, b, p], [b, c, p], [c, d, p], [d, a, p]]  # counter-clockwise seen from +z: outward
+    faces = np.vstack([np.delete(box.faces, top, axis=0), fan])
+    return trimesh.Trimesh(vertices, faces, process=False)
+
+
+POSES = [(1e-3, 0), (1.0, 1), (1e3, 2)]  # (scale, seed of the rotation and translation)
+
+
+@pytest.mark.parametrize(("scale", "seed"), POSES)
+def test_slivers_are_kept_and_collinear_faces_dropped_at_any_scale(scale: float,
+                                                                   seed: int) -> None:
+    rotation = trimesh.transformations.random_rotation_matrix(
+        np.random.default_rng(seed).random(3))[:3, :3]
+    translation = np.random.default_rng(seed).uniform(-100.0, 100.0, 3) * scale
+
+    def posed(mesh: trimesh.Trimesh) -> trimesh.Trimesh:
+        return trimesh.Trimesh(scale * mesh.vertices @ rotation.T + translation, mesh.faces,
+                               process=False)
+
+    sliver = load_mesh(posed(_box_with_sliver(SLIVER_HEIGHT)))
+    assert sliver.metadata["repairs"] == [] and len(sliver.faces) == 14 and sliver.is_watertight
+    collinear = load_mesh(posed(_box_with_sliver(0.0)))
+    assert collinear.metadata["repairs"] == ["dropped 1 degenerate faces"]
+    assert np.array_equal(collinear.metadata["face_index"], np.delete(np.arange(14), 10))
+    assert SLIVER_HEIGHT > 100 * DEGENERATE_RTOL  # the sliver is well clear of the cut-off
 
 
 def test_scene_becomes_one_mesh_with_transforms(tmp_path: Path) -> None:
