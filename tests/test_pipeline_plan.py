@@ -23,6 +23,9 @@ OUTWARD_MIN_COS = 0.5
 # The normalised object frame removes pose and scale up to rounding: plans agree to this,
 # relative to the object's size.
 POSE_RTOL = 1e-6
+# Vertex noise that must not move a single face to another part: 1 um RMS on a 10 cm object,
+# relative to the object's size (the segmentation holds to ~1e-3 on the mug).
+NOISE_RTOL = 1e-5
 # A part counts as "the handle" when most of its area lies on the labelled handle faces.
 MAJORITY = 0.5
 
@@ -85,6 +88,30 @@ def test_pose_and_scale_never_change_the_handle(mug, mug_plan, seed: int) -> Non
     expected = scale * mug_plan.contacts @ rotation.T + translation
     np.testing.assert_allclose(plan.contacts, expected, atol=POSE_RTOL * size)
     np.testing.assert_allclose(plan.normals, mug_plan.normals @ rotation.T, atol=POSE_RTOL)
+
+
+def _handle_faces(plan) -> np.ndarray:
+    return np.sort(plan.parts[plan.handle].faces)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_vertex_noise_never_changes_the_handle(mug, mug_plan, seed: int) -> None:
+    size = float(np.linalg.norm(mug.mesh.extents))
+    noise = np.random.default_rng(seed).normal(size=mug.mesh.vertices.shape)
+    noisy = mug.mesh.vertices + noise * NOISE_RTOL * size / np.sqrt(3)  # RMS NOISE_RTOL * size
+    plan = plan_grasp(trimesh.Trimesh(noisy, mug.mesh.faces, process=False), seed=0)
+    assert np.array_equal(_handle_faces(plan), _handle_faces(mug_plan))
+
+
+@pytest.mark.parametrize("seed", [1, 2])
+def test_a_float32_round_trip_never_changes_the_handle(mug, mug_plan, seed: int) -> None:
+    # Posed first, so the rounding is float32's at the pose's coordinates (up to 1e-4 of the
+    # size for a small object far from the origin), not at the mug's own.
+    moved = _moved(mug.mesh, seed)[0]
+    rounded = moved.vertices.astype(np.float32).astype(np.float64)
+    assert not np.array_equal(rounded, moved.vertices)
+    plan = plan_grasp(trimesh.Trimesh(rounded, mug.mesh.faces, process=False), seed=0)
+    assert np.array_equal(_handle_faces(plan), _handle_faces(mug_plan))
 
 
 def test_same_seed_same_plan(mug, mug_plan) -> None:
