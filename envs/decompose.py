@@ -208,21 +208,23 @@ def simplify(mesh: trimesh.Trimesh, max_faces: int) -> trimesh.Trimesh:
     """A copy of ``mesh`` with at most about ``max_faces`` faces (for callers that need a small
     mesh; :func:`decompose` prepares its own, watertight, in the child process).
 
-    Uses quadric decimation when ``fast_simplification`` is installed, else vertex clustering on
-    a grid (vectorised; coarser but keeps the parts CoACD needs).
+    One route, whatever else is installed: vertex clustering on a grid (vectorised; coarser
+    than quadric decimation but deterministic and keeps the parts CoACD needs). It used to try
+    trimesh's quadric decimation first, which needs the optional ``fast-simplification``: the
+    same mesh then simplified differently depending on what happened to be installed. What was
+    done is recorded in ``metadata["simplified"]`` (``method``, ``faces_in``, ``faces``).
     """
     if len(mesh.faces) <= max_faces:
         return mesh
-    try:
-        out = mesh.simplify_quadric_decimation(face_count=max_faces)
-        if len(out.faces) > 0:
-            return out
-    except (ImportError, ModuleNotFoundError, ValueError):
-        pass
     from envs._coacd_worker import _cluster
 
     v, f = _cluster(np.asarray(mesh.vertices, np.float64), np.asarray(mesh.faces), max_faces)
-    return trimesh.Trimesh(v, f, process=True)
+    out = trimesh.Trimesh(v, f, process=True)
+    out.metadata.update(mesh.metadata)
+    out.metadata["simplified"] = {
+        "method": "vertex_clustering", "faces_in": int(len(mesh.faces)), "faces": len(out.faces),
+    }
+    return out
 
 
 def tool_versions() -> dict[str, str]:

@@ -109,6 +109,10 @@ def test_ycb_interleaves_handled_and_other_objects() -> None:
     assert objects[0].name == "025_mug"
     for o in objects:
         assert not o.labelled and 0.03 < np.ptp(o.vertices, axis=0).max() < 0.5  # metres
+        # the scans are simplified to the corpus's face budget, and every trial record says how
+        simplified = o.describe()["simplified"]
+        assert simplified["method"] == "vertex_clustering"
+        assert simplified["faces"] == len(o.faces) <= ycb.max_faces < simplified["faces_in"]
 
 
 def test_novel_objects_upright_and_labelled() -> None:

@@ -131,6 +131,11 @@ def test_simplify_caps_the_face_count() -> None:
     small = simplify(dense, 2000)
     assert 0 < len(small.faces) <= 2000
     assert np.allclose(small.extents, dense.extents, rtol=0.1)
+    # one route whatever is installed, and it says what it did
+    assert small.metadata["simplified"] == {
+        "method": "vertex_clustering", "faces_in": len(dense.faces), "faces": len(small.faces),
+    }
+    assert simplify(small, 2000) is small  # small enough already: untouched
 
 
 # At this CoACD threshold the mug is one hull (its convex hull), which fills the handle's loop.

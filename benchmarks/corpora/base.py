@@ -67,8 +67,8 @@ def rescale(mesh: trimesh.Trimesh, size: float) -> tuple[trimesh.Trimesh, float]
 
 def simplify(mesh: trimesh.Trimesh, max_faces: int = MAX_FACES) -> trimesh.Trimesh:
     """``mesh`` with at most about ``max_faces`` faces: the harness's
-    :func:`envs.decompose.simplify` (quadric decimation with ``fast-simplification``, else
-    vertex clustering) with the corpora's default size. Small meshes are returned unchanged.
+    :func:`envs.decompose.simplify` (vertex clustering, recorded in ``metadata["simplified"]``)
+    with the corpora's default size. Small meshes are returned unchanged.
     """
     from envs.decompose import simplify as harness_simplify
 
@@ -156,6 +156,7 @@ class BenchObject:
             "faces": int(len(self.faces)), "labelled": self.labelled, "has_handle": self.has_handle,
             "source": self.source, "scale": float(self.scale),
             "extent": float(np.max(self.vertices.max(axis=0) - self.vertices.min(axis=0))),
+            **({"simplified": self.meta["simplified"]} if "simplified" in self.meta else {}),
         }
 
 

@@ -119,6 +119,7 @@ class FolderCorpus(Corpus):
         used: set[str] = set()
         for path, category in found[:limit]:
             mesh = simplify(load_mesh(path), self.max_faces)
+            meta = {k: mesh.metadata[k] for k in ("simplified",) if k in mesh.metadata}
             size = self.size if self.size is not None else realistic_size(category)
             mesh, factor = rescale(mesh, size)
             name = path.relative_to(self.root).with_suffix("").as_posix()
@@ -128,7 +129,7 @@ class FolderCorpus(Corpus):
             out.append(BenchObject(
                 corpus=self.name, name=name, category=category.lower(), vertices=mesh.vertices,
                 faces=mesh.faces, has_handle=self._has_handle(path, category),
-                source=str(path), scale=factor,
+                source=str(path), scale=factor, meta=meta,
             ))
         return out
 
