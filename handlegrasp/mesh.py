@@ -10,6 +10,11 @@ to repair:
 - degenerate (zero-area) and duplicate faces are dropped;
 - winding is made consistent and, for a closed mesh, normals point outward.
 
+Before a file is parsed, its size is checked against ``max_bytes`` and, where the header states
+counts (binary STL, OFF, PLY), the face count against ``max_faces``; a binary STL's size must be
+84 + 50 * its triangle count. STL coordinates are checked for NaN/inf before trimesh computes
+anything from them.
+
 A mesh that needed none of this keeps its faces exactly, in order: segmentation results are
 compared face by face. What was changed is listed in ``mesh.metadata["repairs"]`` (a list of
 strings) and logged at INFO level on the ``handlegrasp.mesh`` logger.
@@ -26,12 +31,15 @@ import trimesh
 
 from handlegrasp.errors import MeshError, choices
 
-__all__ = ["load_mesh", "SUPPORTED_FORMATS", "MAX_FACES", "MIN_EXTENT", "MAX_EXTENT"]
+__all__ = ["load_mesh", "SUPPORTED_FORMATS", "MAX_FACES", "MAX_BYTES", "MIN_EXTENT", "MAX_EXTENT"]
 
 log = logging.getLogger(__name__)
 
 SUPPORTED_FORMATS: tuple[str, ...] = ("off", "obj", "stl", "ply", "glb", "gltf")
 MAX_FACES = 2_000_000
+MAX_BYTES = 1 << 30  # 1 GiB: files larger than this are refused before they are read
+# Bytes of a file's start searched for an OFF or PLY header's counts.
+HEADER_BYTES = 65_536
 # Longest bounding-box extent outside this range is taken for a unit error (metres vs microns).
 MIN_EXTENT = 1e-6
 MAX_EXTENT = 1e6
@@ -40,7 +48,11 @@ MeshSource = str | PathLike[str] | trimesh.Trimesh | trimesh.Scene
 
 
 def load_mesh(
-    source: MeshSource, *, max_faces: int = MAX_FACES, repair: bool = True
+    source: MeshSource,
+    *,
+    max_faces: int = MAX_FACES,
+    max_bytes: int = MAX_BYTES,
+    repair: bool = True,
 ) -> trimesh.Trimesh:
     """Load, validate and (safely) repair a triangle mesh.
 
@@ -50,7 +62,10 @@ def load_mesh(
         A path to an OFF, OBJ, STL, PLY, GLB or GLTF file, or a ``trimesh.Trimesh`` /
         ``trimesh.Scene`` (which is copied, never modified).
     max_faces
-        Refuse meshes with more faces than this (default 2,000,000).
+        Refuse meshes with more faces than this (default 2,000,000); for binary STL, OFF and PLY
+        files the count in the header is checked before the file is parsed.
+    max_bytes
+        Refuse files larger than this many bytes before reading them (default 1 GiB).
     repair
         Apply the safe repairs listed in the module docstring. With ``False`` the mesh is only
         validated.
@@ -66,8 +81,9 @@ def load_mesh(
     ------
     MeshError
         Missing path, a directory, an unknown or unreadable format, an empty file, points without
-        faces, NaN or infinite coordinates, face indices out of range, zero area, an absurd scale
-        or too many faces.
+        faces, NaN or infinite coordinates, face indices out of range, zero area, an absurd scale,
+        too many faces, a file larger than ``max_bytes``, or a binary STL whose size does not match
+        its header's triangle count.
     """
     if isinstance(source, trimesh.Trimesh):
         mesh = trimesh.Trimesh(
@@ -82,7 +98,7 @@ def load_mesh(
     elif isinstance(source, str | PathLike):
         path = Path(source)
         name = str(path)
-        mesh = _read(path)
+        mesh = _read(path, max_faces=max_faces, max_bytes=max_bytes)
     else:
         raise MeshError(
             f"cannot load a mesh from {type(source).__name__}; "
@@ -100,7 +116,7 @@ def load_mesh(
     return mesh
 
 
-def _read(path: Path) -> trimesh.Trimesh:
+def _read(path: Path, *, max_faces: int, max_bytes: int) -> trimesh.Trimesh:
     if not path.exists():
         raise MeshError(f"{path}: no such file")
     if path.is_dir():
@@ -111,10 +127,21 @@ def _read(path: Path) -> trimesh.Trimesh:
             f"{path}: unknown mesh format {path.suffix or '(no extension)'!r}; "
             f"valid formats are {choices(SUPPORTED_FORMATS)}"
         )
-    if path.stat().st_size == 0:
+    size = path.stat().st_size
+    if size == 0:
         raise MeshError(f"{path}: the file is empty")
+    if size > max_bytes:
+        raise MeshError(
+            f"{path}: the file has {size:,} bytes, more than the limit of {max_bytes:,} bytes; "
+            "raise it with load_mesh(..., max_bytes=N) or the command's --max-file-size N"
+        )
+    _check_header(path, ext, size, max_faces)
     try:
+        if ext == "stl":
+            return _read_stl(path)
         loaded = trimesh.load(path, file_type=ext, process=False, force=None)
+    except MeshError:
+        raise
     except Exception as exc:  # trimesh raises many types for corrupt files
         text = str(exc)
         if "out of bounds" in text or "outside the range" in text:
@@ -131,6 +158,114 @@ def _read(path: Path) -> trimesh.Trimesh:
     if isinstance(loaded, trimesh.PointCloud) or hasattr(loaded, "vertices"):
         raise MeshError(f"{path}: has points but no faces; a triangle mesh is needed")
     raise MeshError(f"{path}: holds a {type(loaded).__name__}, not a triangle mesh")
+
+
+def _too_many_faces(name: str, count: int, max_faces: int, where: str = "has") -> MeshError:
+    return MeshError(
+        f"{name}: {where} {count:,} faces, more than the limit of {max_faces:,}; simplify it, or "
+        "raise the limit with load_mesh(..., max_faces=N) or the command's --max-faces N"
+    )
+
+
+def _check_header(path: Path, ext: str, size: int, max_faces: int) -> None:
+    """Refuse, from the file's first bytes, a binary STL whose size disagrees with its triangle
+    count, and a binary STL, OFF or PLY file whose header states more than ``max_faces`` faces.
+
+    Headers this cannot parse are left for the format's reader to refuse.
+    """
+    if ext not in ("stl", "off", "ply"):
+        return
+    with path.open("rb") as fh:
+        head = fh.read(HEADER_BYTES)
+    if ext == "stl":
+        _check_stl_header(path, head, size, max_faces)
+        return
+    count = _off_face_count(head) if ext == "off" else _ply_face_count(head)
+    if count is not None and count > max_faces:
+        raise _too_many_faces(str(path), count, max_faces, where="its header says")
+
+
+def _check_stl_header(path: Path, head: bytes, size: int, max_faces: int) -> None:
+    # Binary STL: an 80-byte header, a uint32 triangle count, then 50 bytes per triangle.
+    if size >= 84:
+        count = int.from_bytes(head[80:84], "little")
+        expected = 84 + 50 * count
+        if size == expected:
+            if count > max_faces:
+                raise _too_many_faces(str(path), count, max_faces, where="its header says")
+            return
+    if head.lstrip()[:5].lower() == b"solid":
+        return  # ASCII STL: no counts in the header
+    if size < 84:
+        raise MeshError(
+            f"{path}: not an STL file: {size} bytes is shorter than a binary STL's 84-byte "
+            "header, and it does not start with 'solid' as ASCII STL does"
+        )
+    raise MeshError(
+        f"{path}: not a valid STL file: as binary STL its header says {count:,} triangles, "
+        f"which take 84 + 50 * {count:,} = {expected:,} bytes, but the file has {size:,} bytes; "
+        "and it does not start with 'solid' as ASCII STL does"
+    )
+
+
+def _off_face_count(head: bytes) -> int | None:
+    """The face count of an OFF header (``OFF`` then ``n_vertices n_faces n_edges``), if any."""
+    lines = [line.split("#", 1)[0].split() for line in head.decode("ascii", "replace").splitlines()]
+    tokens = [t for line in lines for t in line][:4]
+    if not tokens or not tokens[0].upper().endswith("OFF"):
+        return None
+    try:
+        return int(tokens[2])
+    except (IndexError, ValueError):
+        return None
+
+
+def _ply_face_count(head: bytes) -> int | None:
+    """The count of a PLY header's ``element face N`` line, if the header is in ``head``."""
+    end = head.find(b"end_header")
+    if not head.startswith(b"ply") or end < 0:
+        return None
+    for line in head[:end].decode("ascii", "replace").splitlines():
+        words = line.split()
+        if len(words) == 3 and words[0] == "element" and words[1] == "face":
+            try:
+                return int(words[2])
+            except ValueError:
+                return None
+    return None
+
+
+def _read_stl(path: Path) -> trimesh.Trimesh:
+    """Read a binary or ASCII STL, refusing NaN/inf coordinates before trimesh computes with
+    them (its face normals would warn on ``inf``)."""
+    import trimesh.exchange.stl
+
+    with path.open("rb") as fh:
+        loaded = trimesh.exchange.stl.load_stl(fh)
+    solids = [loaded] if "vertices" in loaded else list(loaded.get("geometry", {}).values())
+    corners = [np.asarray(s["vertices"], dtype=float).reshape(-1, 3) for s in solids]
+    vertices = np.vstack(corners) if corners else np.zeros((0, 3))
+    if len(vertices) == 0:
+        raise MeshError(f"{path}: the STL file holds no triangles")
+    _check_finite(vertices, str(path), stl=True)
+    # STL stores three corners per triangle, in order, in every solid.
+    faces = np.arange(len(vertices), dtype=np.int64).reshape(-1, 3)
+    return trimesh.Trimesh(vertices=vertices, faces=faces, process=False)
+
+
+def _check_finite(vertices: np.ndarray, name: str, *, stl: bool = False) -> None:
+    """Refuse NaN or infinite coordinates, naming how many vertices and the first one."""
+    finite = np.isfinite(vertices).all(axis=1)
+    if finite.all():
+        return
+    bad = np.flatnonzero(~finite)
+    first = int(bad[0])
+    coords = ", ".join(f"{x:g}" for x in vertices[first])
+    where = f"corner {first % 3} of triangle {first // 3}" if stl else f"vertex {first}"
+    raise MeshError(
+        f"{name}: non-finite (NaN/inf) vertex coordinates in {len(bad):,} of "
+        f"{len(vertices):,} vertices; the first is {where}: ({coords})"
+    )
 
 
 def _scene_to_mesh(scene: trimesh.Scene, name: str) -> trimesh.Trimesh:
@@ -162,13 +297,8 @@ def _validate(mesh: trimesh.Trimesh, name: str, max_faces: int) -> None:
                             "a triangle mesh is needed")
         raise MeshError(f"{name}: has no vertices and no faces")
     if len(faces) > max_faces:
-        raise MeshError(
-            f"{name}: has {len(faces):,} faces, more than the limit of {max_faces:,}; "
-            "simplify it, or pass max_faces=N to load_mesh to raise the limit"
-        )
-    if not np.isfinite(vertices).all():
-        bad = int((~np.isfinite(vertices)).any(axis=1).sum())
-        raise MeshError(f"{name}: {bad} vertices have NaN or infinite coordinates")
+        raise _too_many_faces(name, len(faces), max_faces)
+    _check_finite(vertices.reshape(-1, 3), name)
     if faces.ndim != 2 or faces.shape[1] != 3:
         raise MeshError(f"{name}: faces must be triangles, shape (n, 3); got {faces.shape}")
     if faces.min() < 0 or faces.max() >= len(vertices):

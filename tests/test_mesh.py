@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -127,3 +128,76 @@ def test_mesh_error_is_a_value_error_of_the_family() -> None:
     from handlegrasp import HandleGraspError
 
     assert issubclass(MeshError, HandleGraspError) and issubclass(MeshError, ValueError)
+
+
+def _box_with_inf(tmp_path: Path, name: str, file_type: str) -> Path:
+    box = trimesh.creation.box()
+    path = tmp_path / name
+    path.write_bytes(trimesh.exchange.stl.export_stl(box) if file_type == "stl"
+                     else trimesh.exchange.stl.export_stl_ascii(box).encode())
+    if file_type == "stl":  # first vertex of the first triangle: bytes 84 + 12 .. 84 + 16
+        raw = bytearray(path.read_bytes())
+        raw[96:100] = np.float32(np.inf).tobytes()
+        path.write_bytes(bytes(raw))
+    else:
+        text = path.read_text()
+        first = text.index("vertex") + len("vertex ")
+        path.write_text(text[:first] + "inf" + text[text.index(" ", first):])
+    return path
+
+
+@pytest.mark.parametrize("file_type", ["stl", "stl_ascii"])
+def test_stl_with_inf_is_refused_without_a_numpy_warning(tmp_path: Path, file_type: str) -> None:
+    path = _box_with_inf(tmp_path, "inf.stl", file_type)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # a RuntimeWarning from trimesh's normals would raise
+        with pytest.raises(MeshError, match=r"non-finite \(NaN/inf\) vertex coordinates in 1 of "
+                                            r"36 vertices; the first is corner 0 of triangle 0"):
+            load_mesh(path)
+
+
+def test_obj_with_nan_text_says_which_vertex(tmp_path: Path) -> None:
+    path = _write(tmp_path, "x.obj", "v 0 0 0\nv 1 0 0\nv nan 1 0\nf 1 2 3\n")
+    with pytest.raises(MeshError, match=r"non-finite \(NaN/inf\) vertex coordinates in 1 of 3 "
+                                        r"vertices; the first is vertex 2: \(nan, 1, 0\)"):
+        load_mesh(path)
+
+
+def test_file_larger_than_max_bytes_is_refused_before_reading(tmp_path: Path) -> None:
+    path = tmp_path / "shape.off"
+    _shape().export(path)
+    size = path.stat().st_size
+    with pytest.raises(MeshError, match=f"{size:,} bytes, more than the limit of 100 bytes.*"
+                                        "max_bytes=N.*--max-file-size"):
+        load_mesh(path, max_bytes=100)
+    assert len(load_mesh(path, max_bytes=size).faces) == len(_shape().faces)
+
+
+def test_binary_stl_whose_count_disagrees_with_its_size_is_refused(tmp_path: Path) -> None:
+    path = tmp_path / "box.stl"
+    raw = bytearray(trimesh.exchange.stl.export_stl(trimesh.creation.box()))
+    assert len(raw) == 84 + 50 * 12
+    raw[80:84] = (13).to_bytes(4, "little")
+    path.write_bytes(bytes(raw))
+    with pytest.raises(MeshError, match="header says 13 triangles, which take 84 \\+ 50 \\* 13 = "
+                                        "734 bytes, but the file has 684 bytes"):
+        load_mesh(path)
+
+
+def test_zero_filled_file_is_refused_from_its_header(tmp_path: Path) -> None:
+    path = tmp_path / "zeros.stl"
+    with path.open("wb") as fh:
+        fh.truncate(10_000_000)  # sparse: nothing is written
+    with pytest.raises(MeshError, match="header says 0 triangles.*10,000,000 bytes"):
+        load_mesh(path)
+
+
+@pytest.mark.parametrize("ext", ["stl", "off", "ply"])
+def test_header_face_count_is_checked_against_max_faces(tmp_path: Path, ext: str) -> None:
+    path = tmp_path / f"shape.{ext}"
+    _shape().export(path)
+    n = len(_shape().faces)
+    with pytest.raises(MeshError, match=f"header says {n} faces, more than the limit of 10; "
+                                        ".*max_faces=N.*--max-faces"):
+        load_mesh(path, max_faces=10)
+    assert len(load_mesh(path, max_faces=n).faces) == n
