@@ -134,6 +134,10 @@ def _cmd_replay(args: argparse.Namespace) -> int:
             print(path)
         if args.open is None:
             return 0
+        if not 0 <= args.open < len(replays):
+            raise HandleGraspError(
+                f"--open {args.open}: no such replay; valid is 0..{len(replays) - 1} "
+                f"(the {len(replays)} listed above)")
         target = replays[args.open]
     from envs import open_replay
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -12,10 +13,21 @@ import trimesh
 
 from handlegrasp.cli import main
 
+REPO = Path(__file__).resolve().parents[1]
+COMMAND = [sys.executable, "-m", "handlegrasp"]
 
-def _run(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([sys.executable, "-m", "handlegrasp", *args], capture_output=True,
-                          text=True, timeout=120)
+
+def _run(*args: str, env: dict[str, str] | None = None) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([*COMMAND, *args], capture_output=True, text=True, timeout=120,
+                          cwd=REPO, env=env)
+
+
+def _one_error_line(proc: subprocess.CompletedProcess[str]) -> str:
+    """The single ``error:`` line of a run that exited 2 (asserted), without the prefix."""
+    assert proc.returncode == 2, (proc.returncode, proc.stderr)
+    lines = proc.stderr.splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: "), proc.stderr
+    return lines[0].removeprefix("error: ")
 
 
 def test_info_prints_facts(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -70,3 +82,30 @@ def test_debug_shows_the_traceback() -> None:
 def test_every_subcommand_has_help(command: str) -> None:
     proc = _run(command, "--help")
     assert proc.returncode == 0 and "usage:" in proc.stdout
+
+
+def _replays(folder: Path, n: int, stem: str = "trial") -> list[Path]:
+    """``n`` empty ``.rrd`` files under ``folder`` (``replay`` lists them without opening them)."""
+    folder.mkdir(parents=True, exist_ok=True)
+    paths = [folder / f"{stem}_{i:05d}.rrd" for i in range(n)]
+    for path in paths:
+        path.touch()
+    return paths
+
+
+@pytest.mark.parametrize("k", ["2", "9", "-1"])
+def test_replay_open_out_of_range_names_the_valid_range(tmp_path: Path, k: str) -> None:
+    _replays(tmp_path, 2)
+    proc = _run("replay", str(tmp_path), "--open", k)
+    message = _one_error_line(proc)
+    assert message == f"--open {k}: no such replay; valid is 0..1 (the 2 listed above)"
+    assert len(proc.stdout.splitlines()) == 2  # the listing came first
+
+
+def test_replay_open_in_range_without_a_display_prints_the_command(tmp_path: Path) -> None:
+    paths = _replays(tmp_path, 2)
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    proc = _run("replay", str(tmp_path), "--open", "1", env=env)
+    assert proc.returncode == 0 and proc.stderr == "", proc.stderr
+    last = proc.stdout.splitlines()[-1]
+    assert last.startswith("no display here; to view, run: ") and last.endswith(str(paths[1]))
