@@ -29,6 +29,19 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(2)
 
 
+def _add_mesh_source(parser: argparse.ArgumentParser) -> None:
+    """MESH or ``--bundled NAME``: exactly one of the two."""
+    from handlegrasp.assets import BUNDLED
+
+    names = sorted(BUNDLED)
+    source = parser.add_mutually_exclusive_group(required=True)
+    source.add_argument("mesh", nargs="?", metavar="MESH",
+                        help="OFF, OBJ, STL, PLY, GLB or GLTF file")
+    source.add_argument("--bundled", metavar="NAME", choices=names,
+                        help=f"use a mesh shipped with the package ({', '.join(names)}) "
+                             "instead of MESH")
+
+
 def _mesh_arg(args: argparse.Namespace) -> str:
     if getattr(args, "bundled", None):
         from handlegrasp.assets import bundled_path
@@ -151,19 +164,13 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
 
     info = sub.add_parser("info", help="print a mesh's facts and object frame")
-    info.add_argument("mesh", nargs="?", metavar="MESH",
-                      help="OFF, OBJ, STL, PLY, GLB or GLTF file")
-    info.add_argument("--bundled", metavar="NAME",
-                      help="use a mesh shipped with the package (mug)")
+    _add_mesh_source(info)
     info.add_argument("--json", action="store_true", help="print JSON instead of text")
     info.add_argument("--max-faces", type=int, default=2_000_000, help="refuse larger meshes")
     info.set_defaults(handler=_cmd_info)
 
     grasp = sub.add_parser("grasp", help="plan a force-closure grasp on the object's handle")
-    grasp.add_argument("mesh", nargs="?", metavar="MESH",
-                       help="OFF, OBJ, STL, PLY, GLB or GLTF file")
-    grasp.add_argument("--bundled", metavar="NAME",
-                       help="use a mesh shipped with the package (mug)")
+    _add_mesh_source(grasp)
     grasp.add_argument("--fingers", type=int, default=4,
                        help="number of contacts, >= 4 (default 4)")
     grasp.add_argument("--mu", type=float, default=0.5, help="friction coefficient (default 0.5)")

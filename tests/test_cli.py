@@ -109,3 +109,25 @@ def test_replay_open_in_range_without_a_display_prints_the_command(tmp_path: Pat
     assert proc.returncode == 0 and proc.stderr == "", proc.stderr
     last = proc.stdout.splitlines()[-1]
     assert last.startswith("no display here; to view, run: ") and last.endswith(str(paths[1]))
+
+
+@pytest.mark.parametrize("command", ["info", "grasp"])
+@pytest.mark.parametrize("order", ["mesh first", "bundled first"])
+def test_mesh_and_bundled_are_mutually_exclusive(tmp_path: Path, command: str,
+                                                 order: str) -> None:
+    path = tmp_path / "box.stl"
+    trimesh.creation.box().export(path)
+    args = [str(path), "--bundled", "mug"] if order == "mesh first" else \
+        ["--bundled", "mug", str(path)]
+    assert "not allowed with argument" in _one_error_line(_run(command, *args))
+
+
+@pytest.mark.parametrize("command", ["info", "grasp"])
+def test_unknown_bundled_name_lists_the_valid_names(command: str) -> None:
+    message = _one_error_line(_run(command, "--bundled", "teapot"))
+    assert message.startswith("argument --bundled: invalid choice: 'teapot' (choose from 'mug')")
+
+
+@pytest.mark.parametrize("command", ["info", "grasp"])
+def test_neither_mesh_nor_bundled_says_one_is_required(command: str) -> None:
+    assert "one of the arguments MESH --bundled is required" in _one_error_line(_run(command))
