@@ -56,7 +56,8 @@ def _cmd_info(args: argparse.Namespace) -> int:
     from handlegrasp.frame import ObjectFrame
     from handlegrasp.mesh import load_mesh
 
-    mesh = load_mesh(_mesh_arg(args), max_faces=args.max_faces)
+    limits = {"max_faces": args.max_faces, "max_bytes": args.max_file_size}
+    mesh = load_mesh(_mesh_arg(args), **{k: v for k, v in limits.items() if v is not None})
     frame = ObjectFrame.from_mesh(mesh)
     facts = {
         "path": mesh.metadata.get("source"),
@@ -166,7 +167,11 @@ def build_parser() -> argparse.ArgumentParser:
     info = sub.add_parser("info", help="print a mesh's facts and object frame")
     _add_mesh_source(info)
     info.add_argument("--json", action="store_true", help="print JSON instead of text")
-    info.add_argument("--max-faces", type=int, default=2_000_000, help="refuse larger meshes")
+    info.add_argument("--max-faces", type=int, metavar="N",
+                      help="refuse meshes with more faces (default: load_mesh's, 2,000,000)")
+    info.add_argument("--max-file-size", type=int, metavar="BYTES",
+                      help="refuse larger files before reading them (default: load_mesh's, "
+                           "1 GiB)")
     info.set_defaults(handler=_cmd_info)
 
     grasp = sub.add_parser("grasp", help="plan a force-closure grasp on the object's handle")

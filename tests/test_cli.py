@@ -6,8 +6,10 @@ import json
 import os
 import subprocess
 import sys
+import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 import trimesh
 
@@ -131,3 +133,55 @@ def test_unknown_bundled_name_lists_the_valid_names(command: str) -> None:
 @pytest.mark.parametrize("command", ["info", "grasp"])
 def test_neither_mesh_nor_bundled_says_one_is_required(command: str) -> None:
     assert "one of the arguments MESH --bundled is required" in _one_error_line(_run(command))
+
+
+def test_stl_with_inf_prints_only_the_error_line(tmp_path: Path) -> None:
+    path = tmp_path / "inf.stl"
+    raw = bytearray(trimesh.exchange.stl.export_stl(trimesh.creation.box()))
+    raw[96:100] = np.float32(np.inf).tobytes()  # x of the first triangle's first corner
+    path.write_bytes(bytes(raw))
+    message = _one_error_line(_run("info", str(path)))  # no RuntimeWarning lines before it
+    assert "non-finite (NaN/inf) vertex coordinates in 1 of 36 vertices" in message
+    assert "corner 0 of triangle 0: (inf, " in message
+
+
+def test_obj_with_nan_text_says_non_finite_and_which_vertex(tmp_path: Path) -> None:
+    path = tmp_path / "nan.obj"
+    path.write_text("v 0 0 0\nv nan 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n")
+    message = _one_error_line(_run("grasp", str(path)))
+    assert message == (f"{path}: non-finite (NaN/inf) vertex coordinates in 1 of 4 vertices; "
+                       "the first is vertex 1: (nan, 0, 0)")
+
+
+def test_huge_file_of_zeros_is_refused_quickly_naming_the_limit_and_option(
+        tmp_path: Path) -> None:
+    path = tmp_path / "zeros.stl"
+    size = 2 * 1024**3
+    with path.open("wb") as fh:
+        fh.truncate(size)  # sparse: 2 GiB of zeros without writing them
+    start = time.perf_counter()
+    message = _one_error_line(_run("info", str(path)))
+    assert time.perf_counter() - start < 15  # was 18 s and 4.3 GB before the size check
+    assert f"the file has {size:,} bytes, more than the limit of {1024**3:,} bytes" in message
+    assert "--max-file-size" in message
+    # Past the size limit, the binary STL header's count (0 triangles) still refuses it at once.
+    message = _one_error_line(_run("info", str(path), "--max-file-size", str(size)))
+    assert f"header says 0 triangles, which take 84 + 50 * 0 = 84 bytes, but the file has " \
+           f"{size:,} bytes" in message
+
+
+def test_binary_stl_whose_header_count_disagrees_with_its_size(tmp_path: Path) -> None:
+    path = tmp_path / "box.stl"
+    raw = bytearray(trimesh.exchange.stl.export_stl(trimesh.creation.box()))  # 12 triangles
+    raw[80:84] = (1_000_000).to_bytes(4, "little")
+    path.write_bytes(bytes(raw))
+    message = _one_error_line(_run("info", str(path)))
+    assert "header says 1,000,000 triangles, which take 84 + 50 * 1,000,000 = 50,000,084 bytes, " \
+           "but the file has 684 bytes" in message
+
+
+def test_header_face_count_over_max_faces_names_the_option(tmp_path: Path) -> None:
+    path = tmp_path / "box.stl"
+    trimesh.creation.box().export(path)
+    message = _one_error_line(_run("info", str(path), "--max-faces", "5"))
+    assert "header says 12 faces, more than the limit of 5" in message and "--max-faces" in message
