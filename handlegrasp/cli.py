@@ -1,14 +1,15 @@
 """The ``handlegrasp`` command.
 
 Every subcommand has ``--help``. Bad input exits with status 2 and one line ``error: <reason>``
-on stderr, no traceback (``--debug`` shows it). Heavy modules are imported by the subcommand
-that needs them, never at start-up.
+on stderr, no traceback (``--debug`` shows it); a bad numeric option's line names the option.
+Heavy modules are imported by the subcommand that needs them, never at start-up.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 from collections.abc import Callable, Sequence
 
@@ -27,6 +28,44 @@ class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> None:  # type: ignore[override]
         sys.stderr.write(f"error: {message} (see '{self.prog} --help')\n")
         raise SystemExit(2)
+
+
+def _int_at_least(low: int) -> Callable[[str], int]:
+    """An argparse ``type=`` for integers >= ``low``; argparse names the option in the error."""
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"expected an integer >= {low}, got {text!r}") from None
+        if value < low:
+            raise argparse.ArgumentTypeError(f"expected an integer >= {low}, got {value}")
+        return value
+
+    return parse
+
+
+def _finite_float(text: str) -> float:
+    """An argparse ``type=`` for finite numbers."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
+    return value
+
+
+def _positive_float(text: str) -> float:
+    """An argparse ``type=`` for finite numbers > 0."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number > 0, got {text!r}") from None
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"expected a finite number > 0, got {text!r}")
+    return value
 
 
 def _add_mesh_source(parser: argparse.ArgumentParser) -> None:
@@ -167,20 +206,21 @@ def build_parser() -> argparse.ArgumentParser:
     info = sub.add_parser("info", help="print a mesh's facts and object frame")
     _add_mesh_source(info)
     info.add_argument("--json", action="store_true", help="print JSON instead of text")
-    info.add_argument("--max-faces", type=int, metavar="N",
+    info.add_argument("--max-faces", type=_int_at_least(1), metavar="N",
                       help="refuse meshes with more faces (default: load_mesh's, 2,000,000)")
-    info.add_argument("--max-file-size", type=int, metavar="BYTES",
+    info.add_argument("--max-file-size", type=_int_at_least(1), metavar="BYTES",
                       help="refuse larger files before reading them (default: load_mesh's, "
                            "1 GiB)")
     info.set_defaults(handler=_cmd_info)
 
     grasp = sub.add_parser("grasp", help="plan a force-closure grasp on the object's handle")
     _add_mesh_source(grasp)
-    grasp.add_argument("--fingers", type=int, default=4,
+    grasp.add_argument("--fingers", type=_int_at_least(4), default=4,
                        help="number of contacts, >= 4 (default 4)")
-    grasp.add_argument("--mu", type=float, default=0.5, help="friction coefficient (default 0.5)")
-    grasp.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
-    grasp.add_argument("--gravity", type=float, nargs=3, metavar=("GX", "GY", "GZ"),
+    grasp.add_argument("--mu", type=_positive_float, default=0.5,
+                       help="friction coefficient (default 0.5)")
+    grasp.add_argument("--seed", type=_int_at_least(0), default=0, help="random seed (default 0)")
+    grasp.add_argument("--gravity", type=_finite_float, nargs=3, metavar=("GX", "GY", "GZ"),
                        help="gravity direction in the mesh's coordinates")
     grasp.add_argument("--json", metavar="OUT", help="write the plan as JSON to OUT ('-' = stdout)")
     grasp.add_argument("--rrd", metavar="FILE", help="write a rerun recording of the plan")
@@ -191,7 +231,7 @@ def build_parser() -> argparse.ArgumentParser:
     train.add_argument("--out", metavar="WEIGHTS",
                        help="where to write the weights (default handlenet.npz here; seed 0 "
                             "reproduces the shipped handlegrasp/handle/weights.npz)")
-    train.add_argument("--seed", type=int, default=0, help="network seed (default 0)")
+    train.add_argument("--seed", type=_int_at_least(0), default=0, help="network seed (default 0)")
     train.set_defaults(handler=_cmd_train)
 
     replay = sub.add_parser("replay", help="open a trial's rerun recording, or list a run's")

@@ -185,3 +185,22 @@ def test_header_face_count_over_max_faces_names_the_option(tmp_path: Path) -> No
     trimesh.creation.box().export(path)
     message = _one_error_line(_run("info", str(path), "--max-faces", "5"))
     assert "header says 12 faces, more than the limit of 5" in message and "--max-faces" in message
+
+
+NUMERIC = [
+    (("grasp", "--bundled", "mug", "--seed", "-1"), "argument --seed: "),
+    (("grasp", "--bundled", "mug", "--seed", "x"), "argument --seed: "),
+    (("grasp", "--bundled", "mug", "--fingers", "3"), "argument --fingers: "),
+    (("grasp", "--bundled", "mug", "--mu", "0"), "argument --mu: "),
+    (("grasp", "--bundled", "mug", "--mu", "nan"), "argument --mu: "),
+    (("grasp", "--bundled", "mug", "--gravity", "0", "0", "inf"), "argument --gravity: "),
+    (("train", "--seed", "-1"), "argument --seed: "),
+    (("info", "--bundled", "mug", "--max-faces", "0"), "argument --max-faces: "),
+    (("info", "--bundled", "mug", "--max-file-size", "-5"), "argument --max-file-size: "),
+    (("replay", ".", "--open", "one"), "argument --open: "),
+]
+
+
+@pytest.mark.parametrize(("args", "prefix"), NUMERIC, ids=[" ".join(a) for a, _ in NUMERIC])
+def test_numeric_option_errors_name_the_option(args: tuple[str, ...], prefix: str) -> None:
+    assert _one_error_line(_run(*args)).startswith(prefix)
