@@ -2,7 +2,9 @@
 
 Every subcommand has ``--help``. Bad input exits with status 2 and one line ``error: <reason>``
 on stderr, no traceback (``--debug`` shows it); a bad numeric option's line names the option.
-Heavy modules are imported by the subcommand that needs them, never at start-up.
+When the reader of stdout goes away (``handlegrasp info X | head -1``) the command stops quietly
+with status 141 (128 + SIGPIPE, what a shell reports for a tool ended by the signal), printing
+nothing more. Heavy modules are imported by the subcommand that needs them, never at start-up.
 """
 
 from __future__ import annotations
@@ -10,6 +12,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
 from collections.abc import Callable, Sequence
 
@@ -20,6 +23,9 @@ from handlegrasp.errors import HandleGraspError
 __all__ = ["main", "build_parser"]
 
 Handler = Callable[[argparse.Namespace], int]
+
+# Exit status when stdout's reader has gone: 128 + SIGPIPE, as for tools the signal ends.
+EXIT_BROKEN_PIPE = 141
 
 
 class _Parser(argparse.ArgumentParser):
@@ -255,6 +261,28 @@ def _extra_commands() -> list[Callable[[argparse._SubParsersAction], None]]:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command; the exit status (0, 2 on bad input, 141 when stdout's reader went)."""
+    try:
+        try:
+            return _main(argv)
+        finally:
+            sys.stdout.flush()  # a closed pipe is found here, not at interpreter exit
+    except BrokenPipeError:
+        _stdout_to_devnull()
+        return EXIT_BROKEN_PIPE
+
+
+def _stdout_to_devnull() -> None:
+    """Point stdout at /dev/null so the interpreter's final flush cannot fail again."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError):  # stdout without a file descriptor (e.g. captured in tests)
+        pass
+
+
+def _main(argv: Sequence[str] | None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     if not getattr(args, "handler", None):
@@ -262,6 +290,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     try:
         return int(args.handler(args))
+    except BrokenPipeError:
+        raise  # not an error: main() stops quietly
     except (HandleGraspError, ValueError, OSError) as exc:
         if args.debug:
             raise

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from handlegrasp.cli import main
+from handlegrasp.cli import EXIT_BROKEN_PIPE, main
 
 REPO = Path(__file__).resolve().parents[1]
 COMMAND = [sys.executable, "-m", "handlegrasp"]
@@ -185,6 +185,34 @@ def test_header_face_count_over_max_faces_names_the_option(tmp_path: Path) -> No
     trimesh.creation.box().export(path)
     message = _one_error_line(_run("info", str(path), "--max-faces", "5"))
     assert "header says 12 faces, more than the limit of 5" in message and "--max-faces" in message
+
+
+def test_closed_stdout_before_any_output_exits_quietly(tmp_path: Path) -> None:
+    proc = subprocess.Popen([*COMMAND, "info", "--bundled", "mug"], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, cwd=REPO)
+    assert proc.stdout is not None and proc.stderr is not None
+    proc.stdout.close()  # long before the command has loaded the mesh and printed anything
+    err = proc.stderr.read()
+    proc.stderr.close()
+    assert proc.wait(timeout=120) == EXIT_BROKEN_PIPE == 141
+    assert err == b""
+
+
+def test_reader_that_stops_after_one_line_gets_a_quiet_exit(tmp_path: Path) -> None:
+    # The listing (~400 kB) is far more than a pipe holds (64 kB), so the command is still
+    # writing when the reader closes its end.
+    paths = _replays(tmp_path, 4000, stem="a_fairly_long_replay_name_to_fill_the_pipe")
+    assert sum(len(str(p)) + 1 for p in paths) > 4 * 65_536
+    proc = subprocess.Popen([*COMMAND, "replay", str(tmp_path)], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, cwd=REPO)
+    assert proc.stdout is not None and proc.stderr is not None
+    first = proc.stdout.readline()
+    proc.stdout.close()
+    err = proc.stderr.read()
+    proc.stderr.close()
+    assert first.decode().rstrip("\n") == str(paths[0])
+    assert proc.wait(timeout=120) == EXIT_BROKEN_PIPE
+    assert err == b""
 
 
 NUMERIC = [
