@@ -1,10 +1,11 @@
 """The ``handlegrasp`` command.
 
-Every subcommand has ``--help``. Bad input exits with status 2 and one line ``error: <reason>``
-on stderr, no traceback (``--debug`` shows it); a bad numeric option's line names the option.
-When the reader of stdout goes away (``handlegrasp info X | head -1``) the command stops quietly
-with status 141 (128 + SIGPIPE, what a shell reports for a tool ended by the signal), printing
-nothing more. Heavy modules are imported by the subcommand that needs them, never at start-up.
+Every subcommand has ``--help``; ``handlegrasp --version`` prints the version. Bad input exits
+with status 2 and one line ``error: <reason>`` on stderr, no traceback (``--debug`` shows it);
+a bad numeric option's line names the option. When the reader of stdout goes away (``handlegrasp
+info X | head -1``) the command stops quietly with status 141 (128 + SIGPIPE, what a shell
+reports for a tool ended by the signal), printing nothing more. Heavy modules are imported by
+the subcommand that needs them, never at start-up.
 """
 
 from __future__ import annotations
@@ -34,6 +35,30 @@ class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> None:  # type: ignore[override]
         sys.stderr.write(f"error: {message} (see '{self.prog} --help')\n")
         raise SystemExit(2)
+
+
+def _version() -> str:
+    """The installed distribution's version, else ``handlegrasp.__version__``."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("handlegrasp")
+    except PackageNotFoundError:
+        from handlegrasp import __version__
+
+        return __version__
+
+
+class _VersionAction(argparse.Action):
+    """``--version``: print ``handlegrasp <version>`` and exit 0 (looked up only when asked)."""
+
+    def __init__(self, option_strings: Sequence[str], dest: str, help: str | None = None) -> None:
+        super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS, help=help)
+
+    def __call__(self, parser: argparse.ArgumentParser, namespace: argparse.Namespace,
+                 values: object, option_string: str | None = None) -> None:
+        print(f"handlegrasp {_version()}")
+        parser.exit(0)
 
 
 def _int_at_least(low: int) -> Callable[[str], int]:
@@ -207,6 +232,7 @@ def _cmd_replay(args: argparse.Namespace) -> int:
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="handlegrasp", description="Grasp objects by their handles.")
     parser.add_argument("--debug", action="store_true", help="show tracebacks on errors")
+    parser.add_argument("--version", action=_VersionAction, help="print the version and exit")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
 
     info = sub.add_parser("info", help="print a mesh's facts and object frame")

@@ -7,6 +7,7 @@ import os
 import subprocess
 import sys
 import time
+from importlib.metadata import version
 from pathlib import Path
 
 import numpy as np
@@ -232,3 +233,9 @@ NUMERIC = [
 @pytest.mark.parametrize(("args", "prefix"), NUMERIC, ids=[" ".join(a) for a, _ in NUMERIC])
 def test_numeric_option_errors_name_the_option(args: tuple[str, ...], prefix: str) -> None:
     assert _one_error_line(_run(*args)).startswith(prefix)
+
+
+def test_version_prints_the_package_version() -> None:
+    proc = _run("--version")
+    assert proc.returncode == 0 and proc.stderr == ""
+    assert proc.stdout == f"handlegrasp {version('handlegrasp')}\n"
