@@ -1,14 +1,19 @@
 """The ``handlegrasp`` command.
 
-Every subcommand has ``--help``. Bad input exits with status 2 and one line ``error: <reason>``
-on stderr, no traceback (``--debug`` shows it). Heavy modules are imported by the subcommand
-that needs them, never at start-up.
+Every subcommand has ``--help``; ``handlegrasp --version`` prints the version. Bad input exits
+with status 2 and one line ``error: <reason>`` on stderr, no traceback (``--debug`` shows it);
+a bad numeric option's line names the option. When the reader of stdout goes away (``handlegrasp
+info X | head -1``) the command stops quietly with status 141 (128 + SIGPIPE, what a shell
+reports for a tool ended by the signal), printing nothing more. Heavy modules are imported by
+the subcommand that needs them, never at start-up.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import math
+import os
 import sys
 from collections.abc import Callable, Sequence
 
@@ -20,6 +25,9 @@ __all__ = ["main", "build_parser"]
 
 Handler = Callable[[argparse.Namespace], int]
 
+# Exit status when stdout's reader has gone: 128 + SIGPIPE, as for tools the signal ends.
+EXIT_BROKEN_PIPE = 141
+
 
 class _Parser(argparse.ArgumentParser):
     """argparse that reports usage errors as one ``error:`` line with exit status 2."""
@@ -27,6 +35,81 @@ class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> None:  # type: ignore[override]
         sys.stderr.write(f"error: {message} (see '{self.prog} --help')\n")
         raise SystemExit(2)
+
+
+def _version() -> str:
+    """The installed distribution's version, else ``handlegrasp.__version__``."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("handlegrasp")
+    except PackageNotFoundError:
+        from handlegrasp import __version__
+
+        return __version__
+
+
+class _VersionAction(argparse.Action):
+    """``--version``: print ``handlegrasp <version>`` and exit 0 (looked up only when asked)."""
+
+    def __init__(self, option_strings: Sequence[str], dest: str, help: str | None = None) -> None:
+        super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS, help=help)
+
+    def __call__(self, parser: argparse.ArgumentParser, namespace: argparse.Namespace,
+                 values: object, option_string: str | None = None) -> None:
+        print(f"handlegrasp {_version()}")
+        parser.exit(0)
+
+
+def _int_at_least(low: int) -> Callable[[str], int]:
+    """An argparse ``type=`` for integers >= ``low``; argparse names the option in the error."""
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"expected an integer >= {low}, got {text!r}") from None
+        if value < low:
+            raise argparse.ArgumentTypeError(f"expected an integer >= {low}, got {value}")
+        return value
+
+    return parse
+
+
+def _finite_float(text: str) -> float:
+    """An argparse ``type=`` for finite numbers."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
+    return value
+
+
+def _positive_float(text: str) -> float:
+    """An argparse ``type=`` for finite numbers > 0."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number > 0, got {text!r}") from None
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"expected a finite number > 0, got {text!r}")
+    return value
+
+
+def _add_mesh_source(parser: argparse.ArgumentParser) -> None:
+    """MESH or ``--bundled NAME``: exactly one of the two."""
+    from handlegrasp.assets import BUNDLED
+
+    names = sorted(BUNDLED)
+    source = parser.add_mutually_exclusive_group(required=True)
+    source.add_argument("mesh", nargs="?", metavar="MESH",
+                        help="OFF, OBJ, STL, PLY, GLB or GLTF file")
+    source.add_argument("--bundled", metavar="NAME", choices=names,
+                        help=f"use a mesh shipped with the package ({', '.join(names)}) "
+                             "instead of MESH")
 
 
 def _mesh_arg(args: argparse.Namespace) -> str:
@@ -43,7 +126,8 @@ def _cmd_info(args: argparse.Namespace) -> int:
     from handlegrasp.frame import ObjectFrame
     from handlegrasp.mesh import load_mesh
 
-    mesh = load_mesh(_mesh_arg(args), max_faces=args.max_faces)
+    limits = {"max_faces": args.max_faces, "max_bytes": args.max_file_size}
+    mesh = load_mesh(_mesh_arg(args), **{k: v for k, v in limits.items() if v is not None})
     frame = ObjectFrame.from_mesh(mesh)
     facts = {
         "path": mesh.metadata.get("source"),
@@ -134,6 +218,10 @@ def _cmd_replay(args: argparse.Namespace) -> int:
             print(path)
         if args.open is None:
             return 0
+        if not 0 <= args.open < len(replays):
+            raise HandleGraspError(
+                f"--open {args.open}: no such replay; valid is 0..{len(replays) - 1} "
+                f"(the {len(replays)} listed above)")
         target = replays[args.open]
     from envs import open_replay
 
@@ -144,27 +232,27 @@ def _cmd_replay(args: argparse.Namespace) -> int:
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="handlegrasp", description="Grasp objects by their handles.")
     parser.add_argument("--debug", action="store_true", help="show tracebacks on errors")
+    parser.add_argument("--version", action=_VersionAction, help="print the version and exit")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
 
     info = sub.add_parser("info", help="print a mesh's facts and object frame")
-    info.add_argument("mesh", nargs="?", metavar="MESH",
-                      help="OFF, OBJ, STL, PLY, GLB or GLTF file")
-    info.add_argument("--bundled", metavar="NAME",
-                      help="use a mesh shipped with the package (mug)")
+    _add_mesh_source(info)
     info.add_argument("--json", action="store_true", help="print JSON instead of text")
-    info.add_argument("--max-faces", type=int, default=2_000_000, help="refuse larger meshes")
+    info.add_argument("--max-faces", type=_int_at_least(1), metavar="N",
+                      help="refuse meshes with more faces (default: load_mesh's, 2,000,000)")
+    info.add_argument("--max-file-size", type=_int_at_least(1), metavar="BYTES",
+                      help="refuse larger files before reading them (default: load_mesh's, "
+                           "1 GiB)")
     info.set_defaults(handler=_cmd_info)
 
     grasp = sub.add_parser("grasp", help="plan a force-closure grasp on the object's handle")
-    grasp.add_argument("mesh", nargs="?", metavar="MESH",
-                       help="OFF, OBJ, STL, PLY, GLB or GLTF file")
-    grasp.add_argument("--bundled", metavar="NAME",
-                       help="use a mesh shipped with the package (mug)")
-    grasp.add_argument("--fingers", type=int, default=4,
+    _add_mesh_source(grasp)
+    grasp.add_argument("--fingers", type=_int_at_least(4), default=4,
                        help="number of contacts, >= 4 (default 4)")
-    grasp.add_argument("--mu", type=float, default=0.5, help="friction coefficient (default 0.5)")
-    grasp.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
-    grasp.add_argument("--gravity", type=float, nargs=3, metavar=("GX", "GY", "GZ"),
+    grasp.add_argument("--mu", type=_positive_float, default=0.5,
+                       help="friction coefficient (default 0.5)")
+    grasp.add_argument("--seed", type=_int_at_least(0), default=0, help="random seed (default 0)")
+    grasp.add_argument("--gravity", type=_finite_float, nargs=3, metavar=("GX", "GY", "GZ"),
                        help="gravity direction in the mesh's coordinates")
     grasp.add_argument("--json", metavar="OUT", help="write the plan as JSON to OUT ('-' = stdout)")
     grasp.add_argument("--rrd", metavar="FILE", help="write a rerun recording of the plan")
@@ -175,7 +263,7 @@ def build_parser() -> argparse.ArgumentParser:
     train.add_argument("--out", metavar="WEIGHTS",
                        help="where to write the weights (default handlenet.npz here; seed 0 "
                             "reproduces the shipped handlegrasp/handle/weights.npz)")
-    train.add_argument("--seed", type=int, default=0, help="network seed (default 0)")
+    train.add_argument("--seed", type=_int_at_least(0), default=0, help="network seed (default 0)")
     train.set_defaults(handler=_cmd_train)
 
     replay = sub.add_parser("replay", help="open a trial's rerun recording, or list a run's")
@@ -199,6 +287,28 @@ def _extra_commands() -> list[Callable[[argparse._SubParsersAction], None]]:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command; the exit status (0, 2 on bad input, 141 when stdout's reader went)."""
+    try:
+        try:
+            return _main(argv)
+        finally:
+            sys.stdout.flush()  # a closed pipe is found here, not at interpreter exit
+    except BrokenPipeError:
+        _stdout_to_devnull()
+        return EXIT_BROKEN_PIPE
+
+
+def _stdout_to_devnull() -> None:
+    """Point stdout at /dev/null so the interpreter's final flush cannot fail again."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError):  # stdout without a file descriptor (e.g. captured in tests)
+        pass
+
+
+def _main(argv: Sequence[str] | None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     if not getattr(args, "handler", None):
@@ -206,6 +316,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     try:
         return int(args.handler(args))
+    except BrokenPipeError:
+        raise  # not an error: main() stops quietly
     except (HandleGraspError, ValueError, OSError) as exc:
         if args.debug:
             raise
