@@ -4,8 +4,18 @@ Actions, one vector of ``n + 6`` numbers (see :meth:`GraspEnv.action_spec`):
 
 - ``[0:n]`` finger targets, metres along each closing direction (0 = start, ``travel`` = fully
   closed; the actuator presses with its force limit when the object stops the finger);
-- ``[n:n+3]`` hand target position offset from its start (world frame, metres);
-- ``[n+3:n+6]`` hand target rotation vector (world frame, radians, about the start position).
+- ``[n:n+3]`` hand target position offset from its start (world frame, metres, within +-1 m);
+- ``[n+3:n+6]`` hand target rotation vector (world frame, radians, each within +-pi, about the
+  start position).
+
+An action outside the bounds of :meth:`GraspEnv.action_spec` is clipped to them element-wise (as
+a policy's raw output usually is); an action of the wrong shape or with a non-finite number
+raises :class:`~handlegrasp.errors.TrialError`.
+
+Episodes follow ``dm_env``'s contract: :meth:`GraspEnv.reset` returns a FIRST timestep, then
+:meth:`GraspEnv.step` returns MID timesteps until a LAST one. The first ``step`` of a new
+environment (or after :meth:`GraspEnv.load`), and the ``step`` after a LAST timestep, start a new
+episode instead: they ignore the action and return what :meth:`GraspEnv.reset` would.
 
 Gravity follows the trial's timeline: off until ``config.phases.gravity_on``, then on, as in
 DESIGN §4. Until then the object is also welded in place (``config.hold_object``, a fixture such
@@ -29,7 +39,9 @@ from envs.decompose import Decomposition
 from envs.scene import Scene, build_scene, check_grasp, load_object
 from handlegrasp.errors import TrialError
 
-__all__ = ["GraspEnv", "UNSTABLE_WARNINGS"]
+__all__ = ["GraspEnv", "UNSTABLE_WARNINGS", "HAND_REACH"]
+
+HAND_REACH = 1.0  # m: the hand target stays within this of its start along each axis
 
 UNSTABLE_WARNINGS = (
     mujoco.mjtWarning.mjWARN_BADQACC,
@@ -65,6 +77,7 @@ class GraspEnv(dm_env.Environment):
         self._data: mujoco.MjData | None = None
         self._time = 0.0
         self._unstable = False
+        self._reset_next_step = True
         if mesh is not None:
             self.load(mesh, contacts, normals, mu=mu)
 
@@ -91,6 +104,7 @@ class GraspEnv(dm_env.Environment):
         self._is_object = np.zeros(model.ngeom, dtype=bool)
         self._is_object[self._scene.object_geoms] = True
         self._force6 = np.zeros(6)
+        self._reset_next_step = True
         return self._scene
 
     def _refine(
@@ -157,22 +171,35 @@ class GraspEnv(dm_env.Environment):
         mujoco.mj_forward(model, data)
         self._time = 0.0
         self._unstable = False
+        self._reset_next_step = False
         return dm_env.restart(self._observation())
 
     def step(self, action: Any) -> dm_env.TimeStep:
-        """Apply ``action`` for ``config.control_dt`` seconds of simulation."""
+        """Apply ``action`` for ``config.control_dt`` seconds of simulation.
+
+        On a new environment, after :meth:`load` and after a LAST timestep this starts a new
+        episode instead (``dm_env``'s contract): the action is ignored and the FIRST timestep of
+        :meth:`reset` is returned. The episode's last timestep is LAST with discount 1 at
+        ``config.duration`` (a time limit) and discount 0 on a MuJoCo instability.
+        """
+        if self._reset_next_step:
+            return self.reset()
         if not self.advance(action):
+            self._reset_next_step = True
             return dm_env.termination(0.0, self._observation())
         obs = self._observation()
         reward = float(self.fingers_in_contact().sum() >= 2)
         if self._time >= self.config.duration - 1e-9:
+            self._reset_next_step = True
             return dm_env.truncation(reward, obs)
         return dm_env.transition(reward, obs)
 
     def advance(self, action: Any) -> bool:
         """:meth:`step` without building the observation (the scripted trial's fast path).
 
-        Returns False when MuJoCo reported an instability (then :attr:`unstable` is True).
+        No episode bookkeeping: it always simulates (the caller resets). ``action`` is clipped
+        to :meth:`action_spec`'s bounds. Returns False when MuJoCo reported an instability (then
+        :attr:`unstable` is True).
         """
         scene, model, data = self.scene, self.model, self.data
         a = np.asarray(action, dtype=float).reshape(-1)
@@ -181,7 +208,9 @@ class GraspEnv(dm_env.Environment):
             raise TrialError(
                 f"action must be {n + 6} finite numbers (n fingers + 6), got shape {a.shape}"
             )
-        data.ctrl[:n] = np.clip(a[:n], 0.0, scene.hand.travel)
+        lo, hi = self._action_bounds()
+        a = np.clip(a, lo, hi)
+        data.ctrl[:n] = a[:n]
         data.mocap_pos[scene.mocap] = scene.hand_start + a[n : n + 3]
         quat = np.empty(4)
         angle = float(np.linalg.norm(a[n + 3 :]))
@@ -217,10 +246,21 @@ class GraspEnv(dm_env.Environment):
         }
 
     def action_spec(self) -> specs.BoundedArray:
+        """(n + 6,) float64 within bounds: finger targets in [0, travel] (m), hand offset in
+        [-1, 1] m per axis, rotation vector in [-pi, pi] rad per component.
+
+        :meth:`step` clips an action outside these bounds to them, element-wise (it does not
+        raise); wrong shapes and non-finite numbers raise ``TrialError``.
+        """
+        lo, hi = self._action_bounds()
+        return specs.BoundedArray((len(lo),), np.float64, lo, hi, "action")
+
+    def _action_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """Lower and upper (n + 6,) bounds of an action (see :meth:`action_spec`)."""
         n = self.scene.n_fingers
-        lo = np.r_[np.zeros(n), -np.ones(3), -np.full(3, np.pi)]
-        hi = np.r_[self.scene.hand.travel, np.ones(3), np.full(3, np.pi)]
-        return specs.BoundedArray((n + 6,), np.float64, lo, hi, "action")
+        lo = np.r_[np.zeros(n), -np.full(3, HAND_REACH), -np.full(3, np.pi)]
+        hi = np.r_[self.scene.hand.travel, np.full(3, HAND_REACH), np.full(3, np.pi)]
+        return lo, hi
 
     # --- state --------------------------------------------------------------------------------
     def _observation(self) -> dict[str, np.ndarray]:

@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+import tempfile
+import unittest
+
 import dm_env
 import numpy as np
 import pytest
+from dm_env import test_utils
 
 import envs
 from envs import examples
@@ -20,6 +24,12 @@ SQUEEZE_FORCE_TOL = 0.1 * SQUEEZE_FORCE
 # A 5 kg box: the force limit grows to 4 m g (196 N) and the fingers' gains with it; they must
 # stay stable (no MuJoCo warning) and squeeze with the same 60 % preload.
 HEAVY_MASS = 5.0  # kg
+# A timeline of 0.12 s (15 control steps of 8 ms): episodes end within a short action sequence.
+SHORT_TIMELINE = {"close_time": 0.05, "squeeze_time": 0.02, "settle_time": 0.0,
+                  "lift_time": 0.05, "shake_time": 0.0, "shake_ramp": 0.0, "hold_time": 0.0}
+SHORT_EPISODE_STEPS = 15  # = 0.12 s / 8 ms
+# Same scene, same actions: MuJoCo is deterministic on one machine, so observations agree exactly.
+DETERMINISM_ATOL = 0.0
 
 
 @pytest.fixture(scope="module")
@@ -124,6 +134,93 @@ def test_reset_restores_the_same_start(env: envs.GraspEnv) -> None:
     for k in first:
         np.testing.assert_array_equal(first[k], again[k])
     assert env.time == 0.0
+
+
+def _short_env(cache_dir: str) -> envs.GraspEnv:
+    config = envs.TrialConfig(cache_dir=cache_dir, **SHORT_TIMELINE)
+    contacts, normals = examples.box_pinch()
+    return envs.GraspEnv(examples.box(), contacts, normals, mu=0.8, config=config)
+
+
+class GraspEnvContract(test_utils.EnvironmentTestMixin, unittest.TestCase):
+    """dm_env's own contract tests (reset, step on a fresh environment, FIRST after LAST...),
+    on a box pinch whose short timeline ends an episode within the action sequence."""
+
+    @classmethod
+    def setUpClass(cls) -> None:
+        cls._cache = tempfile.TemporaryDirectory()  # the box is decomposed once for the class
+
+    @classmethod
+    def tearDownClass(cls) -> None:
+        cls._cache.cleanup()
+
+    def make_object_under_test(self) -> envs.GraspEnv:
+        return _short_env(self._cache.name)
+
+    def make_action_sequence(self):
+        for _ in range(3 * SHORT_EPISODE_STEPS):  # crosses two episode ends
+            yield self.make_action()
+
+
+def test_first_mid_last_first_sequence(tmp_path) -> None:
+    env = _short_env(str(tmp_path))
+    action = np.zeros(env.action_spec().shape)
+    ts = env.step(action)  # a fresh environment: step starts the episode
+    assert ts.first() and ts.reward is None and ts.discount is None and env.time == 0.0
+    types = []
+    while not ts.last():
+        ts = env.step(action)
+        types.append(ts.step_type)
+    assert types[:-1] == [dm_env.StepType.MID] * (len(types) - 1)
+    assert len(types) == SHORT_EPISODE_STEPS and ts.discount == 1.0
+    after = env.step(np.full_like(action, 0.5))  # the action is ignored: a new episode
+    assert after.first() and env.time == 0.0
+    first = env.reset().observation
+    for k in first:
+        np.testing.assert_array_equal(after.observation[k], first[k])
+    assert env.step(action).mid()
+
+
+def test_step_after_load_starts_a_new_episode(env: envs.GraspEnv) -> None:
+    env.reset()
+    env.step(np.zeros(env.action_spec().shape))
+    env.load(examples.box(), *examples.box_pinch(), mu=0.8, decomposition=env.scene.decomposition)
+    assert env.step(np.zeros(env.action_spec().shape)).first()
+
+
+def test_two_envs_with_the_same_seeded_actions_agree(tmp_path) -> None:
+    envs_ = [_short_env(str(tmp_path)) for _ in range(2)]
+    spec = envs_[0].action_spec()
+    runs = []
+    for e in envs_:
+        rng = np.random.default_rng(11)  # the same seed: the same action sequence
+        obs = [e.reset().observation]
+        for _ in range(SHORT_EPISODE_STEPS):
+            obs.append(e.step(rng.uniform(spec.minimum, spec.maximum)).observation)
+        runs.append(obs)
+    for a, b in zip(*runs, strict=True):
+        for k in a:
+            np.testing.assert_allclose(a[k], b[k], rtol=0, atol=DETERMINISM_ATOL)
+
+
+def test_action_spec_is_bounded_and_out_of_range_actions_are_clipped(tmp_path) -> None:
+    env = _short_env(str(tmp_path))
+    spec = env.action_spec()
+    assert isinstance(spec, dm_env.specs.BoundedArray)
+    n = env.scene.n_fingers
+    np.testing.assert_array_equal(spec.maximum[:n], env.scene.hand.travel)
+    np.testing.assert_array_equal(spec.minimum[n:], np.r_[-np.ones(3), -np.full(3, np.pi)])
+    rng = np.random.default_rng(5)
+    wild = rng.uniform(-10.0, 10.0, size=(8, spec.shape[0]))  # far outside every bound
+    runs = []
+    for actions in (wild, np.clip(wild, spec.minimum, spec.maximum)):
+        env.reset()
+        runs.append([env.step(a).observation for a in actions])
+    for a, b in zip(*runs, strict=True):
+        for k in a:
+            np.testing.assert_array_equal(a[k], b[k])
+    np.testing.assert_array_equal(env.data.mocap_pos[env.scene.mocap] - env.scene.hand_start,
+                                  np.clip(wild[-1, n:n + 3], -1.0, 1.0))
 
 
 def test_bad_action_raises(env: envs.GraspEnv) -> None:
