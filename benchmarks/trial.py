@@ -185,14 +185,14 @@ def prepare_object(obj: BenchObject, trial_config: Any = None) -> dict[str, Any]
 
 def fingertip_radius(mesh: trimesh.Trimesh, trial_config: Any = None) -> float:
     """The harness's fingertip radius for ``mesh``, in mesh units (as ``envs.build_scene``
-    computes it: ``config.fingertip_radius`` or a fraction of the largest extent, clipped)."""
+    computes it: :func:`handlegrasp.fingertip.fingertip_radius` with the config's rule)."""
     import envs
+    from handlegrasp.fingertip import fingertip_radius as rule_radius
 
     config = trial_config if trial_config is not None else envs.TrialConfig()
-    if config.fingertip_radius:
-        return float(config.fingertip_radius) / config.scale
-    extent = float(np.max(mesh.extents)) * config.scale
-    return float(np.clip(config.radius_fraction * extent, *config.radius_range)) / config.scale
+    return rule_radius(float(np.max(mesh.extents)), scale=config.scale,
+                       fraction=config.radius_fraction, radius_range=config.radius_range,
+                       fixed=config.fingertip_radius)
 
 
 def prepare_pair(pair: tuple[BenchObject, Any]) -> dict[str, Any]:

@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from handlegrasp.errors import TrialError
+from handlegrasp.fingertip import RADIUS_FRACTION, RADIUS_RANGE
 
 __all__ = ["TrialConfig", "Phases", "GRAVITY"]
 
@@ -99,9 +100,10 @@ class TrialConfig:
     refine_min_threshold: float = 0.0125
     cache_dir: str | None = None  # default: $HANDLEGRASP_CACHE/coacd or ~/.cache/handlegrasp/coacd
     # --- hand -------------------------------------------------------------------------------
+    # the rule of handlegrasp.fingertip (one home for it: the planner defaults to it too)
     fingertip_radius: float | None = None  # None: radius_fraction of the object's extent, clipped
-    radius_fraction: float = 0.08
-    radius_range: tuple[float, float] = (0.004, 0.012)
+    radius_fraction: float = RADIUS_FRACTION
+    radius_range: tuple[float, float] = RADIUS_RANGE
     adapt_radius: bool = True  # a finger that cannot start clear is made thinner (radius_range[0])
     fingertip_mass: float = 0.02
     base_mass: float = 0.5

@@ -14,16 +14,18 @@ from typing import Any
 import numpy as np
 
 from envs.config import TrialConfig
+from handlegrasp.fingertip import fallback_tries
+from handlegrasp.fingertip import fingertip_radius as rule_radius
 
 __all__ = ["reachable", "fingertip_radius"]
 
 
 def fingertip_radius(extent: float, config: TrialConfig | None = None) -> float:
-    """Nominal fingertip radius (m) for an object whose largest extent is ``extent`` metres."""
+    """Nominal fingertip radius (m) for an object whose largest extent is ``extent`` metres:
+    :func:`handlegrasp.fingertip.fingertip_radius` with the config's rule."""
     config = config or TrialConfig()
-    if config.fingertip_radius:
-        return float(config.fingertip_radius)
-    return float(np.clip(config.radius_fraction * extent, *config.radius_range))
+    return rule_radius(extent, fraction=config.radius_fraction,
+                       radius_range=config.radius_range, fixed=config.fingertip_radius)
 
 
 def reachable(
@@ -56,10 +58,8 @@ def reachable(
     radius = fingertip_radius(ext, config)
     tries = [(radius, config.standoff)]
     if config.adapt_radius:
-        lo = min(radius, config.radius_range[0])
-        tight = min(config.standoff, max(0.001, 2 * config.penetration_tolerance))
-        tries += [(r, config.standoff) for r in np.geomspace(radius, lo, 4)[1:]]
-        tries += [(r, tight) for r in np.geomspace(radius, lo, 4)]
+        tries += fallback_tries(radius, config.standoff, config.penetration_tolerance,
+                                config.radius_range[0])
     scaled = obj.copy()
     scaled.apply_scale(s)
     ok = np.zeros(len(c), dtype=bool)

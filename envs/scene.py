@@ -23,7 +23,9 @@ import trimesh
 from envs.config import TrialConfig
 from envs.decompose import Decomposition, decompose
 from envs.hand import FingertipHand, HandSpec, clearances, finger_drive
+from envs.reach import fingertip_radius
 from handlegrasp.errors import TrialError
+from handlegrasp.fingertip import fallback_tries
 
 __all__ = ["Scene", "build_scene", "load_object", "check_grasp", "up_rotation"]
 
@@ -170,9 +172,7 @@ def build_scene(
     world.apply_transform(_homogeneous(rot * s))
     mass, com, inertia = _mass_properties(world, hulls, config)
     extent = float(np.max(world.extents))
-    radius = config.fingertip_radius or float(
-        np.clip(config.radius_fraction * extent, *config.radius_range)
-    )
+    radius = fingertip_radius(extent, config)
 
     centre = c_w.mean(axis=0)
     radii = np.full(len(c_w), radius)
@@ -180,10 +180,8 @@ def build_scene(
     if config.adapt_radius and not clear.all():
         # a thinner finger, then a closer start, where the standard one cannot start clear (one
         # finger slid through a mug's handle); never below radius_range[0] and 1 mm of standoff
-        lo = min(radius, config.radius_range[0])
-        tight = min(config.standoff, max(0.001, 2 * config.penetration_tolerance))
-        tries = [(r, config.standoff) for r in np.geomspace(radius, lo, 4)[1:]]
-        tries += [(r, tight) for r in np.geomspace(radius, lo, 4)]
+        tries = fallback_tries(radius, config.standoff, config.penetration_tolerance,
+                               config.radius_range[0])
         for r, standoff in tries:
             todo = np.flatnonzero(~clear)
             g, k = clearances(hulls, c_w[todo], n_w[todo], np.full(len(todo), r), standoff)
