@@ -80,8 +80,14 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
     from handlegrasp.pipeline import plan_grasp
 
     gravity = None if args.gravity is None else [float(v) for v in args.gravity]
+    opts = {}
+    if args.fingertip_radius is not None:
+        if not (np.isfinite(args.fingertip_radius) and args.fingertip_radius > 0):
+            raise HandleGraspError(f"--fingertip-radius must be a finite length > 0 in the "
+                                   f"mesh's units, got {args.fingertip_radius!r}")
+        opts["fingertip_radius"] = float(args.fingertip_radius)
     plan = plan_grasp(_mesh_arg(args), fingers=args.fingers, mu=args.mu, seed=args.seed,
-                      gravity=gravity)
+                      gravity=gravity, **opts)
     if args.rrd:
         from handlegrasp.viz import log_plan
 
@@ -102,11 +108,15 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
         fc = plan.force_closure
         print(f"grasp       {plan.fingers} fingers, mu {plan.mu}: sufficient {fc['sufficient']}, "
               f"hull {fc['hull']}, epsilon {fc['epsilon']:.4f}")
+        print(f"fingertip   radius {plan.fingertip_radius:.4g} mesh units "
+              f"({plan.fingertip_radius_source})")
         for c, n in zip(plan.contacts, plan.normals, strict=True):
             print(f"  contact   {np.round(c, 5).tolist()}  normal {np.round(n, 3).tolist()}")
         print("timings     " + ", ".join(f"{k} {v * 1000:.0f} ms" for k, v in plan.timings.items()))
         if args.rrd:
             print(f"recording   {args.rrd}")
+        for note in plan.notes:
+            print(f"note        {note}")
     return 0
 
 
@@ -166,6 +176,10 @@ def build_parser() -> argparse.ArgumentParser:
     grasp.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     grasp.add_argument("--gravity", type=float, nargs=3, metavar=("GX", "GY", "GZ"),
                        help="gravity direction in the mesh's coordinates")
+    grasp.add_argument("--fingertip-radius", type=float, metavar="R",
+                       help="fingertip radius in the mesh's units, > 0 (default: the harness's "
+                            "rule, 8%% of the largest extent clipped to 4-12 mm, the mesh taken "
+                            "to be in metres)")
     grasp.add_argument("--json", metavar="OUT", help="write the plan as JSON to OUT ('-' = stdout)")
     grasp.add_argument("--rrd", metavar="FILE", help="write a rerun recording of the plan")
     grasp.set_defaults(handler=_cmd_grasp)

@@ -28,10 +28,21 @@ __all__ = ["plan_grasp", "OPTIONS"]
 OPTIONS = ("segment", "fit_points", "budget", "edges", "fingertip_radius", "weights")
 
 
+#: Largest extent (mesh units) above which the default fingertip rule, stated in metres, is
+#: probably applied to a mesh in other units (millimetres, inches): the plan then says so.
+METRES_HINT_EXTENT = 3.0
+
+
 def _check_args(fingers: int, mu: float, gravity: object, opts: dict) -> np.ndarray | None:
     unknown = sorted(set(opts) - set(OPTIONS))
     if unknown:
         raise InputError(f"unknown option(s) {unknown}; valid options are {list(OPTIONS)}")
+    radius = opts.get("fingertip_radius")
+    if radius is not None and (isinstance(radius, bool)
+                               or not isinstance(radius, (int, float, np.number))
+                               or not np.isfinite(radius) or radius < 0):
+        raise InputError(f"fingertip_radius must be a finite length >= 0 in mesh units (0: a "
+                         f"point fingertip) or None (the default rule), got {radius!r}")
     if isinstance(fingers, bool) or not isinstance(fingers, (int, np.integer)) or fingers < 4:
         raise InputError(f"fingers must be an integer >= 4, got {fingers!r}")
     if isinstance(mu, bool) or not isinstance(mu, (int, float, np.number)) or not mu > 0 \
@@ -71,7 +82,10 @@ def plan_grasp(
     **opts
         ``segment`` (dict of options for :func:`handlegrasp.segment`, e.g. ``method``),
         ``fit_points`` (int), ``budget`` (synthesis attempts), ``edges`` (friction-cone sides),
-        ``fingertip_radius`` (in mesh units), ``weights`` (path of HandleNet weights).
+        ``fingertip_radius`` (in mesh units; contacts leave room for a fingertip sphere this
+        big; 0 plans for a point fingertip; absent or None: the harness's rule,
+        :func:`handlegrasp.fingertip.fingertip_radius`, on the object's largest extent with
+        the mesh taken to be in metres), ``weights`` (path of HandleNet weights).
 
     Returns
     -------
@@ -102,7 +116,8 @@ def plan_grasp(
     face_index = np.asarray(found.mesh.metadata.get("face_index", np.arange(len(unit.faces))))
 
     g_local = None if g_world is None else frame.directions_to_local(g_world[None])[0]
-    radius = opts.get("fingertip_radius")
+    notes: list[str] = []
+    radius, radius_source = _fingertip(opts.get("fingertip_radius"), found.mesh, notes)
     order = [handle] + [i for i in np.argsort(-np.nan_to_num(scores, nan=-1.0)).tolist()
                         if i != handle and i in found.candidates]
     tried: list[str] = []
@@ -113,7 +128,7 @@ def plan_grasp(
                 grasp = fc.synthesize(
                     unit, part_faces[part], int(fingers), float(mu), rng, gravity=g_local,
                     center=np.zeros(3), edges=edges,
-                    fingertip_radius=None if radius is None else float(radius) / size,
+                    fingertip_radius=radius / size if radius > 0 else None,
                     **({"budget": opts["budget"]} if "budget" in opts else {}),
                 )
                 grasp_part = part
@@ -123,8 +138,9 @@ def plan_grasp(
     if grasp is None:
         raise PlanError(f"no {fingers}-finger force-closure grasp (mu {mu}) on any of the "
                         f"{len(order)} candidate parts; tried " + "; ".join(tried))
-    notes = [] if grasp_part == handle else [
-        f"no grasp closed on the handle (part {handle}); used part {grasp_part}: " + tried[0]]
+    if grasp_part != handle:
+        notes.append(f"no grasp closed on the handle (part {handle}); used part {grasp_part}: "
+                     + tried[0])
     contacts_unit, normals_unit = (np.asarray(v, dtype=float) for v in grasp)
     contacts = frame.to_world(contacts_unit * size)
     normals = frame.directions_to_world(normals_unit)
@@ -147,4 +163,20 @@ def plan_grasp(
     return GraspPlan(contacts=contacts, normals=normals, handle=handle, parts=parts,
                      timings=clock.timings, force_closure=force_closure, mu=float(mu),
                      fingers=int(fingers), seed=int(seed), grasp_part=grasp_part, notes=notes,
-                     frame=frame)
+                     frame=frame, fingertip_radius=radius,
+                     fingertip_radius_source=radius_source)
+
+
+def _fingertip(given: float | None, mesh: Any, notes: list[str]) -> tuple[float, str]:
+    """The fingertip radius to plan for (mesh units) and where it came from."""
+    from handlegrasp.fingertip import fingertip_radius
+
+    if given is not None:
+        return float(given), "given"
+    extent = float(np.max(mesh.extents))
+    radius = fingertip_radius(extent)
+    if extent > METRES_HINT_EXTENT:
+        notes.append(f"the default fingertip radius ({radius:g}) takes the mesh to be in metres, "
+                     f"but its largest extent is {extent:g} units; if it is in other units, pass "
+                     "fingertip_radius in them (e.g. 9 for a 9 mm fingertip on a mesh in mm)")
+    return radius, "default rule"

@@ -89,6 +89,15 @@ class GraspPlan:
         The part the contacts are on: ``handle`` unless no grasp closed there.
     notes : list of str
         What the pipeline had to work around (e.g. a fallback part).
+    frame : ObjectFrame or None
+        The object frame the pipeline worked in.
+    fingertip_radius : float or None
+        Radius of the fingertip sphere the contacts leave room for, in mesh units (0: a point
+        fingertip; None: not recorded).
+    fingertip_radius_source : str or None
+        ``"given"`` (the caller's ``fingertip_radius``) or ``"default rule"``
+        (:func:`handlegrasp.fingertip.fingertip_radius` on the object's largest extent, the
+        mesh taken to be in metres).
     """
 
     contacts: np.ndarray
@@ -103,6 +112,8 @@ class GraspPlan:
     grasp_part: int = -1
     notes: list[str] = field(default_factory=list)
     frame: Any = None
+    fingertip_radius: float | None = None
+    fingertip_radius_source: str | None = None
 
     def __post_init__(self) -> None:
         contacts = _array(self.contacts, (None, 3), "contacts")
@@ -134,4 +145,7 @@ class GraspPlan:
             "seed": int(self.seed),
             "notes": list(self.notes),
             "frame": None if self.frame is None else self.frame.to_dict(),
+            "fingertip_radius": None if self.fingertip_radius is None
+            else float(self.fingertip_radius),
+            "fingertip_radius_source": self.fingertip_radius_source,
         }

@@ -78,7 +78,8 @@ def test_mug_plan_grasps_the_handle_in_input_coordinates(mug, mug_plan) -> None:
 @pytest.mark.parametrize("seed", [1, 2])
 def test_pose_and_scale_never_change_the_handle(mug, mug_plan, seed: int) -> None:
     moved, rotation, translation, scale = _moved(mug.mesh, seed)
-    plan = plan_grasp(moved, seed=0)
+    # the default fingertip rule is in metres (clipped), not scale-free: scale the tip with it
+    plan = plan_grasp(moved, seed=0, fingertip_radius=scale * mug_plan.fingertip_radius)
     assert np.array_equal(np.sort(plan.parts[plan.handle].faces),
                           np.sort(mug_plan.parts[mug_plan.handle].faces))
     size = scale * float(np.linalg.norm(mug.mesh.extents))
@@ -164,10 +165,44 @@ def test_bad_arguments_raise_input_error(kwargs: dict, match: str) -> None:
 def test_gravity_is_taken_in_the_input_coordinates(mug, mug_plan) -> None:
     gravity = np.array([0.0, 0.0, -1.0])
     plan = plan_grasp(mug.mesh, seed=0, gravity=gravity)
-    assert not np.allclose(plan.contacts, mug_plan.contacts)  # the weight changed the grasp
+    # the weight changes the grasp (seen with point fingertips: with the default 8 mm ones the
+    # first grasp found on this handle happens to hold the weight too)
+    point = plan_grasp(mug.mesh, seed=0, fingertip_radius=0)
+    point_weight = plan_grasp(mug.mesh, seed=0, gravity=gravity, fingertip_radius=0)
+    assert not np.allclose(point_weight.contacts, point.contacts)
     moved, rotation, translation, scale = _moved(mug.mesh, 3)
-    moved_plan = plan_grasp(moved, seed=0, gravity=rotation @ gravity * 9.81)
+    moved_plan = plan_grasp(moved, seed=0, gravity=rotation @ gravity * 9.81,
+                            fingertip_radius=scale * plan.fingertip_radius)
     size = scale * float(np.linalg.norm(mug.mesh.extents))
     expected = scale * plan.contacts @ rotation.T + translation
     np.testing.assert_allclose(moved_plan.contacts, expected, atol=POSE_RTOL * size)
     assert plan.force_closure["hull"]
+
+
+def test_default_fingertip_radius_is_the_harness_rule_and_leaves_room(mug, mug_plan) -> None:
+    import envs
+    from handlegrasp.fingertip import fingertip_radius
+
+    assert mug_plan.fingertip_radius_source == "default rule"
+    assert mug_plan.fingertip_radius == fingertip_radius(float(np.max(mug.mesh.extents)))
+    # what the harness will build: every contact has a clear start for that fingertip
+    assert envs.reachable(mug.mesh, mug_plan.contacts, mug_plan.normals).all()
+
+
+def test_a_given_fingertip_radius_is_used_and_recorded(mug) -> None:
+    plan = plan_grasp(mug.mesh, seed=0, fingertip_radius=0.005)
+    assert plan.fingertip_radius == 0.005 and plan.fingertip_radius_source == "given"
+    point = plan_grasp(mug.mesh, seed=0, fingertip_radius=0)
+    assert point.fingertip_radius == 0.0 and point.fingertip_radius_source == "given"
+
+
+@pytest.mark.parametrize("radius", [-0.001, float("nan"), float("inf"), "9 mm", True])
+def test_a_bad_fingertip_radius_raises_input_error(radius) -> None:
+    with pytest.raises(InputError, match="fingertip_radius"):
+        plan_grasp(trimesh.creation.icosphere(1, radius=0.05), fingertip_radius=radius)
+
+
+def test_a_mesh_in_millimetres_is_told_the_default_assumes_metres() -> None:
+    plan = plan_grasp(trimesh.creation.icosphere(3, radius=50.0), seed=0)
+    assert plan.fingertip_radius_source == "default rule"
+    assert any("metres" in note and "fingertip_radius" in note for note in plan.notes)
