@@ -156,7 +156,8 @@ def plan_grasp(
              superquadric=None if found.fitted[i] is None
              else found.fitted[i].scaled(size).transformed(frame.matrix),
              code=np.nan_to_num(found.codes[i]), area=float(found.areas[i] * size**2),
-             score=float(scores[i]))
+             score=float(scores[i]),
+             fit_error=found.fit_errors[i] if found.fit_errors else None)
         for i, faces in enumerate(part_faces)
     ]
     clock.timings["total"] = time.perf_counter() - total_start

@@ -33,14 +33,16 @@ class Part:
     ----------
     faces : (m,) int
         Indices of the part's faces in the INPUT mesh.
-    superquadric : Superquadric
-        The fitted model, in the input mesh's coordinates.
+    superquadric : Superquadric or None
+        The fitted model, in the input mesh's coordinates (None: see ``fit_error``).
     code : (8,) float
         The paper's part code (scale-normalised over all parts of the object).
     area : float
         The part's surface area, in the input's units squared.
     score : float
         The handle network's score for this part (higher = more handle-like).
+    fit_error : str or None
+        Why the part has no superquadric (None when it has one).
     """
 
     faces: np.ndarray
@@ -48,6 +50,7 @@ class Part:
     code: np.ndarray
     area: float
     score: float = float("nan")
+    fit_error: str | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "faces", _array(self.faces, (None,), "faces", np.int64))

@@ -137,6 +137,7 @@ def test_a_single_part_that_no_superquadric_fits_is_still_the_handle() -> None:
     sheet = trimesh.creation.box((0.2, 0.05, 0.0001))
     plan = plan_grasp(sheet, seed=0)
     assert len(plan.parts) == 1 and plan.parts[0].superquadric is None
+    assert "spans" in plan.parts[0].fit_error  # the reason is carried into the part
     assert plan.handle == plan.grasp_part == 0
     assert plan.force_closure["sufficient"] and plan.force_closure["hull"]
 
@@ -206,3 +207,18 @@ def test_a_mesh_in_millimetres_is_told_the_default_assumes_metres() -> None:
     plan = plan_grasp(trimesh.creation.icosphere(3, radius=50.0), seed=0)
     assert plan.fingertip_radius_source == "default rule"
     assert any("metres" in note and "fingertip_radius" in note for note in plan.notes)
+
+
+def test_fit_failures_say_why() -> None:
+    from handlegrasp.handle.find import fit_parts_explained
+
+    box = trimesh.creation.box((1.0, 0.5, 0.25))
+    top = np.flatnonzero(box.face_normals[:, 2] > 0.5)  # one flat face: coplanar points
+    (sq, why), (whole, none) = fit_parts_explained(box, [top, np.arange(len(box.faces))],
+                                                    np.random.default_rng(0))
+    assert sq is None and "coplanar" in why
+    assert whole is not None and none is None
+
+
+def test_fitted_parts_have_no_fit_error(mug_plan) -> None:
+    assert all((p.superquadric is None) == (p.fit_error is not None) for p in mug_plan.parts)

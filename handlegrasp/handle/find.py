@@ -14,7 +14,7 @@ from __future__ import annotations
 import time
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -24,8 +24,8 @@ from handlegrasp.errors import FitError, PlanError
 from handlegrasp.frame import ObjectFrame
 from handlegrasp.mesh import MeshSource, load_mesh
 
-__all__ = ["Analysis", "find_handle", "normalised", "sample_faces", "fit_parts", "Clock",
-           "FIT_POINTS", "MIN_CHOICE_AREA"]
+__all__ = ["Analysis", "find_handle", "normalised", "sample_faces", "fit_parts",
+           "fit_parts_explained", "Clock", "FIT_POINTS", "MIN_CHOICE_AREA"]
 
 FIT_POINTS = 1500  # points sampled on each part's surface for the superquadric fit
 MIN_CHOICE_AREA = 0.02  # parts under this share of the surface area are never the handle
@@ -77,19 +77,39 @@ def fit_parts(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray], rng: np.r
         Draws the samples and the fit's subsamples, in part order.
     n_points : int
     """
+    return [sq for sq, _ in fit_parts_explained(mesh, part_faces, rng, n_points)]
+
+
+def fit_parts_explained(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
+                        rng: np.random.Generator,
+                        n_points: int = FIT_POINTS) -> list[tuple[Any, str | None]]:
+    """:func:`fit_parts` with the reason for each missing superquadric.
+
+    Returns
+    -------
+    list of (Superquadric or None, str or None)
+        Per part, the model and None, or None and why there is no model (the fit's error, or
+        the span test that rejected it). Same draws from ``rng`` as :func:`fit_parts`.
+    """
     from handlegrasp.superquadric import fit
 
     triangles = np.asarray(mesh.triangles)
-    fitted = []
+    fitted: list[tuple[Any, str | None]] = []
     for faces in part_faces:
         try:
             points = sample_faces(triangles[faces], n_points, rng)
             sq = fit(points, rng=rng)
-        except FitError:
-            fitted.append(None)
+        except FitError as exc:
+            fitted.append((None, f"the fit failed: {exc}"))
             continue
-        fitted.append(sq if _span(sq.sample_surface(_SPAN_SAMPLES, np.random.default_rng(0)))
-                      <= MAX_MODEL_SPAN * _span(points) else None)
+        model_span = _span(sq.sample_surface(_SPAN_SAMPLES, np.random.default_rng(0)))
+        if model_span <= MAX_MODEL_SPAN * _span(points):
+            fitted.append((sq, None))
+        else:
+            ratio = model_span / max(_span(points), np.finfo(float).tiny)
+            fitted.append((None, f"the fitted surface spans {ratio:.3g} times its part's points, "
+                                 f"more than {MAX_MODEL_SPAN:g}: no model of them (a flat or "
+                                 "open part)"))
     return fitted
 
 
@@ -158,6 +178,8 @@ class Analysis:
         Parts that took part in the choice (fitted, and not tiny).
     handle : int
         The chosen part.
+    fit_errors : list of str or None
+        Per part, why it has no superquadric (None where it has one).
     """
 
     mesh: trimesh.Trimesh
@@ -171,6 +193,7 @@ class Analysis:
     scores: np.ndarray
     candidates: list[int]
     handle: int
+    fit_errors: list[str | None] = field(default_factory=list)
 
 
 def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *,
@@ -214,15 +237,17 @@ def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *
         part_faces = [np.flatnonzero(labels == i) for i in range(int(labels.max()) + 1)]
         areas = np.array([float(unit.area_faces[f].sum()) for f in part_faces])
     with clock.stage("fit"):
-        fitted = fit_parts(unit, part_faces, rng, int(fit_points))
+        explained = fit_parts_explained(unit, part_faces, rng, int(fit_points))
+        fitted = [sq for sq, _ in explained]
+        fit_errors = [why for _, why in explained]
     usable = [i for i, s in enumerate(fitted) if s is not None]
     if not usable and len(part_faces) > 1:
         raise PlanError(f"no superquadric could be fitted to any of the {len(part_faces)} parts "
                         f"(each fit failed or spanned more than {MAX_MODEL_SPAN} times its part's "
-                        "points: flat or too few faces)")
+                        f"points: flat or too few faces); part 0: {fit_errors[0]}")
     if not usable:  # the whole object is one part: there is nothing to choose between
         return Analysis(mesh, frame, size, unit, part_faces, areas, fitted,
-                        np.full((1, 8), np.nan), np.full(1, np.nan), [0], 0)
+                        np.full((1, 8), np.nan), np.full(1, np.nan), [0], 0, fit_errors)
     with clock.stage("handle"):
         codes = np.full((len(part_faces), 8), np.nan)
         codes[usable] = part_codes([fitted[i] for i in usable])
@@ -231,4 +256,4 @@ def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *
         scores = np.full(len(part_faces), np.nan)
         scores[big] = big_scores
     return Analysis(mesh, frame, size, unit, part_faces, areas, fitted, codes, scores, big,
-                    big[choice])
+                    big[choice], fit_errors)
