@@ -90,7 +90,9 @@ def plan_grasp(
     Returns
     -------
     GraspPlan
-        Contacts, normals and parts in the input mesh's coordinates.
+        Contacts, normals and parts in the input mesh's coordinates. A mesh holding several
+        separate bodies (two mugs, a mug and a hammer) is planned on its largest by surface
+        area; ``plan.body`` and a note in ``plan.notes`` say so (:mod:`handlegrasp.bodies`).
 
     Raises
     ------
@@ -116,7 +118,7 @@ def plan_grasp(
     face_index = np.asarray(found.mesh.metadata.get("face_index", np.arange(len(unit.faces))))
 
     g_local = None if g_world is None else frame.directions_to_local(g_world[None])[0]
-    notes: list[str] = []
+    notes: list[str] = [] if found.body is None or found.body.note is None else [found.body.note]
     radius, radius_source = _fingertip(opts.get("fingertip_radius"), found.mesh, notes)
     order = [handle] + [i for i in np.argsort(-np.nan_to_num(scores, nan=-1.0)).tolist()
                         if i != handle and i in found.candidates]
@@ -165,7 +167,7 @@ def plan_grasp(
                      timings=clock.timings, force_closure=force_closure, mu=float(mu),
                      fingers=int(fingers), seed=int(seed), grasp_part=grasp_part, notes=notes,
                      frame=frame, fingertip_radius=radius,
-                     fingertip_radius_source=radius_source)
+                     fingertip_radius_source=radius_source, body=found.body)
 
 
 def _fingertip(given: float | None, mesh: Any, notes: list[str]) -> tuple[float, str]:

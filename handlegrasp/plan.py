@@ -101,6 +101,9 @@ class GraspPlan:
         ``"given"`` (the caller's ``fingertip_radius``) or ``"default rule"``
         (:func:`handlegrasp.fingertip.fingertip_radius` on the object's largest extent, the
         mesh taken to be in metres).
+    body : BodyChoice or None
+        Which body of the mesh was planned on (``body.count`` > 1: the mesh held several and
+        the largest by surface area was used; see :mod:`handlegrasp.bodies`).
     """
 
     contacts: np.ndarray
@@ -117,6 +120,7 @@ class GraspPlan:
     frame: Any = None
     fingertip_radius: float | None = None
     fingertip_radius_source: str | None = None
+    body: Any = None
 
     def __post_init__(self) -> None:
         contacts = _array(self.contacts, (None, 3), "contacts")
@@ -151,4 +155,5 @@ class GraspPlan:
             "fingertip_radius": None if self.fingertip_radius is None
             else float(self.fingertip_radius),
             "fingertip_radius_source": self.fingertip_radius_source,
+            "body": None if self.body is None else self.body.to_dict(),
         }

@@ -59,3 +59,20 @@ def test_a_bad_fingertip_radius_exits_2_naming_the_option(mug, value) -> None:
     lines = out.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("error: "), out.stderr
     assert "--fingertip-radius" in lines[0]
+
+
+def test_grasp_says_which_of_several_bodies_it_planned_on(mug, tmp_path) -> None:
+    import trimesh
+
+    one = load_mesh(mug)
+    other = one.copy()
+    other.apply_translation([2.0 * one.extents[0], 0.0, 0.0])
+    path = tmp_path / "two_mugs.stl"
+    trimesh.util.concatenate([one, other]).export(path)
+    text = run("grasp", str(path))
+    assert text.returncode == 0, text.stderr
+    assert any(line.startswith("note") and "2 separate bodies" in line
+               for line in text.stdout.splitlines())
+    data = grasp_json(str(path))
+    assert data["body"]["count"] == 2 and data["body"]["ignored_bodies"] == 1
+    assert any("2 separate bodies" in note for note in data["notes"])

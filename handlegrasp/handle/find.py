@@ -158,7 +158,8 @@ class Analysis:
     Attributes
     ----------
     mesh : trimesh.Trimesh
-        The loaded (validated, repaired) mesh, input coordinates.
+        The loaded (validated, repaired) mesh, input coordinates; only its largest body when it
+        holds several (``metadata["face_index"]`` maps its faces to the input's either way).
     frame : ObjectFrame
     size : float
         Normalisation length (input units).
@@ -180,6 +181,8 @@ class Analysis:
         The chosen part.
     fit_errors : list of str or None
         Per part, why it has no superquadric (None where it has one).
+    body : BodyChoice or None
+        Which body of the input ``mesh`` is (:mod:`handlegrasp.bodies`).
     """
 
     mesh: trimesh.Trimesh
@@ -194,12 +197,16 @@ class Analysis:
     candidates: list[int]
     handle: int
     fit_errors: list[str | None] = field(default_factory=list)
+    body: Any = None
 
 
 def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *,
             segment: dict | None = None, fit_points: int = FIT_POINTS,
             weights: Any = None, clock: Clock | None = None) -> Analysis:
     """Load, frame, segment, fit and code the object, and choose its handle.
+
+    A mesh that holds several separate bodies is taken apart on loading and only its largest
+    is analysed (:func:`handlegrasp.bodies.choose_body`; ``Analysis.body`` says which).
 
     Parameters
     ----------
@@ -221,6 +228,7 @@ def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *
     PlanError
         No part of several could be fitted (a single part is the handle, fitted or not).
     """
+    from handlegrasp.bodies import choose_body
     from handlegrasp.coding import part_codes
     from handlegrasp.handle import choose_handle
     from handlegrasp.segmentation import segment as segment_mesh
@@ -228,7 +236,7 @@ def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *
     rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
     clock = clock or Clock()
     with clock.stage("load"):
-        mesh = load_mesh(mesh_or_path)
+        mesh, body = choose_body(load_mesh(mesh_or_path))
     with clock.stage("frame"):
         frame, size, unit = normalised(mesh)
     with clock.stage("segment"):
@@ -247,7 +255,7 @@ def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *
                         f"points: flat or too few faces); part 0: {fit_errors[0]}")
     if not usable:  # the whole object is one part: there is nothing to choose between
         return Analysis(mesh, frame, size, unit, part_faces, areas, fitted,
-                        np.full((1, 8), np.nan), np.full(1, np.nan), [0], 0, fit_errors)
+                        np.full((1, 8), np.nan), np.full(1, np.nan), [0], 0, fit_errors, body)
     with clock.stage("handle"):
         codes = np.full((len(part_faces), 8), np.nan)
         codes[usable] = part_codes([fitted[i] for i in usable])
@@ -256,4 +264,4 @@ def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *
         scores = np.full(len(part_faces), np.nan)
         scores[big] = big_scores
     return Analysis(mesh, frame, size, unit, part_faces, areas, fitted, codes, scores, big,
-                    big[choice], fit_errors)
+                    big[choice], fit_errors, body)
