@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Sequence
+from os import PathLike
 from typing import Any
 
 import numpy as np
@@ -167,7 +168,9 @@ def plan_grasp(
                      timings=clock.timings, force_closure=force_closure, mu=float(mu),
                      fingers=int(fingers), seed=int(seed), grasp_part=grasp_part, notes=notes,
                      frame=frame, fingertip_radius=radius,
-                     fingertip_radius_source=radius_source, body=found.body)
+                     fingertip_radius_source=radius_source, body=found.body, gravity=g_world,
+                     input_path=str(mesh_or_path) if isinstance(mesh_or_path, str | PathLike)
+                     else None)
 
 
 def _fingertip(given: float | None, mesh: Any, notes: list[str]) -> tuple[float, str]:

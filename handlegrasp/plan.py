@@ -1,4 +1,12 @@
-"""The value types the pipeline returns: :class:`Part` and :class:`GraspPlan`."""
+"""The value types the pipeline returns: :class:`Part` and :class:`GraspPlan`.
+
+``GraspPlan.to_dict`` is the plan's JSON (``handlegrasp grasp --json``), schema
+:data:`PLAN_SCHEMA`. Every length in it is in the input mesh's own units (never converted),
+areas in those units squared, angles in radians, times in seconds. Its ``names`` entry says what
+each of a part's 15 ``superquadric`` numbers and 8 ``code`` numbers is; each part also gives
+them keyed by name (``superquadric_by_name``, ``code_by_name``). Keys of earlier versions keep
+their meaning.
+"""
 
 from __future__ import annotations
 
@@ -9,7 +17,36 @@ import numpy as np
 
 from handlegrasp.errors import InputError
 
-__all__ = ["Part", "GraspPlan"]
+__all__ = ["Part", "GraspPlan", "PLAN_SCHEMA", "UNITS"]
+
+#: Name and version of the plan's JSON layout: bumped when a key changes meaning or goes away
+#: (version 1 had no ``schema`` key).
+PLAN_SCHEMA = "handlegrasp.plan/2"
+UNITS = {
+    "length": "the input mesh's own units (not converted; metres if the mesh is in metres)",
+    "area": "the input mesh's units squared",
+    "angle": "radians",
+    "time": "seconds",
+}
+_SUPERQUADRIC_MEANING = (
+    "a1, a2, a3: half-sizes along the part's axes (length); e1, e2: shape exponents (e1 along "
+    "z); kx, ky: tapering along z; k: bending curvature (1/length) in the plane at angle alpha "
+    "(rad) about z; phi, theta, psi: ZYZ Euler angles of the part's axes (rad); px, py, pz: "
+    "its centre (length)"
+)
+_CODE_MEANING = (
+    "e1, e2: shape exponents; a1/s, a2/s, a3/s: half-sizes over s, the largest half-size among "
+    "all the object's parts; kx, ky: tapering; bend: |k| a3, the bend half-angle (rad); in the "
+    "canonical order of handlegrasp.coding; zeros for a part without a superquadric"
+)
+
+
+def _names() -> dict[str, Any]:
+    from handlegrasp.coding import CODE_NAMES
+    from handlegrasp.superquadric.model import PARAM_NAMES
+
+    return {"superquadric": list(PARAM_NAMES), "superquadric_meaning": _SUPERQUADRIC_MEANING,
+            "code": list(CODE_NAMES), "code_meaning": _CODE_MEANING}
 
 
 def _array(value: object, shape: tuple[int | None, ...], name: str,
@@ -57,13 +94,19 @@ class Part:
         object.__setattr__(self, "code", _array(self.code, (8,), "code"))
 
     def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict; the numbers are named as in :func:`GraspPlan.to_dict`'s ``names``."""
+        names = _names()
+        params = None if self.superquadric is None else np.asarray(self.superquadric.params)
         return {
             "n_faces": int(len(self.faces)),
             "area": float(self.area),
-            "superquadric": None if self.superquadric is None
-            else np.asarray(self.superquadric.params).tolist(),
+            "superquadric": None if params is None else params.tolist(),
+            "superquadric_by_name": None if params is None
+            else dict(zip(names["superquadric"], params.tolist(), strict=True)),
             "shape_class": getattr(self.superquadric, "shape_class", None),
+            "fit_error": self.fit_error,
             "code": self.code.tolist(),
+            "code_by_name": dict(zip(names["code"], self.code.tolist(), strict=True)),
             "score": None if np.isnan(self.score) else float(self.score),
         }
 
@@ -104,6 +147,11 @@ class GraspPlan:
     body : BodyChoice or None
         Which body of the mesh was planned on (``body.count`` > 1: the mesh held several and
         the largest by surface area was used; see :mod:`handlegrasp.bodies`).
+    gravity : (3,) float or None
+        The unit gravity direction the contacts resist, in the mesh's coordinates (None: the
+        weight was not considered).
+    input_path : str or None
+        The mesh file planned on (None when planned on a mesh object).
     """
 
     contacts: np.ndarray
@@ -121,6 +169,8 @@ class GraspPlan:
     fingertip_radius: float | None = None
     fingertip_radius_source: str | None = None
     body: Any = None
+    gravity: np.ndarray | None = None
+    input_path: str | None = None
 
     def __post_init__(self) -> None:
         contacts = _array(self.contacts, (None, 3), "contacts")
@@ -131,18 +181,30 @@ class GraspPlan:
             raise InputError(f"handle {self.handle} is not an index into {len(self.parts)} parts")
         if self.grasp_part < 0:
             object.__setattr__(self, "grasp_part", self.handle)
+        if self.gravity is not None:
+            object.__setattr__(self, "gravity", _array(self.gravity, (3,), "gravity"))
 
     @property
     def handle_part(self) -> Part:
         return self.parts[self.handle]
 
     def to_dict(self) -> dict[str, Any]:
-        """A JSON-ready dict (what ``handlegrasp grasp --json`` prints)."""
+        """A JSON-ready dict (what ``handlegrasp grasp --json`` prints; see the module
+        docstring for its schema, :data:`PLAN_SCHEMA`, and :data:`UNITS`)."""
+        from handlegrasp import __version__
+
         return {
+            "schema": PLAN_SCHEMA,
+            "handlegrasp_version": __version__,
+            "units": dict(UNITS),
+            "names": _names(),
+            "input_path": self.input_path,
             "contacts": self.contacts.tolist(),
             "normals": self.normals.tolist(),
             "handle": int(self.handle),
             "grasp_part": int(self.grasp_part),
+            "handle_faces": self.parts[self.handle].faces.tolist(),
+            "grasp_part_faces": self.parts[self.grasp_part].faces.tolist(),
             "parts": [p.to_dict() for p in self.parts],
             "force_closure": {k: (float(v) if isinstance(v, float | np.floating) else v)
                               for k, v in self.force_closure.items()},
@@ -150,6 +212,7 @@ class GraspPlan:
             "mu": float(self.mu),
             "fingers": int(self.fingers),
             "seed": int(self.seed),
+            "gravity": None if self.gravity is None else self.gravity.tolist(),
             "notes": list(self.notes),
             "frame": None if self.frame is None else self.frame.to_dict(),
             "fingertip_radius": None if self.fingertip_radius is None

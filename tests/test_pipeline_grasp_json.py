@@ -76,3 +76,53 @@ def test_grasp_says_which_of_several_bodies_it_planned_on(mug, tmp_path) -> None
     data = grasp_json(str(path))
     assert data["body"]["count"] == 2 and data["body"]["ignored_bodies"] == 1
     assert any("2 separate bodies" in note for note in data["notes"])
+
+
+# Keys the plan's JSON had before it carried a schema: they keep their meaning.
+V1_KEYS = {"contacts", "normals", "handle", "grasp_part", "parts", "force_closure", "timings",
+           "mu", "fingers", "seed", "notes", "frame"}
+V1_PART_KEYS = {"n_faces", "area", "superquadric", "shape_class", "code", "score"}
+
+
+def test_plan_json_names_its_numbers_and_says_its_schema(mug) -> None:
+    import handlegrasp
+    from handlegrasp import plan_grasp
+    from handlegrasp.coding import CODE_NAMES
+    from handlegrasp.plan import PLAN_SCHEMA
+    from handlegrasp.superquadric.model import PARAM_NAMES
+
+    data = grasp_json(mug, "--seed", "0", "--gravity", "0", "0", "-9.81")
+    assert V1_KEYS <= set(data)
+    assert data["schema"] == PLAN_SCHEMA and data["handlegrasp_version"] == handlegrasp.__version__
+    assert "own units" in data["units"]["length"]
+    assert data["names"]["superquadric"] == list(PARAM_NAMES) and len(PARAM_NAMES) == 15
+    assert data["names"]["code"] == list(CODE_NAMES) and len(CODE_NAMES) == 8
+    for part in data["parts"]:
+        assert V1_PART_KEYS <= set(part)
+        assert list(part["code_by_name"].values()) == part["code"]
+        if part["superquadric"] is None:
+            assert part["superquadric_by_name"] is None and part["fit_error"]
+        else:
+            assert list(part["superquadric_by_name"]) == list(PARAM_NAMES)
+            assert list(part["superquadric_by_name"].values()) == part["superquadric"]
+            assert part["fit_error"] is None
+    assert data["gravity"] == [0.0, 0.0, -1.0]  # the unit direction used
+    assert data["input_path"] == mug
+    plan = plan_grasp(mug, seed=0, gravity=(0, 0, -9.81))  # what the library returns
+    assert data["handle_faces"] == plan.parts[plan.handle].faces.tolist()
+    assert data["grasp_part_faces"] == plan.parts[plan.grasp_part].faces.tolist()
+    assert len(data["handle_faces"]) == data["parts"][data["handle"]]["n_faces"]
+    assert data["body"]["count"] == 1
+    no_gravity = grasp_json(mug, "--seed", "0")
+    assert no_gravity["gravity"] is None
+
+
+def test_plan_json_says_why_a_part_has_no_superquadric(tmp_path) -> None:
+    import trimesh
+
+    path = tmp_path / "sheet.stl"
+    trimesh.creation.box((0.2, 0.05, 0.0001)).export(path)  # 0.1 mm thick: no fit survives
+    data = grasp_json(str(path))
+    (part,) = data["parts"]
+    assert part["superquadric"] is None and "spans" in part["fit_error"]
+    assert data["input_path"] == str(path)
