@@ -26,7 +26,7 @@ from handlegrasp.plan import GraspPlan, Part
 
 __all__ = ["plan_grasp", "OPTIONS"]
 
-OPTIONS = ("segment", "fit_points", "budget", "edges", "fingertip_radius", "weights")
+OPTIONS = ("segment", "fit_points", "budget", "edges", "fingertip_radius", "weights", "load")
 
 
 #: Largest extent (mesh units) above which the default fingertip rule, stated in metres, is
@@ -86,7 +86,8 @@ def plan_grasp(
         ``fingertip_radius`` (in mesh units; contacts leave room for a fingertip sphere this
         big; 0 plans for a point fingertip; absent or None: the harness's rule,
         :func:`handlegrasp.fingertip.fingertip_radius`, on the object's largest extent with
-        the mesh taken to be in metres), ``weights`` (path of HandleNet weights).
+        the mesh taken to be in metres), ``weights`` (path of HandleNet weights), ``load``
+        (dict of :func:`handlegrasp.mesh.load_mesh` limits: ``max_faces``, ``max_bytes``).
 
     Returns
     -------
@@ -113,13 +114,17 @@ def plan_grasp(
     total_start = time.perf_counter()
     found = find_handle(mesh_or_path, rng, segment=opts.get("segment"),
                     fit_points=int(opts.get("fit_points", FIT_POINTS)),
-                    weights=opts.get("weights"), clock=clock)
+                    weights=opts.get("weights"), load=opts.get("load"), clock=clock)
     frame, size, unit, part_faces = found.frame, found.size, found.unit, found.part_faces
     handle, scores = found.handle, found.scores
     face_index = np.asarray(found.mesh.metadata.get("face_index", np.arange(len(unit.faces))))
 
     g_local = None if g_world is None else frame.directions_to_local(g_world[None])[0]
     notes: list[str] = [] if found.body is None or found.body.note is None else [found.body.note]
+    if len(part_faces) > 1:  # a part without a superquadric can never be chosen: say so
+        notes += [f"part {i} ({len(part_faces[i])} faces) has no superquadric, so it could not "
+                  f"be chosen as the handle: {why}"
+                  for i, why in enumerate(found.fit_errors or []) if why]
     radius, radius_source = _fingertip(opts.get("fingertip_radius"), found.mesh, notes)
     order = [handle] + [i for i in np.argsort(-np.nan_to_num(scores, nan=-1.0)).tolist()
                         if i != handle and i in found.candidates]

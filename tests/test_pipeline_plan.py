@@ -249,3 +249,25 @@ def test_fit_failures_say_why() -> None:
 
 def test_fitted_parts_have_no_fit_error(mug_plan) -> None:
     assert all((p.superquadric is None) == (p.fit_error is not None) for p in mug_plan.parts)
+
+
+def test_a_part_without_a_superquadric_is_named_in_the_notes(monkeypatch) -> None:
+    # A segmenter that cuts one flat side (two coplanar triangles) off a box: no superquadric
+    # fits that side, so it can never be chosen, and the plan must say so rather than stay quiet.
+    from handlegrasp.segmentation.api import SEGMENTERS, Segmenter
+
+    class OneSide(Segmenter):
+        def segment_graph(self, graph):
+            v, f = graph.vertices, graph.faces
+            normals = np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]])
+            normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+            return (normals @ normals[0] > 0.5).astype(np.int64)
+
+    monkeypatch.setitem(SEGMENTERS, "one-side", OneSide)
+    box = trimesh.creation.box((0.2, 0.1, 0.05))
+    plan = plan_grasp(box, seed=0, segment={"method": "one-side"})
+    side = next(i for i, p in enumerate(plan.parts) if len(p.faces) == 2)
+    assert plan.parts[side].superquadric is None and plan.parts[side].fit_error
+    assert plan.handle != side
+    assert any(note.startswith(f"part {side} (2 faces) has no superquadric") and
+               plan.parts[side].fit_error in note for note in plan.notes)

@@ -202,7 +202,8 @@ class Analysis:
 
 def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *,
             segment: dict | None = None, fit_points: int = FIT_POINTS,
-            weights: Any = None, clock: Clock | None = None) -> Analysis:
+            weights: Any = None, load: dict | None = None,
+            clock: Clock | None = None) -> Analysis:
     """Load, frame, segment, fit and code the object, and choose its handle.
 
     A mesh that holds several separate bodies is taken apart on loading and only its largest
@@ -220,6 +221,9 @@ def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *
         Points sampled on each part for its fit.
     weights
         HandleNet weights (a path or a HandleNet); None = the shipped ones.
+    load
+        Keyword arguments for :func:`handlegrasp.mesh.load_mesh` (``max_faces``,
+        ``max_bytes``).
 
     Raises
     ------
@@ -236,7 +240,7 @@ def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *
     rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
     clock = clock or Clock()
     with clock.stage("load"):
-        mesh, body = choose_body(load_mesh(mesh_or_path))
+        mesh, body = choose_body(load_mesh(mesh_or_path, **dict(load or {})))
     with clock.stage("frame"):
         frame, size, unit = normalised(mesh)
     with clock.stage("segment"):
