@@ -26,6 +26,8 @@ def _harness_pair(text: str) -> tuple[str, Any]:
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the ``bench`` subcommand to the ``handlegrasp`` parser."""
+    from handlegrasp.cli import int_at_least, non_negative_float, positive_float
+
     from .corpora import corpus_names
     from .executors import EXECUTORS
     from .planners import planner_names
@@ -40,33 +42,34 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    "repeatable (default: synthetic and ycb)")
     p.add_argument("--planner", action="append", metavar="NAME",
                    help=f"a planner ({', '.join(planner_names())}); repeatable (default: all)")
-    p.add_argument("--trials", type=int, default=3, help="trials per object and planner (3)")
-    p.add_argument("--limit", type=int, help="at most N objects per corpus")
+    p.add_argument("--trials", type=int_at_least(1), default=3,
+                   help="trials per object and planner (3)")
+    p.add_argument("--limit", type=int_at_least(1), help="at most N objects per corpus")
     p.add_argument("--object", action="append", metavar="PATTERN",
                    help="only objects whose corpus/name matches (shell pattern, repeatable)")
-    p.add_argument("--seed", type=int, default=0, help="base seed of every trial (0)")
+    p.add_argument("--seed", type=int_at_least(0), default=0, help="base seed of every trial (0)")
     p.add_argument("--out", default="results/bench", metavar="DIR",
                    help="output folder (results/bench)")
     p.add_argument("--executor", choices=EXECUTORS, default="local",
                    help="local: a process pool over every core; ray: Ray tasks")
     p.add_argument("--address", metavar="ADDR",
                    help="with --executor ray: the cluster to join ('auto' or host:port)")
-    p.add_argument("--workers", type=int, metavar="N",
+    p.add_argument("--workers", type=int_at_least(1), metavar="N",
                    help="worker processes (default: every core; 1 runs in this process)")
-    p.add_argument("--fingers", type=int, default=4, help="contacts per grasp (4)")
-    p.add_argument("--mu", type=float, default=0.5, help="friction coefficient (0.5)")
-    p.add_argument("--sets", type=int, default=200,
+    p.add_argument("--fingers", type=int_at_least(4), default=4, help="contacts per grasp (4)")
+    p.add_argument("--mu", type=positive_float, default=0.5, help="friction coefficient (0.5)")
+    p.add_argument("--sets", type=int_at_least(1), default=200,
                    help="sampling budget of every planner, in contact sets (200)")
-    p.add_argument("--timeout", type=float, default=600.0,
+    p.add_argument("--timeout", type=positive_float, default=600.0,
                    help="seconds a trial may take before it is recorded as timed out (600)")
-    p.add_argument("--perturbation", type=float, default=0.002,
+    p.add_argument("--perturbation", type=non_negative_float, default=0.002,
                    help="std (m) per axis of the rigid misplacement of the hand (0.002; plus a "
                    "2-degree rotation)")
     p.add_argument("--harness", action="append", type=_harness_pair, metavar="FIELD=VALUE",
                    help="override a TrialConfig field, e.g. --harness shake_frequency=3 "
                    "(the bench's own defaults: coacd_timeout=120 coacd_attempts=1)")
     p.add_argument("--no-replays", action="store_true", help="do not write .rrd replays")
-    p.add_argument("--gallery", type=int, default=6, metavar="N",
+    p.add_argument("--gallery", type=int_at_least(0), default=6, metavar="N",
                    help="trials rendered to the PNG snapshot gallery (6; 0: none)")
     p.add_argument("--retry-errors", action="store_true",
                    help="re-run trials recorded as crashed or timed out")

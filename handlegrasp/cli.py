@@ -21,7 +21,8 @@ import numpy as np
 
 from handlegrasp.errors import HandleGraspError
 
-__all__ = ["main", "build_parser"]
+__all__ = ["main", "build_parser", "int_at_least", "finite_float", "positive_float",
+           "non_negative_float"]
 
 Handler = Callable[[argparse.Namespace], int]
 
@@ -61,7 +62,7 @@ class _VersionAction(argparse.Action):
         parser.exit(0)
 
 
-def _int_at_least(low: int) -> Callable[[str], int]:
+def int_at_least(low: int) -> Callable[[str], int]:
     """An argparse ``type=`` for integers >= ``low``; argparse names the option in the error."""
 
     def parse(text: str) -> int:
@@ -77,7 +78,7 @@ def _int_at_least(low: int) -> Callable[[str], int]:
     return parse
 
 
-def _finite_float(text: str) -> float:
+def finite_float(text: str) -> float:
     """An argparse ``type=`` for finite numbers."""
     try:
         value = float(text)
@@ -88,7 +89,15 @@ def _finite_float(text: str) -> float:
     return value
 
 
-def _positive_float(text: str) -> float:
+def non_negative_float(text: str) -> float:
+    """An argparse ``type=`` for finite numbers >= 0."""
+    value = finite_float(text)
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"expected a finite number >= 0, got {text!r}")
+    return value
+
+
+def positive_float(text: str) -> float:
     """An argparse ``type=`` for finite numbers > 0."""
     try:
         value = float(text)
@@ -122,12 +131,25 @@ def _mesh_arg(args: argparse.Namespace) -> str:
     return str(args.mesh)
 
 
+def _add_load_limits(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--max-faces", type=int_at_least(1), metavar="N",
+                        help="refuse meshes with more faces (default: load_mesh's, 2,000,000)")
+    parser.add_argument("--max-file-size", type=int_at_least(1), metavar="BYTES",
+                        help="refuse larger files before reading them (default: load_mesh's, "
+                             "1 GiB)")
+
+
+def _load_limits(args: argparse.Namespace) -> dict[str, int]:
+    """``load_mesh`` keyword arguments for the limits given on the command line."""
+    limits = {"max_faces": args.max_faces, "max_bytes": args.max_file_size}
+    return {k: v for k, v in limits.items() if v is not None}
+
+
 def _cmd_info(args: argparse.Namespace) -> int:
     from handlegrasp.frame import ObjectFrame
     from handlegrasp.mesh import load_mesh
 
-    limits = {"max_faces": args.max_faces, "max_bytes": args.max_file_size}
-    mesh = load_mesh(_mesh_arg(args), **{k: v for k, v in limits.items() if v is not None})
+    mesh = load_mesh(_mesh_arg(args), **_load_limits(args))
     frame = ObjectFrame.from_mesh(mesh)
     facts = {
         "path": mesh.metadata.get("source"),
@@ -164,11 +186,8 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
     from handlegrasp.pipeline import plan_grasp
 
     gravity = None if args.gravity is None else [float(v) for v in args.gravity]
-    opts = {}
+    opts: dict[str, object] = {"load": _load_limits(args)}
     if args.fingertip_radius is not None:
-        if not (np.isfinite(args.fingertip_radius) and args.fingertip_radius > 0):
-            raise HandleGraspError(f"--fingertip-radius must be a finite length > 0 in the "
-                                   f"mesh's units, got {args.fingertip_radius!r}")
         opts["fingertip_radius"] = float(args.fingertip_radius)
     plan = plan_grasp(_mesh_arg(args), fingers=args.fingers, mu=args.mu, seed=args.seed,
                       gravity=gravity, **opts)
@@ -218,6 +237,9 @@ def _cmd_replay(args: argparse.Namespace) -> int:
     target = Path(args.target)
     if not target.exists():
         raise HandleGraspError(f"{target}: no such file or directory")
+    if args.open is not None and not target.is_dir():
+        raise HandleGraspError(f"--open K picks a replay of a results folder; {target} is a "
+                               f"file: give the folder, or the .rrd file without --open")
     if target.is_dir():
         from benchmarks.report import list_replays
 
@@ -248,28 +270,25 @@ def build_parser() -> argparse.ArgumentParser:
     info = sub.add_parser("info", help="print a mesh's facts and object frame")
     _add_mesh_source(info)
     info.add_argument("--json", action="store_true", help="print JSON instead of text")
-    info.add_argument("--max-faces", type=_int_at_least(1), metavar="N",
-                      help="refuse meshes with more faces (default: load_mesh's, 2,000,000)")
-    info.add_argument("--max-file-size", type=_int_at_least(1), metavar="BYTES",
-                      help="refuse larger files before reading them (default: load_mesh's, "
-                           "1 GiB)")
+    _add_load_limits(info)
     info.set_defaults(handler=_cmd_info)
 
     grasp = sub.add_parser("grasp", help="plan a force-closure grasp on the object's handle")
     _add_mesh_source(grasp)
-    grasp.add_argument("--fingers", type=_int_at_least(4), default=4,
+    grasp.add_argument("--fingers", type=int_at_least(4), default=4,
                        help="number of contacts, >= 4 (default 4)")
-    grasp.add_argument("--mu", type=_positive_float, default=0.5,
+    grasp.add_argument("--mu", type=positive_float, default=0.5,
                        help="friction coefficient (default 0.5)")
-    grasp.add_argument("--seed", type=_int_at_least(0), default=0, help="random seed (default 0)")
-    grasp.add_argument("--gravity", type=_finite_float, nargs=3, metavar=("GX", "GY", "GZ"),
+    grasp.add_argument("--seed", type=int_at_least(0), default=0, help="random seed (default 0)")
+    grasp.add_argument("--gravity", type=finite_float, nargs=3, metavar=("GX", "GY", "GZ"),
                        help="gravity direction in the mesh's coordinates")
-    grasp.add_argument("--fingertip-radius", type=float, metavar="R",
+    grasp.add_argument("--fingertip-radius", type=positive_float, metavar="R",
                        help="fingertip radius in the mesh's units, > 0 (default: the harness's "
                             "rule, 8%% of the largest extent clipped to 4-12 mm, the mesh taken "
                             "to be in metres)")
     grasp.add_argument("--json", metavar="OUT", help="write the plan as JSON to OUT ('-' = stdout)")
     grasp.add_argument("--rrd", metavar="FILE", help="write a rerun recording of the plan")
+    _add_load_limits(grasp)
     grasp.set_defaults(handler=_cmd_grasp)
 
     train = sub.add_parser("train",
@@ -277,7 +296,7 @@ def build_parser() -> argparse.ArgumentParser:
     train.add_argument("--out", metavar="WEIGHTS",
                        help="where to write the weights (default handlenet.npz here; seed 0 "
                             "reproduces the shipped handlegrasp/handle/weights.npz)")
-    train.add_argument("--seed", type=_int_at_least(0), default=0, help="network seed (default 0)")
+    train.add_argument("--seed", type=int_at_least(0), default=0, help="network seed (default 0)")
     train.set_defaults(handler=_cmd_train)
 
     replay = sub.add_parser("replay", help="open a trial's rerun recording, or list a run's")

@@ -181,11 +181,25 @@ def test_binary_stl_whose_header_count_disagrees_with_its_size(tmp_path: Path) -
            "but the file has 684 bytes" in message
 
 
-def test_header_face_count_over_max_faces_names_the_option(tmp_path: Path) -> None:
+@pytest.mark.parametrize("command", ["info", "grasp"])
+def test_header_face_count_over_max_faces_names_the_option(tmp_path: Path, command: str) -> None:
     path = tmp_path / "box.stl"
     trimesh.creation.box().export(path)
-    message = _one_error_line(_run("info", str(path), "--max-faces", "5"))
+    message = _one_error_line(_run(command, str(path), "--max-faces", "5"))
     assert "header says 12 faces, more than the limit of 5" in message and "--max-faces" in message
+
+
+def test_grasp_refuses_a_file_over_max_file_size(tmp_path: Path) -> None:
+    path = tmp_path / "box.stl"
+    trimesh.creation.box().export(path)
+    message = _one_error_line(_run("grasp", str(path), "--max-file-size", "100"))
+    assert "--max-file-size" in message and "100" in message
+
+
+def test_replay_of_a_file_refuses_open(tmp_path: Path) -> None:
+    path = _replays(tmp_path, 1)[0]
+    message = _one_error_line(_run("replay", str(path), "--open", "0"))
+    assert message.startswith("--open K picks a replay of a results folder;")
 
 
 def test_closed_stdout_before_any_output_exits_quietly(tmp_path: Path) -> None:
@@ -227,6 +241,18 @@ NUMERIC = [
     (("info", "--bundled", "mug", "--max-faces", "0"), "argument --max-faces: "),
     (("info", "--bundled", "mug", "--max-file-size", "-5"), "argument --max-file-size: "),
     (("replay", ".", "--open", "one"), "argument --open: "),
+    (("grasp", "--bundled", "mug", "--fingertip-radius", "0"), "argument --fingertip-radius: "),
+    (("grasp", "--bundled", "mug", "--max-faces", "0"), "argument --max-faces: "),
+    (("bench", "--trials", "-1"), "argument --trials: "),
+    (("bench", "--limit", "0"), "argument --limit: "),
+    (("bench", "--seed", "-3"), "argument --seed: "),
+    (("bench", "--workers", "0"), "argument --workers: "),
+    (("bench", "--fingers", "3"), "argument --fingers: "),
+    (("bench", "--mu", "-0.5"), "argument --mu: "),
+    (("bench", "--sets", "0"), "argument --sets: "),
+    (("bench", "--timeout", "0"), "argument --timeout: "),
+    (("bench", "--perturbation", "-0.1"), "argument --perturbation: "),
+    (("bench", "--gallery", "-1"), "argument --gallery: "),
 ]
 
 
