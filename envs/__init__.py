@@ -22,8 +22,8 @@ from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:  # pragma: no cover
     from envs.config import Phases, TrialConfig
-    from envs.decompose import Decomposition, cache_dir
-    from envs.env import DecompositionFallbackWarning, GraspEnv
+    from envs.decompose import Decomposition, DecompositionFallbackWarning, cache_dir
+    from envs.env import GraspEnv
     from envs.reach import fingertip_radius, reachable
     from envs.replay import open_replay, snapshot
     from envs.scene import Scene, build_scene, check_grasp
@@ -38,7 +38,7 @@ _WHERE = {
     "TrialConfig": "envs.config",
     "Phases": "envs.config",
     "GraspEnv": "envs.env",
-    "DecompositionFallbackWarning": "envs.env",
+    "DecompositionFallbackWarning": "envs.decompose",
     "Scene": "envs.scene",
     "build_scene": "envs.scene",
     "check_grasp": "envs.scene",

@@ -34,9 +34,10 @@ import numpy as np
 import trimesh
 
 from envs.config import TrialConfig
-from handlegrasp.errors import DecompositionError, InputError
+from handlegrasp.errors import DecompositionError, HandleGraspWarning, InputError
 
-__all__ = ["Decomposition", "decompose", "cache_dir", "simplify", "tool_versions", "TOOLS"]
+__all__ = ["Decomposition", "DecompositionFallbackWarning", "decompose", "cache_dir", "simplify",
+           "tool_versions", "fallback_message", "TOOLS"]
 
 CACHE_VERSION = 3
 # the packages whose versions can change a decomposition; their versions join the cache key
@@ -119,6 +120,24 @@ class Decomposition:
             "key": self.key,
             "prepared": dict(self.prepared),
         }
+
+
+class DecompositionFallbackWarning(HandleGraspWarning, UserWarning):
+    """The scene's object is ONE convex hull of the whole mesh because CoACD failed
+    (``Decomposition.fallback``): every concavity is filled (a mug's handle loop), so the trial
+    does not test the grasp that was planned. Issued when a scene is loaded (so by
+    :func:`envs.run_trial` too) and recorded in ``TrialResult.fallback``; escalate it with
+    ``warnings.simplefilter("error", DecompositionFallbackWarning)``."""
+
+
+def fallback_message(mesh: str, decomposition: Decomposition) -> str:
+    """The text of a :class:`DecompositionFallbackWarning`: which mesh, why (the recorded
+    CoACD errors) and what it means."""
+    why = "; ".join(decomposition.errors) or "no error was recorded"
+    cached = " (read back from the decomposition cache)" if decomposition.cached else ""
+    return (f"CoACD failed on {mesh}{cached}, so ONE convex hull of the whole mesh stands in "
+            f"for the object: its concavities (a handle's loop) are filled and the trial does "
+            f"not test the planned grasp. CoACD errors: {why}")
 
 
 def cache_dir(config: TrialConfig | None = None) -> Path:

@@ -39,34 +39,15 @@ import numpy as np
 from dm_env import specs
 
 from envs.config import GRAVITY, TrialConfig
-from envs.decompose import Decomposition
+from envs.decompose import Decomposition, DecompositionFallbackWarning, fallback_message
 from envs.scene import Scene, build_scene, check_grasp, load_object
-from handlegrasp.errors import DecompositionError, HandleGraspWarning, TrialError
+from handlegrasp.errors import DecompositionError, TrialError
 
-__all__ = ["GraspEnv", "UNSTABLE_WARNINGS", "HAND_REACH", "DecompositionFallbackWarning",
-           "fallback_message"]
+__all__ = ["GraspEnv", "UNSTABLE_WARNINGS", "HAND_REACH"]
 
 HAND_REACH = 1.0  # m: the hand target stays within this of its start along each axis
 
 _ENVS_DIR = str(Path(__file__).resolve().parent)
-
-
-class DecompositionFallbackWarning(HandleGraspWarning, UserWarning):
-    """The scene's object is ONE convex hull of the whole mesh because CoACD failed
-    (``Decomposition.fallback``): every concavity is filled (a mug's handle loop), so the trial
-    does not test the grasp that was planned. Issued when a scene is loaded (so by
-    :func:`envs.run_trial` too) and recorded in ``TrialResult.fallback``; escalate it with
-    ``warnings.simplefilter("error", DecompositionFallbackWarning)``."""
-
-
-def fallback_message(mesh: str, decomposition: Decomposition) -> str:
-    """The text of a :class:`DecompositionFallbackWarning`: which mesh, why (the recorded
-    CoACD errors) and what it means."""
-    why = "; ".join(decomposition.errors) or "no error was recorded"
-    cached = " (read back from the decomposition cache)" if decomposition.cached else ""
-    return (f"CoACD failed on {mesh}{cached}, so ONE convex hull of the whole mesh stands in "
-            f"for the object: its concavities (a handle's loop) are filled and the trial does "
-            f"not test the planned grasp. CoACD errors: {why}")
 
 
 def _mesh_label(mesh_or_path: Any, mesh: Any) -> str:

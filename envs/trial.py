@@ -53,7 +53,7 @@ class TrialResult:
     fallback : bool
         True when CoACD failed and ONE convex hull of the whole mesh stood in for the object
         (its concavities filled: the trial did not test the planned grasp). Such a trial also
-        warns :class:`~envs.env.DecompositionFallbackWarning`.
+        warns :class:`~envs.decompose.DecompositionFallbackWarning`.
     decomposition : dict
         :meth:`envs.decompose.Decomposition.info` of the simulated hulls (``method``,
         ``errors``...), the CoACD ``threshold`` used and, when a finer decomposition was asked
