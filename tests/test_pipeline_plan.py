@@ -108,10 +108,11 @@ def test_vertex_noise_never_changes_the_handle(mug, mug_plan, seed: int) -> None
 def test_a_float32_round_trip_never_changes_the_handle(mug, mug_plan, seed: int) -> None:
     # Posed first, so the rounding is float32's at the pose's coordinates (up to 1e-4 of the
     # size for a small object far from the origin), not at the mug's own.
-    moved = _moved(mug.mesh, seed)[0]
+    moved, _, _, scale = _moved(mug.mesh, seed)
     rounded = moved.vertices.astype(np.float32).astype(np.float64)
     assert not np.array_equal(rounded, moved.vertices)
-    plan = plan_grasp(trimesh.Trimesh(rounded, mug.mesh.faces, process=False), seed=0)
+    plan = plan_grasp(trimesh.Trimesh(rounded, mug.mesh.faces, process=False), seed=0,
+                      fingertip_radius=scale * mug_plan.fingertip_radius)  # as the pose test
     assert np.array_equal(_handle_faces(plan), _handle_faces(mug_plan))
 
 
