@@ -21,8 +21,8 @@ import numpy as np
 
 from handlegrasp.errors import HandleGraspError
 
-__all__ = ["main", "build_parser", "int_at_least", "finite_float", "positive_float",
-           "non_negative_float"]
+__all__ = ["main", "build_parser", "int_at_least", "float_bounded", "finite_float",
+           "positive_float", "non_negative_float"]
 
 Handler = Callable[[argparse.Namespace], int]
 
@@ -78,34 +78,27 @@ def int_at_least(low: int) -> Callable[[str], int]:
     return parse
 
 
-def finite_float(text: str) -> float:
-    """An argparse ``type=`` for finite numbers."""
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
-    return value
+def float_bounded(low: float | None = None, *, strict: bool = False) -> Callable[[str], float]:
+    """An argparse ``type=`` for finite numbers, ``>= low`` (``> low`` when ``strict``) where
+    ``low`` is given; argparse names the option in the error."""
+    bound = "" if low is None else f" {'>' if strict else '>='} {low:g}"
+
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            value = math.nan
+        if not math.isfinite(value) or (
+                low is not None and (value <= low if strict else value < low)):
+            raise argparse.ArgumentTypeError(f"expected a finite number{bound}, got {text!r}")
+        return value
+
+    return parse
 
 
-def non_negative_float(text: str) -> float:
-    """An argparse ``type=`` for finite numbers >= 0."""
-    value = finite_float(text)
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"expected a finite number >= 0, got {text!r}")
-    return value
-
-
-def positive_float(text: str) -> float:
-    """An argparse ``type=`` for finite numbers > 0."""
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number > 0, got {text!r}") from None
-    if not (math.isfinite(value) and value > 0):
-        raise argparse.ArgumentTypeError(f"expected a finite number > 0, got {text!r}")
-    return value
+finite_float = float_bounded()
+non_negative_float = float_bounded(0.0)
+positive_float = float_bounded(0.0, strict=True)
 
 
 def _add_mesh_source(parser: argparse.ArgumentParser) -> None:
