@@ -1,11 +1,14 @@
 """Handle-choice benchmark: HandleNet on the synthetic set, on fitted and segmented parts, on
-novel objects, on YCB scans; plan_grasp time on a 20k-face mesh; training time.
+novel objects, on YCB scans; real objects (Princeton cups, YCB handle objects: are all contacts
+on the handle?) and the stability of the choice under perturbations; plan_grasp time on a
+20k-face mesh; training time.
 
 Each accuracy row is the share of objects whose chosen part is the labelled one; a segment
 counts as the labelled part when most of its area lies on it. "net" is HandleNet alone, "net +
 rule" adds the thin-part rule (the default of ``choose_handle`` and ``plan_grasp``).
 
-    python -m benchmarks.handle [--every N] [--per-object N] [--no-train] [--out results/handle.md]
+    python -m benchmarks.handle [--every N] [--per-object N] [--no-train] [--no-seeds]
+        [--no-real] [--no-stability] [--stability-seeds N] [--out results/handle.md]
 """
 
 from __future__ import annotations
@@ -18,6 +21,16 @@ from pathlib import Path
 
 import numpy as np
 
+from benchmarks.handle_real import METHODS, real_section
+from benchmarks.handle_stability import (
+    SAME_JACCARD,
+    TARGET,
+    overall,
+    stability,
+    stability_table,
+    synthetic_objects,
+)
+from benchmarks.handle_stability import __doc__ as STABILITY_DOC
 from benchmarks.handle_ycb import plan_times, ycb_rows, ycb_table
 from benchmarks.publish import publish
 from handlegrasp.handle import choose_handle, find_handle, load_weights, weights_meta
@@ -138,6 +151,27 @@ def table(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
+def real_parts(args: argparse.Namespace) -> list[str]:
+    """The real-object rows and the stability table (methods side by side as columns)."""
+    if args.no_real:
+        return []
+    plans: dict = {}
+    text, objects = real_section(METHODS, seed=0, plans=plans)
+    out = [text]
+    if args.no_stability:
+        return out
+    objects = objects + synthetic_objects(args.stability_synthetic)
+    result = stability(objects, METHODS, seeds=args.stability_seeds, base=plans)
+    doc = " ".join(STABILITY_DOC.split("\n\n")[0].split())
+    out += ["## Stability of the handle choice", "", doc, "",
+            f"Same part: Jaccard >= {SAME_JACCARD}; target >= {100 * TARGET:.0f}% overall. "
+            f"Objects: {len(objects)} ({', '.join(o.name for o in objects)}).", "",
+            stability_table(result, objects), ""]
+    out += [f"{m}: {100 * v:.1f}% overall, target {'met' if v >= TARGET else 'NOT met'}."
+            for m, v in overall(result).items()] + [""]
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--every", type=int, default=2,
@@ -146,6 +180,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--weights", default=None, help="weights file (default: shipped)")
     parser.add_argument("--no-train", action="store_true", help="skip the training-time row")
     parser.add_argument("--no-seeds", action="store_true", help="skip the other-seed rows")
+    parser.add_argument("--no-real", action="store_true",
+                        help="skip the Princeton cup / YCB handle rows and the stability table")
+    parser.add_argument("--no-stability", action="store_true", help="skip the stability table")
+    parser.add_argument("--stability-seeds", type=int, default=9,
+                        help="stability: seeds 1..N against seed 0")
+    parser.add_argument("--stability-synthetic", type=int, default=3,
+                        help="stability: this many synthetic objects besides the real ones")
     parser.add_argument("--out", default="results/handle.md")
     args = parser.parse_args(argv)
     start = time.perf_counter()
@@ -162,7 +203,8 @@ def main(argv: list[str] | None = None) -> int:
         f"synthetic rows use every {args.every}-th test object; novel objects: {args.per_object} "
         "random poses (rotation, translation, scale 0.5-2) of each kind. Misses: kind count.", "",
         table(rows), "", "## YCB scans (segmented + fitted, through find_handle)", "",
-        ycb_table(ycb), "", "## plan_grasp time (one process, CoACD not used)", "", times, "",
+        ycb_table(ycb), "", *real_parts(args),
+        "## plan_grasp time (one process, CoACD not used)", "", times, "",
     ]
     if not args.no_train:
         t = train_row()
