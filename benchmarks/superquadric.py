@@ -14,7 +14,10 @@ Rows for the default fit (radial residual, soft-L1 loss) and the paper's Solina 
 least squares as in Solina & Bajcsy and with the same soft-L1 loss, so that the effect of the
 residual is seen apart from that of the loss.
 
-    python -m benchmarks.superquadric [--n N] [--seed S] [--out results/superquadric.md]
+A last row fits the parts of real objects as the pipeline segments them (Princeton cups, YCB
+handle objects; :mod:`benchmarks.superquadric_real`; skipped where the data is absent).
+
+    python -m benchmarks.superquadric [--n N] [--seed S] [--no-real] [--out results/superquadric.md]
 """
 
 from __future__ import annotations
@@ -153,6 +156,7 @@ def main(argv: list[str] | None = None) -> str:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--out", type=Path, default=Path("results/superquadric.md"))
     ap.add_argument("--default-only", action="store_true", help="skip the Solina rows")
+    ap.add_argument("--no-real", action="store_true", help="skip the real-parts row")
     args = ap.parse_args(argv)
 
     rng = np.random.default_rng(args.seed)
@@ -210,6 +214,10 @@ def main(argv: list[str] | None = None) -> str:
         f"Default fit configuration: `{asdict(FitConfig())}`",
         "",
     ]
+    if not args.no_real:
+        from benchmarks.superquadric_real import real_parts_row
+
+        lines += real_parts_row(args.seed)
     text = "\n".join(lines)
     publish(text, args.out)
     return text
