@@ -78,11 +78,21 @@ def ycb_objects() -> tuple[list[RealObject], str | None]:
     return out, None
 
 
-def cup_objects(root: Path | None = None) -> tuple[list[RealObject], str | None]:
-    """The 13 Princeton cups of ``handles.json``, or [] and why not."""
+def on_faces(mesh: trimesh.Trimesh, faces: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
+    """A test of points: is the nearest face of ``mesh`` (``closest_point``) in ``faces``
+    ((F,) bool)?"""
+    from handlegrasp.geometry import closest_point
+
+    def test(points: np.ndarray) -> np.ndarray:
+        return faces[closest_point(mesh, np.asarray(points, dtype=float).reshape(-1, 3))[2]]
+    return test
+
+
+def cup_objects(root: Path | None = None,
+                limit: int | None = None) -> tuple[list[RealObject], str | None]:
+    """The (first ``limit``) Princeton cups of ``handles.json``, or [] and why not."""
     from scipy.spatial import cKDTree
 
-    from handlegrasp.geometry import closest_point
     from handlegrasp.mesh import load_mesh
 
     root = psb_seg_dir() if root is None else Path(root)
@@ -90,7 +100,7 @@ def cup_objects(root: Path | None = None) -> tuple[list[RealObject], str | None]
     if not labels.is_file():
         return [], f"skipped: data not found ({labels})"
     out = []
-    for key, entry in json.loads(labels.read_text()).items():
+    for key, entry in list(json.loads(labels.read_text()).items())[:limit]:
         path = root / "off" / f"{key}.off"
         prepared = simplify(load_mesh(path))
         mesh, factor = rescale(prepared, realistic_size("cup"))
@@ -101,13 +111,8 @@ def cup_objects(root: Path | None = None) -> tuple[list[RealObject], str | None]
         handle = np.zeros(len(original.faces), dtype=bool)
         handle[np.asarray(entry["handle_faces"], dtype=np.int64)] = True
         _, nearest = cKDTree(original.triangles_center).query(mesh.triangles_center)
-
-        def contacts_on(points: np.ndarray, m: trimesh.Trimesh = original,
-                        h: np.ndarray = handle) -> np.ndarray:
-            return h[closest_point(m, np.asarray(points, dtype=float))[2]]
-
-        out.append(RealObject(f"cup {key}", "psb cups", mesh, handle[nearest], contacts_on,
-                              "the handle loop"))
+        out.append(RealObject(f"cup {key}", "psb cups", mesh, handle[nearest],
+                              on_faces(original, handle), "the handle loop"))
     return out, None
 
 

@@ -19,7 +19,7 @@ from collections.abc import Callable
 import numpy as np
 import trimesh
 
-from benchmarks.handle_real import Method, RealObject
+from benchmarks.handle_real import Method, RealObject, on_faces
 
 __all__ = ["SAME_JACCARD", "TARGET", "perturbations", "jaccard", "stability", "stability_table",
            "synthetic_objects", "overall"]
@@ -101,13 +101,11 @@ def _plan(method: Method, mesh: trimesh.Trimesh, seed: int, **opts: object) -> o
 def synthetic_objects(count: int = 3) -> list[RealObject]:
     """The first ``count`` synthetic test objects (one template each), true handles known."""
     from benchmarks.corpora.synthetic import SyntheticCorpus
-    from handlegrasp.geometry import closest_point
 
     out = []
     for b in SyntheticCorpus().objects(limit=count):
         mesh, on = b.mesh(), b.face_labels == b.handle_label
-        out.append(RealObject(b.name, "synthetic", mesh, on,
-                              lambda p, m=mesh, h=on: h[closest_point(m, p)[2]], "true handle"))
+        out.append(RealObject(b.name, "synthetic", mesh, on, on_faces(mesh, on), "true handle"))
     return out
 
 
