@@ -162,7 +162,7 @@ def real_parts(args: argparse.Namespace) -> list[str]:
         return out
     objects = objects + synthetic_objects(args.stability_synthetic)
     result = stability(objects, METHODS, seeds=args.stability_seeds, base=plans)
-    doc = " ".join(STABILITY_DOC.split("\n\n")[0].split())
+    doc = " ".join(STABILITY_DOC.split("\n\n")[1].split())  # the definitions paragraph
     out += ["## Stability of the handle choice", "", doc, "",
             f"Same part: Jaccard >= {SAME_JACCARD}; target >= {100 * TARGET:.0f}% overall. "
             f"Objects: {len(objects)} ({', '.join(o.name for o in objects)}).", "",
