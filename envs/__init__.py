@@ -1,5 +1,5 @@
 """MuJoCo harness for handlegrasp: a CoACD scene, a free-floating n-fingertip hand, and the
-lift-and-shake trial that proves a grasp in physics (DESIGN §4).
+lift-and-shake trial that proves a grasp in physics (docs/ARCHITECTURE.md, "Trial protocol").
 
 ``import envs`` is cheap: every public name is imported from its module on first use (MuJoCo,
 dm_control and rerun are loaded only when a scene, an environment or a replay is made).
@@ -79,8 +79,8 @@ __all__ = [
 ]
 
 
-_SUBMODULES = ("config", "decompose", "env", "examples", "geometry", "hand", "reach", "replay",
-               "scene", "trial")
+_SUBMODULES = ("config", "decompose", "env", "examples", "hand", "reach", "replay", "scene",
+               "trial")
 
 
 def __getattr__(name: str) -> Any:

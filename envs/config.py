@@ -1,4 +1,5 @@
-"""Every number of the physics trial in one frozen dataclass (DESIGN §4).
+"""Every number of the physics trial in one frozen dataclass (the protocol: docs/ARCHITECTURE.md,
+"Trial protocol").
 
 A :class:`TrialConfig` is recorded in every benchmark result (``TrialConfig.to_dict``), so a
 success rate can always be traced to the settings that produced it. Lengths are metres after
@@ -58,7 +59,7 @@ class Phases:
 
 @dataclass(frozen=True)
 class TrialConfig:
-    """Settings of a lift-and-shake trial. Defaults follow DESIGN §4 and issue 7."""
+    """Settings of a lift-and-shake trial (the defaults: docs/ARCHITECTURE.md, "Trial protocol")."""
 
     # --- simulation -------------------------------------------------------------------------
     timestep: float = 0.002

@@ -17,10 +17,11 @@ Episodes follow ``dm_env``'s contract: :meth:`GraspEnv.reset` returns a FIRST ti
 environment (or after :meth:`GraspEnv.load`), and the ``step`` after a LAST timestep, start a new
 episode instead: they ignore the action and return what :meth:`GraspEnv.reset` would.
 
-Gravity follows the trial's timeline: off until ``config.phases.gravity_on``, then on, as in
-DESIGN §4. Until then the object is also welded in place (``config.hold_object``, a fixture such
-as a table would give), so the fingers settle on it instead of kicking a light object away; the
-weld is released when gravity comes on, and from then only the fingers hold it. An episode ends
+Gravity follows the trial's timeline (docs/ARCHITECTURE.md, "Trial protocol"): off until
+``config.phases.gravity_on``, then on. Until then the object is also welded in place
+(``config.hold_object``, a fixture such as a table would give), so the fingers settle on it
+instead of kicking a light object away; the weld is released when gravity comes on, and from then
+only the fingers hold it. An episode ends
 at ``config.duration`` or when MuJoCo reports an instability (then with discount 0). The reward
 is 1 while at least two fingertips touch the object, else 0.
 """

@@ -5,7 +5,7 @@ normal, ``-normal``) and is driven by a force-limited position actuator with dam
 the full travel makes the finger close until it meets the object and then press with the force
 limit. The base is a free body with gravity compensation that the scene welds softly to a mocap
 target (a base that *is* a mocap body has no velocity in the contact solver and lets the object
-slip, DESIGN §4).
+slip; docs/ARCHITECTURE.md, "Trial protocol").
 """
 
 from __future__ import annotations

@@ -1,4 +1,5 @@
-"""Shared fixtures. Tolerances used by several test files live in tests/tolerances.py."""
+"""Shared fixtures and environment. Tolerances are named constants at the top of each test
+file, with their reason (no tolerance is shared between files)."""
 
 from __future__ import annotations
 

@@ -1,9 +1,12 @@
-"""The public surface: `from handlegrasp import *` works and every listed name exists."""
+"""The public surface: `from handlegrasp import *` works and every listed name exists, in
+`handlegrasp` and in the lazy `envs` package."""
 
 from __future__ import annotations
 
 import subprocess
 import sys
+
+import pytest
 
 import handlegrasp
 
@@ -32,3 +35,22 @@ def test_errors_form_one_family() -> None:
             assert not issubclass(obj, errors.HandleGraspError), name  # not caught as an error
         elif isinstance(obj, type):
             assert issubclass(obj, errors.HandleGraspError), name
+
+
+def test_envs_submodules_exist_and_unknown_names_are_attribute_errors() -> None:
+    import importlib
+
+    import envs
+
+    for name in envs._SUBMODULES:  # noqa: SLF001 (the lazy table itself is under test)
+        assert importlib.import_module(f"envs.{name}") is getattr(envs, name)
+    assert not hasattr(envs, "geometry")  # a removed submodule, still listed once
+    with pytest.raises(AttributeError, match="no attribute 'geometry'"):
+        envs.geometry  # noqa: B018
+
+
+def test_envs_public_names_resolve() -> None:
+    import envs
+
+    missing = [name for name in envs.__all__ if not hasattr(envs, name)]
+    assert not missing

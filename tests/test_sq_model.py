@@ -32,7 +32,8 @@ DEFORMED = Superquadric.from_parts(
 
 
 def _design_forward(sq: Superquadric, q: np.ndarray) -> np.ndarray:
-    """DESIGN.md §3 written out literally (with 1/k), as the reference for to_world."""
+    """docs/ARCHITECTURE.md, "Superquadric parameters", written out literally (with 1/k), as
+    the reference for to_world."""
     a1, a2, a3, e1, e2, kx, ky, k, alpha, phi, theta, psi, px, py, pz = sq.params
     x = (kx * q[:, 2] / a3 + 1) * q[:, 0]
     y = (ky * q[:, 2] / a3 + 1) * q[:, 1]

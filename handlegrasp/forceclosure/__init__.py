@@ -1,12 +1,12 @@
 """n-finger force-closure: the paper's sufficient test, exact baselines, quality, synthesis.
 
-Contract (``DESIGN.md`` section 3): normals point OUT of the object; a contact force pushes
-along ``-normal`` inside the Coulomb cone of half-angle ``atan(mu)``, replaced by an inscribed
-pyramid of ``edges`` sides (conservative). Wrenches are ``(f, (p - c) x f / L)``: moments about
-``c`` (``center``, default the mean of the contacts; the pipeline passes the object's centroid)
-divided by the characteristic length ``L`` (``scale``, default the grasp radius
-``max |p_i - c|``), so nothing depends on the mesh's units. Force-closure does not depend on
-``c`` or ``L``; the epsilon quality does, which is why both are keyword arguments.
+Contract (docs/ARCHITECTURE.md, "Units and frames"): normals point OUT of the object; a contact
+force pushes along ``-normal`` inside the Coulomb cone of half-angle ``atan(mu)``, replaced by
+an inscribed pyramid of ``edges`` sides (conservative). Wrenches are ``(f, (p - c) x f / L)``:
+moments about ``c`` (``center``, default the mean of the contacts; the pipeline passes the
+object's centroid) divided by the characteristic length ``L`` (``scale``, default the grasp
+radius ``max |p_i - c|``), so nothing depends on the mesh's units. Force-closure does not depend
+on ``c`` or ``L``; the epsilon quality does, which is why both are keyword arguments.
 
 Public API::
 

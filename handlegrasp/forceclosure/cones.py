@@ -1,10 +1,11 @@
 """Friction cones: validation of contact input and the edges of an inscribed polyhedral cone.
 
-Conventions (``DESIGN.md`` section 3): normals point OUT of the object, a contact force pushes
-along ``-normal`` and lies inside the Coulomb cone of half-angle ``atan(mu)``. The cone is
-replaced by an inscribed pyramid of ``edges`` sides whose edges lie ON the Coulomb cone, so every
-force the pyramid allows is also allowed by the true cone: a grasp that is force-closure with the
-pyramid is force-closure with the true cone (the linearisation is conservative).
+Conventions (docs/ARCHITECTURE.md, "Units and frames"): normals point OUT of the object, a
+contact force pushes along ``-normal`` and lies inside the Coulomb cone of half-angle
+``atan(mu)``. The cone is replaced by an inscribed pyramid of ``edges`` sides whose edges lie ON
+the Coulomb cone, so every force the pyramid allows is also allowed by the true cone: a grasp
+that is force-closure with the pyramid is force-closure with the true cone (the linearisation is
+conservative).
 """
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """Contact candidates on a part of a mesh: area-weighted samples, fingertip reach, spread seeds.
 
-Helpers of :mod:`.synthesis`. Normals are the faces' outward normals (``DESIGN.md`` section 3);
-``load_mesh`` orients the faces of a closed mesh outward.
+Helpers of :mod:`.synthesis`. Normals are the faces' outward normals (docs/ARCHITECTURE.md,
+"Units and frames"); ``load_mesh`` orients the faces of a closed mesh outward.
 """
 
 from __future__ import annotations

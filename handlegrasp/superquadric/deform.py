@@ -1,6 +1,7 @@
 """Tapering and bending along the local z axis, forward and exactly inverted (closed form).
 
-The formulas are those of DESIGN.md §3 (Solina & Bajcsy 1990; Jaklič et al. 2000):
+The formulas are those of docs/ARCHITECTURE.md, "Superquadric parameters" (Solina & Bajcsy
+1990; Jaklič et al. 2000):
 
 * tapering: ``X = (kx*z/a3 + 1)*x``, ``Y = (ky*z/a3 + 1)*y``, ``Z = z``;
 * bending with curvature ``k`` in the plane at angle ``alpha`` from x:

@@ -1,6 +1,6 @@
 """The superquadric value type: 15 parameters, tapering and bending, pose.
 
-Parameter order (DESIGN.md §3; Solina & Bajcsy 1990):
+Parameter order (docs/ARCHITECTURE.md, "Superquadric parameters"; Solina & Bajcsy 1990):
 ``a1, a2, a3, e1, e2, kx, ky, k, alpha, phi, theta, psi, px, py, pz``.
 
 A canonical point ``q`` (on paper eq. 2's superellipsoid) is tapered along z, then bent along

@@ -1,7 +1,8 @@
 """Rotations of the superquadric model: ZYZ Euler angles and small-rotation updates.
 
-The pose convention is pinned in DESIGN.md §3: ``R = Rz(phi) @ Ry(theta) @ Rz(psi)``, and a
-canonical point ``q`` goes to the world as ``R @ q + p``.
+The pose convention is pinned in docs/ARCHITECTURE.md, "Superquadric parameters":
+``R = Rz(phi) @ Ry(theta) @ Rz(psi)``, and a canonical point ``q`` goes to the world as
+``R @ q + p``.
 """
 
 from __future__ import annotations

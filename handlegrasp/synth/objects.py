@@ -59,7 +59,8 @@ class SynthSpec:
     variation : int
         Which variation of that object.
     params : (S, 15) float
-        Superquadric parameters of the parts (DESIGN.md §3 order).
+        Superquadric parameters of the parts (in the order of
+        docs/ARCHITECTURE.md, "Superquadric parameters").
     handle : int
         Index of the part people grasp.
     category : str

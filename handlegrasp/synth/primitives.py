@@ -1,8 +1,9 @@
 """Building blocks for synthetic objects: superquadric parameter vectors placed by geometry.
 
-Every function returns the 15 numbers of DESIGN.md §3 (``a1, a2, a3, e1, e2, kx, ky, k, alpha,
-phi, theta, psi, px, py, pz``), so objects are described by what a designer thinks in (a straight
-part from here to there, a curved handle with this apex) while staying exact superquadrics.
+Every function returns the 15 numbers of docs/ARCHITECTURE.md, "Superquadric parameters"
+(``a1, a2, a3, e1, e2, kx, ky, k, alpha, phi, theta, psi, px, py, pz``), so objects are
+described by what a designer thinks in (a straight part from here to there, a curved handle with
+this apex) while staying exact superquadrics.
 """
 
 from __future__ import annotations
