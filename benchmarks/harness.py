@@ -1,4 +1,4 @@
-"""Cost of one lift-and-shake trial (issue 7): wall and CPU seconds per trial against hull count.
+"""Cost of one lift-and-shake trial: wall and CPU seconds per trial against hull count.
 
 Run: ``.venv/bin/python -m benchmarks.harness [--trials N] [--quick] [--fairness] [--replays]``.
 

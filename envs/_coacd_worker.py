@@ -9,7 +9,7 @@ covers it.
 
 Preparation (what CoACD's time depends on). CoACD on a mesh that is not a closed manifold first
 remeshes it itself (``preprocess_mode="auto"``) into ~100k triangles, after which its search takes
-minutes (the YCB mug: > 200 s). So the mesh is brought to about ``max_faces`` faces *and kept
+minutes (CHANGELOG.md). So the mesh is brought to about ``max_faces`` faces *and kept
 watertight*, and CoACD runs with ``preprocess_mode="off"``:
 
 - ``"manifold3d"``: a closed manifold is simplified by manifold3d (it stays one);

@@ -208,11 +208,10 @@ def simplify(mesh: trimesh.Trimesh, max_faces: int) -> trimesh.Trimesh:
     """A copy of ``mesh`` with at most about ``max_faces`` faces (for callers that need a small
     mesh; :func:`decompose` prepares its own, watertight, in the child process).
 
-    One route, whatever else is installed: vertex clustering on a grid (vectorised; coarser
-    than quadric decimation but deterministic and keeps the parts CoACD needs). It used to try
-    trimesh's quadric decimation first, which needs the optional ``fast-simplification``: the
-    same mesh then simplified differently depending on what happened to be installed. What was
-    done is recorded in ``metadata["simplified"]`` (``method``, ``faces_in``, ``faces``).
+    One route, whatever else is installed, so a mesh simplifies the same way on every machine:
+    vertex clustering on a grid (vectorised; coarser than quadric decimation but deterministic
+    and keeps the parts CoACD needs). What was done is recorded in ``metadata["simplified"]``
+    (``method``, ``faces_in``, ``faces``).
     """
     if len(mesh.faces) <= max_faces:
         return mesh

@@ -2,12 +2,14 @@
 
 Two numpy behaviours dominate the n-th finger search's time unless avoided:
 
-* OpenBLAS starts threads for one big tall-thin product (``(24576, 3) @ (3, 16)`` took 16 ms
-  here against 0.2 ms as a stack of 64-row products), so tall products go through
-  :func:`small_matmul`.
+* OpenBLAS starts threads for one big tall-thin product (``(24576, 3) @ (3, 16)``), which on a
+  busy machine costs far more than the same product as a stack of small ones, so tall products
+  go through :func:`small_matmul`.
 * A reduction over a short middle axis (``x.max(axis=1)`` for ``(k, 6, g)``) runs a short
-  inner loop per element and is ~3x slower than a chain of element-wise maxima over the slices
+  inner loop per element and is slower than a chain of element-wise maxima over the slices
   (:func:`max_mid`).
+
+(The timings behind both are in CHANGELOG.md.)
 """
 
 from __future__ import annotations
@@ -50,7 +52,7 @@ def small_matmul(a: np.ndarray, b: np.ndarray, block: int = 64) -> np.ndarray:
     """``a @ b`` for a tall ``a`` and a small ``b``, as a stack of products of ``block`` rows.
 
     OpenBLAS runs such small products on one thread, while one big product starts threads that
-    on a busy machine cost far more than the product itself (measured 2-80x slower here).
+    on a busy machine cost far more than the product itself (CHANGELOG.md has the timings).
 
     Parameters
     ----------

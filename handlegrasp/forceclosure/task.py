@@ -10,10 +10,10 @@ produced by edge forces whose normal component at each finger is at most 1:
     max t  s.t.  W a_k = t d_k,  sum_e a_k[i, e] <= sqrt(1 + mu^2) for every finger i,  a_k >= 0
 
 one block ``a_k`` per task direction (``W``: the ``(6, n * edges)`` unit edge wrenches, whose
-normal components are ``1 / sqrt(1 + mu^2)``). It is a single linear program (HiGHS), about 3 ms
-for four fingers, eight edges and seven directions. Measured on 352 benchmark trials, this
-reach along the weight and shake directions predicted lift-and-shake success of the handle
-planners' grasps with a ROC AUC of 0.86 against 0.64-0.67 for the total-force hull reach.
+normal components are ``1 / sqrt(1 + mu^2)``). It is a single linear program (HiGHS). Along
+the weight and shake directions it predicts lift-and-shake success of the handle planners'
+grasps better than the total-force hull reach, which is why synthesis scores with it (the
+measurement is in CHANGELOG.md).
 """
 
 from __future__ import annotations

@@ -1,11 +1,11 @@
 """Distances between superquadric surfaces: outward normals and a two-way Chamfer distance.
 
 A superquadric has no closed-form point-to-surface distance. Nearest-neighbour distances
-between two samplings are biased by the sampling density (about 0.27% of the diagonal with
-30,000 samples), which hides errors smaller than that. So the Chamfer distance here measures
-each point's distance to the *tangent plane* at its nearest sample of the other surface
-(point-to-plane), which removes the density bias to second order: two samplings of the same
-surface come out at ~0.003% of the diagonal.
+between two samplings are biased by the sampling density, which hides errors smaller than
+the sample spacing. So the Chamfer distance here measures each point's distance to the
+*tangent plane* at its nearest sample of the other surface (point-to-plane), which removes the
+density bias to second order: two samplings of the same surface come out about a hundred times
+closer than with point-to-point distances (CHANGELOG.md has the measurement).
 """
 
 from __future__ import annotations

@@ -14,14 +14,10 @@ analytic, vectorised Jacobian (:mod:`residual`) and a batched, bounded LM (:mod:
 
 Accuracy is measured on all points and on the true surface by ``benchmarks/superquadric.py``.
 The residual is the radial distance with a soft-L1 loss (:mod:`residual`), chosen over the
-paper's Solina cost by that benchmark (40 random deformed parts, 2,000 points; Chamfer over
-the diagonal, median / p90): with 0.5% noise radial 0.08% / 0.12% against Solina 0.12% /
-0.82% (plain L2, as in the paper) and 0.10% / 0.26% (same soft-L1 loss); with 1% noise
-0.19% / 0.33% against 0.36% / 1.33% and 0.29% / 0.96%; with 10% outliers 0.15% / 1.6%
-against 3.9% / 7.0% and 1.7% / 4.8%; on clean points both are exact at the median, but
-plain Solina has a p90 of 0.36% (0.003% radial). Solina's residual
-``F**e1 - 1`` grows with the power of F, not with distance, so points are weighted by where
-they sit along their ray and by the exponent: noise and outliers pull the fit unevenly.
+paper's Solina cost by that benchmark: it fits more accurately under noise and outliers, with
+plain L2 or the same soft-L1 loss on Solina's cost (the numbers are in CHANGELOG.md). Solina's
+residual ``F**e1 - 1`` grows with the power of F, not with distance, so points are weighted by
+where they sit along their ray and by the exponent: noise and outliers pull the fit unevenly.
 """
 
 from __future__ import annotations
