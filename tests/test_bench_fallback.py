@@ -17,6 +17,8 @@ from benchmarks.gates import GATES_FILE, check_gates, load_gates
 from benchmarks.runner import TRIALS_FILE, BenchConfig, run_bench
 from handlegrasp.errors import HandleGraspWarning
 
+pytestmark = pytest.mark.slow  # every test here runs the bench's trials in MuJoCo
+
 # CoACD runs in a child Python process, which takes far longer than this to start: every
 # decomposition of the run times out and falls back to one convex hull.
 NO_TIME_FOR_COACD = 0.01  # s

@@ -62,6 +62,7 @@ def test_gates_fail_on_fallbacks_of_the_gated_corpora_only(tmp_path: Path) -> No
         load_gates(bad, "full")
 
 
+@pytest.mark.slow
 def test_ci_bench_meets_its_gates(tmp_path: Path) -> None:
     gates = load_gates(GATES_FILE, "ci")
     run = dict(gates["run"])

@@ -13,6 +13,8 @@ import pytest
 from benchmarks.planners import PLANNERS, PlannedGrasp, Planner, register
 from benchmarks.runner import BenchConfig, read_records, run_bench
 
+pytestmark = pytest.mark.slow  # every test here runs the bench's trials in MuJoCo
+
 TIMEOUT = 30.0  # s: room for the real trial on a loaded 2-core CI machine (3 s timed out there)
 HANG = 300.0  # s: the hanging planner sleeps far longer than the limit
 WORKERS = 2

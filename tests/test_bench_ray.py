@@ -56,6 +56,7 @@ def test_ray_worker_death_is_a_crash_record(ray_executor) -> None:
     assert isinstance(got[1], WorkerCrash) and "worker died" in str(got[1])
 
 
+@pytest.mark.slow
 def test_ray_bench_matches_serial(ray_executor, tmp_path) -> None:
     common = dict(corpora=("synthetic",), planners=("random",), trials=1, limit=OBJECTS,
                   replays=False, gallery=0)

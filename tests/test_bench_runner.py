@@ -37,6 +37,7 @@ def run(tmp_path_factory: pytest.TempPathFactory):
     return out, run_bench(_config(out), progress=False, log=lambda _: None)
 
 
+@pytest.mark.slow
 def test_outputs_written(run) -> None:
     out, result = run
     for name in OUTPUTS:
@@ -57,6 +58,7 @@ def test_outputs_written(run) -> None:
 
 @pytest.mark.skipif(find_library("OSMesa") is None and not os.environ.get("DISPLAY"),
                     reason="no OpenGL here for MuJoCo's off-screen renderer")
+@pytest.mark.slow
 def test_snapshot_gallery(run) -> None:
     out, result = run
     shots = sorted((out / "snapshots").glob("*.png"))
@@ -65,6 +67,7 @@ def test_snapshot_gallery(run) -> None:
     assert result.files["gallery"] == "gallery.png"
 
 
+@pytest.mark.slow
 def test_summary_matches_records(run) -> None:
     out, result = run
     summary = json.loads((out / "summary.json").read_text())
@@ -82,6 +85,7 @@ def test_summary_matches_records(run) -> None:
     assert "| random |" in report and "Wilson" in report
 
 
+@pytest.mark.slow
 def test_replays_per_trial_and_cli_lists_them(run, capsys: pytest.CaptureFixture) -> None:
     out, result = run
     replays = list_replays(out)
@@ -92,6 +96,7 @@ def test_replays_per_trial_and_cli_lists_them(run, capsys: pytest.CaptureFixture
     assert [Path(p) for p in printed] == replays
 
 
+@pytest.mark.slow
 def test_resume_skips_done_and_survives_torn_line(run, tmp_path: Path) -> None:
     out, first = run
     copy = tmp_path / "resumed"
@@ -117,6 +122,7 @@ def test_resume_skips_done_and_survives_torn_line(run, tmp_path: Path) -> None:
     assert third.summary["wall_time"] >= again.summary["wall_time"]  # time of all the runs
 
 
+@pytest.mark.slow
 def test_resume_refuses_other_settings(run, tmp_path: Path) -> None:
     out, _ = run
     copy = tmp_path / "other"

@@ -46,6 +46,7 @@ def _check_against_spec(obs: dict, spec: dict) -> None:
         assert np.isfinite(obs[k]).all(), k
 
 
+@pytest.mark.slow
 def test_reset_and_step_follow_the_specs(env: envs.GraspEnv) -> None:
     ts = env.reset()
     assert ts.first() and ts.reward is None
@@ -68,6 +69,7 @@ def _squeeze(env: envs.GraspEnv) -> dm_env.TimeStep:
     return ts
 
 
+@pytest.mark.slow
 def test_closing_fingers_squeeze_with_their_preload(env: envs.GraspEnv) -> None:
     ts = _squeeze(env)
     force = ts.observation["fingertip_force"]
@@ -76,6 +78,7 @@ def test_closing_fingers_squeeze_with_their_preload(env: envs.GraspEnv) -> None:
     assert ts.observation["gravity"] == 1.0  # past config.phases.gravity_on
 
 
+@pytest.mark.slow
 def test_heavy_object_gets_strong_and_stable_fingers(tmp_path) -> None:
     config = envs.TrialConfig(cache_dir=str(tmp_path), mass=HEAVY_MASS)
     contacts, normals = examples.box_pinch()
@@ -90,6 +93,7 @@ def test_heavy_object_gets_strong_and_stable_fingers(tmp_path) -> None:
     )
 
 
+@pytest.mark.slow
 def test_same_actions_give_the_same_episode(env: envs.GraspEnv) -> None:
     runs = []
     for _ in range(2):
@@ -103,6 +107,7 @@ def test_same_actions_give_the_same_episode(env: envs.GraspEnv) -> None:
             np.testing.assert_array_equal(a[k], b[k])
 
 
+@pytest.mark.slow
 def test_object_is_held_in_place_until_gravity_comes_on(env: envs.GraspEnv) -> None:
     env.reset()
     start = env.data.xpos[env.scene.object_body].copy()
@@ -114,6 +119,7 @@ def test_object_is_held_in_place_until_gravity_comes_on(env: envs.GraspEnv) -> N
     assert env.data.eq_active[env.scene.hold] == 1
 
 
+@pytest.mark.slow
 def test_episode_ends_at_the_trial_duration(env: envs.GraspEnv) -> None:
     ts = env.reset()
     policy = envs.ScriptedPolicy.from_env(env, seed=0)
@@ -126,6 +132,7 @@ def test_episode_ends_at_the_trial_duration(env: envs.GraspEnv) -> None:
     assert steps == pytest.approx(env.config.duration / env.config.control_dt, abs=1)
 
 
+@pytest.mark.slow
 def test_reset_restores_the_same_start(env: envs.GraspEnv) -> None:
     first = env.reset().observation
     for _ in range(10):
@@ -142,6 +149,7 @@ def _short_env(cache_dir: str) -> envs.GraspEnv:
     return envs.GraspEnv(examples.box(), contacts, normals, mu=0.8, config=config)
 
 
+@pytest.mark.slow
 class GraspEnvContract(test_utils.EnvironmentTestMixin, unittest.TestCase):
     """dm_env's own contract tests (reset, step on a fresh environment, FIRST after LAST...),
     on a box pinch whose short timeline ends an episode within the action sequence."""
@@ -162,6 +170,7 @@ class GraspEnvContract(test_utils.EnvironmentTestMixin, unittest.TestCase):
             yield self.make_action()
 
 
+@pytest.mark.slow
 def test_first_mid_last_first_sequence(tmp_path) -> None:
     env = _short_env(str(tmp_path))
     action = np.zeros(env.action_spec().shape)
@@ -181,6 +190,7 @@ def test_first_mid_last_first_sequence(tmp_path) -> None:
     assert env.step(action).mid()
 
 
+@pytest.mark.slow
 def test_step_after_load_starts_a_new_episode(env: envs.GraspEnv) -> None:
     env.reset()
     env.step(np.zeros(env.action_spec().shape))
@@ -188,6 +198,7 @@ def test_step_after_load_starts_a_new_episode(env: envs.GraspEnv) -> None:
     assert env.step(np.zeros(env.action_spec().shape)).first()
 
 
+@pytest.mark.slow
 def test_two_envs_with_the_same_seeded_actions_agree(tmp_path) -> None:
     envs_ = [_short_env(str(tmp_path)) for _ in range(2)]
     spec = envs_[0].action_spec()
@@ -203,6 +214,7 @@ def test_two_envs_with_the_same_seeded_actions_agree(tmp_path) -> None:
             np.testing.assert_allclose(a[k], b[k], rtol=0, atol=DETERMINISM_ATOL)
 
 
+@pytest.mark.slow
 def test_action_spec_is_bounded_and_out_of_range_actions_are_clipped(tmp_path) -> None:
     env = _short_env(str(tmp_path))
     spec = env.action_spec()
@@ -223,6 +235,7 @@ def test_action_spec_is_bounded_and_out_of_range_actions_are_clipped(tmp_path) -
                                   np.clip(wild[-1, n:n + 3], -1.0, 1.0))
 
 
+@pytest.mark.slow
 def test_bad_action_raises(env: envs.GraspEnv) -> None:
     env.reset()
     with pytest.raises(TrialError, match="action must be"):

@@ -40,6 +40,7 @@ def test_contact_off_the_surface_is_refused(config) -> None:
         envs.run_trial(examples.box(), contacts, normals, config=config)
 
 
+@pytest.mark.slow
 def test_contact_just_off_the_surface_is_accepted(config) -> None:
     contacts, normals = _pinch()
     contacts = contacts + normals * SURFACE_TOLERANCE * 0.5
@@ -91,6 +92,7 @@ def test_missing_mesh_file_raises_input_error(tmp_path, config) -> None:
         envs.run_trial(tmp_path / "nope.stl", contacts, normals, config=config)
 
 
+@pytest.mark.slow
 def test_decomposition_is_cached_and_keyed_by_parameters(config) -> None:
     mesh = examples.mug()
     first = decompose(mesh, config)
@@ -103,6 +105,7 @@ def test_decomposition_is_cached_and_keyed_by_parameters(config) -> None:
     assert other.key != first.key and not other.cached
 
 
+@pytest.mark.slow
 def test_failing_coacd_falls_back_to_the_hull_and_says_so(tmp_path) -> None:
     cfg = envs.TrialConfig(cache_dir=str(tmp_path), coacd_timeout=IMPOSSIBLE_TIMEOUT)
     dec = decompose(examples.box(), cfg)
@@ -142,6 +145,7 @@ def test_simplify_caps_the_face_count() -> None:
 COARSE_THRESHOLD = 0.4
 
 
+@pytest.mark.slow
 def test_hulls_that_fill_a_gap_of_the_mesh_are_refined(tmp_path) -> None:
     from handlegrasp.geometry import closest_point
 
@@ -241,6 +245,7 @@ def test_an_open_mesh_is_remeshed_watertight_with_its_handle_loop_open() -> None
     assert closed_info["method"] == "manifold3d" and closed_info["preprocess_mode"] == "off"
 
 
+@pytest.mark.slow
 def test_an_open_mesh_decomposes_without_coacd_remeshing_and_says_how(tmp_path) -> None:
     cfg = envs.TrialConfig(cache_dir=str(tmp_path), simplify_faces=200, remesh_voxels=24)
     box = _punctured(examples.box())

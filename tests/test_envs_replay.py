@@ -47,6 +47,7 @@ def recorded(tmp_path_factory, config) -> tuple[Path, envs.TrialResult]:
     return path, result
 
 
+@pytest.mark.slow
 def test_replay_file_is_written_and_verifies(recorded) -> None:
     path, result = recorded
     assert path.is_file() and path.stat().st_size > 0
@@ -55,6 +56,7 @@ def test_replay_file_is_written_and_verifies(recorded) -> None:
     assert proc.returncode == 0, proc.stderr
 
 
+@pytest.mark.slow
 def test_replay_holds_the_expected_entities(recorded) -> None:
     path, _ = recorded
     proc = _rerun("rrd", "print", "-vv", str(path))
@@ -65,6 +67,7 @@ def test_replay_holds_the_expected_entities(recorded) -> None:
     assert "sim_time" in text
 
 
+@pytest.mark.slow
 def test_replay_of_a_dropped_object_records_the_failure(tmp_path, config) -> None:
     path = tmp_path / "slippery.rrd"
     contacts, normals = examples.box_pinch()
@@ -103,6 +106,7 @@ def test_importing_envs_loads_nothing_heavy() -> None:
     assert out.stdout.strip() == "[]"
 
 
+@pytest.mark.slow
 def test_png_snapshot(tmp_path, config) -> None:
     contacts, normals = examples.box_pinch()
     env = envs.GraspEnv(examples.box(), contacts, normals, mu=0.8, config=config)

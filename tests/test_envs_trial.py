@@ -54,6 +54,7 @@ def pinch_result(box: trimesh.Trimesh, config: envs.TrialConfig) -> envs.TrialRe
     return envs.run_trial(box, contacts, normals, mu=GRIPPY_MU, seed=0, config=config)
 
 
+@pytest.mark.slow
 def test_box_pinch_holds_through_lift_and_shake(pinch_result: envs.TrialResult) -> None:
     r = pinch_result
     assert r.success and r.lifted and r.reason == "held"
@@ -66,11 +67,13 @@ def test_box_pinch_holds_through_lift_and_shake(pinch_result: envs.TrialResult) 
     assert r.mass == pytest.approx(0.06 * 0.06 * 0.12 * 500.0, rel=1e-6)
 
 
+@pytest.mark.slow
 def test_box_pinch_follows_the_hand_up(pinch_result: envs.TrialResult) -> None:
     # the box ends about lift_height above where it started (the hand's target is back at rest)
     assert pinch_result.final_pose[2] == pytest.approx(envs.TrialConfig().lift_height, abs=0.01)
 
 
+@pytest.mark.slow
 def test_four_fingers_on_one_face_drop_the_box(box, config) -> None:
     contacts, normals = examples.box_one_face()
     r = envs.run_trial(box, contacts, normals, mu=GRIPPY_MU, seed=0, config=config)
@@ -78,6 +81,7 @@ def test_four_fingers_on_one_face_drop_the_box(box, config) -> None:
     assert r.reason in ("no_contact", "slipped_on_lift")
 
 
+@pytest.mark.slow
 def test_slippery_pinch_drops_the_box(box, config) -> None:
     contacts, normals = examples.box_pinch()
     r = envs.run_trial(box, contacts, normals, mu=SLIPPERY_MU, seed=0, config=config)
@@ -85,6 +89,7 @@ def test_slippery_pinch_drops_the_box(box, config) -> None:
     assert r.reason == "slipped_on_lift"
 
 
+@pytest.mark.slow
 def test_same_seed_same_outcome_and_pose(box, config, pinch_result) -> None:
     contacts, normals = examples.box_pinch()
     again = envs.run_trial(box, contacts, normals, mu=GRIPPY_MU, seed=0, config=config)
@@ -93,6 +98,7 @@ def test_same_seed_same_outcome_and_pose(box, config, pinch_result) -> None:
     assert again.displacement == pytest.approx(pinch_result.displacement, abs=SAME_SEED_POSE)
 
 
+@pytest.mark.slow
 def test_other_seed_shakes_differently_but_still_holds(box, config, pinch_result) -> None:
     contacts, normals = examples.box_pinch()
     other = envs.run_trial(box, contacts, normals, mu=GRIPPY_MU, seed=1, config=config)
@@ -101,6 +107,7 @@ def test_other_seed_shakes_differently_but_still_holds(box, config, pinch_result
 
 
 @pytest.mark.parametrize("grasp", ["box", "mug"])
+@pytest.mark.slow
 def test_no_fingertip_starts_in_penetration(grasp: str, config) -> None:
     if grasp == "box":
         mesh = examples.box()
@@ -123,6 +130,7 @@ def _inside_the_loop(mesh: trimesh.Trimesh) -> tuple[np.ndarray, np.ndarray]:
     return point, mesh.face_normals[face]
 
 
+@pytest.mark.slow
 def test_fingertip_that_cannot_start_clear_is_reported(config) -> None:
     # a finger of the nominal 1 cm that may not be made thinner cannot fit in the loop
     mesh = examples.mug()
@@ -141,6 +149,7 @@ def test_reachable_agrees_with_the_trial(config) -> None:
     assert envs.reachable(mesh, loop, loop_normal, config).all()  # with a thinner finger
 
 
+@pytest.mark.slow
 def test_finger_is_made_thinner_where_the_nominal_one_does_not_fit(config) -> None:
     mesh = examples.mug()
     contacts, normals = _inside_the_loop(mesh)
@@ -161,6 +170,7 @@ def test_finger_is_made_thinner_where_the_nominal_one_does_not_fit(config) -> No
 
 
 @pytest.mark.parametrize("mu", [GRIPPY_MU, PLANNER_MU])
+@pytest.mark.slow
 def test_mug_held_by_its_handle(mu: float, config) -> None:
     mesh = handlegrasp.load_mesh(bundled_path("mug"))
     contacts, normals = examples.mug_handle_grasp(mesh)
@@ -174,6 +184,7 @@ def test_mug_held_by_its_handle(mu: float, config) -> None:
     assert r.n_hulls >= 2  # CoACD split body and handle
 
 
+@pytest.mark.slow
 def test_mug_pinched_near_the_handle_root_drops_in_the_shake(config) -> None:
     # the same pinch with its contacts 20 degrees apart instead of 50 cannot resist the mug's
     # swing about the handle at mu 0.5: it lifts, then the shake throws it
@@ -190,6 +201,7 @@ def starved(tmp_path_factory: pytest.TempPathFactory) -> envs.TrialConfig:
                             coacd_timeout=NO_TIME_FOR_COACD, coacd_attempts=1)
 
 
+@pytest.mark.slow
 def test_fallback_warns_and_is_recorded(box, starved) -> None:
     contacts, normals = examples.box_pinch()
     with pytest.warns(envs.DecompositionFallbackWarning) as caught:
@@ -207,6 +219,7 @@ def test_fallback_warns_and_is_recorded(box, starved) -> None:
     assert fell[0].filename == __file__  # it points at the caller, not at envs' internals
 
 
+@pytest.mark.slow
 def test_fallback_warning_names_the_mesh_file(starved) -> None:
     path = bundled_path("mug")
     contacts, normals = examples.mug_handle_grasp(handlegrasp.load_mesh(path))
@@ -215,6 +228,7 @@ def test_fallback_warning_names_the_mesh_file(starved) -> None:
     assert r.fallback
 
 
+@pytest.mark.slow
 def test_fallback_warning_is_one_family_and_can_be_escalated(box, starved) -> None:
     assert issubclass(envs.DecompositionFallbackWarning, HandleGraspWarning)
     assert issubclass(envs.DecompositionFallbackWarning, UserWarning)
@@ -225,6 +239,7 @@ def test_fallback_warning_is_one_family_and_can_be_escalated(box, starved) -> No
             envs.run_trial(box, contacts, normals, mu=GRIPPY_MU, seed=0, config=starved)
 
 
+@pytest.mark.slow
 def test_clean_decomposition_does_not_warn(box, config) -> None:
     contacts, normals = examples.box_pinch()
     with warnings.catch_warnings():
@@ -233,6 +248,7 @@ def test_clean_decomposition_does_not_warn(box, config) -> None:
     assert not r.fallback and r.decomposition["method"] == "coacd"
 
 
+@pytest.mark.slow
 def test_failed_refinement_is_recorded_not_replaced_by_another_hull(starved) -> None:
     # the single fallback hull fills the mug's loop, so the finger in it is blocked by the hull
     # though not by the mesh: the harness asks CoACD for a finer decomposition, which times out

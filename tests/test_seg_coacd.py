@@ -17,6 +17,7 @@ HANDLE_IOU = 0.8
 SIMPLIFY_BOX_TOL = 0.05
 
 
+@pytest.mark.slow
 def test_mug_handle_is_one_coacd_segment() -> None:
     obj = make_object("mug", 40)
     labels = segment(obj.mesh, method="coacd")
