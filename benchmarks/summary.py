@@ -32,16 +32,20 @@ TARGETS = {
 
 
 def wilson(successes: int, trials: int, z: float = Z95) -> tuple[float, float]:
-    """Wilson score interval of a binomial proportion: ``(low, high)``; ``(0, 1)`` for no trials."""
+    """Wilson score interval of a binomial proportion: ``(low, high)``; ``(0, 1)`` for no trials.
+
+    scipy's (``binomtest(k, n).proportion_ci(method="wilson")``) at the confidence level whose
+    two-sided normal quantile is ``z`` (:data:`Z95`: 95%). It is exactly 0 below at ``k = 0``
+    and exactly 1 above at ``k = n``.
+    """
     if trials <= 0:
         return 0.0, 1.0
-    p = successes / trials
-    denom = 1.0 + z * z / trials
-    centre = (p + z * z / (2 * trials)) / denom
-    half = z * math.sqrt(p * (1 - p) / trials + z * z / (4 * trials * trials)) / denom
-    low = 0.0 if successes == 0 else max(0.0, centre - half)
-    high = 1.0 if successes == trials else min(1.0, centre + half)
-    return low, high
+    from scipy.stats import binomtest
+
+    level = math.erf(z / math.sqrt(2.0))  # 0.95 exactly for Z95
+    ci = binomtest(int(successes), int(trials)).proportion_ci(confidence_level=level,
+                                                             method="wilson")
+    return float(ci.low), float(ci.high)
 
 
 def _median(values: Sequence[float]) -> float | None:
