@@ -12,8 +12,10 @@ assertion, so :func:`decompose`
 3. retries with another seed when the child crashes or times out, and only then falls back to
    the convex hull of the whole mesh, recording the fallback and the errors in the
    :class:`Decomposition` (or raises :class:`~handlegrasp.errors.DecompositionError` when the
-   fallback is not allowed). A fallback is never written to the cache: the next call tries
-   CoACD again.
+   fallback is not allowed). A fallback is never written to the on-disk cache: another
+   process tries CoACD again. Within one process it is remembered (:data:`_FALLBACKS`) and
+   returned to later calls that allow a fallback, so the trials of an object whose CoACD run
+   failed (each warned and recorded) do not each spend ``coacd_timeout`` again.
 """
 
 from __future__ import annotations
@@ -42,6 +44,8 @@ __all__ = ["Decomposition", "DecompositionFallbackWarning", "decompose", "cache_
 CACHE_VERSION = 3
 # the packages whose versions can change a decomposition; their versions join the cache key
 TOOLS = ("coacd", "manifold3d", "trimesh", "scipy", "numpy")
+# this process's fallbacks by cache key (never written to disk; see the module docstring)
+_FALLBACKS: dict[str, Decomposition] = {}
 _WORKER = Path(__file__).with_name("_coacd_worker.py")
 METHODS = ("coacd", "convex_hull")
 
@@ -179,6 +183,8 @@ def decompose(mesh: trimesh.Trimesh, config: TrialConfig | None = None) -> Decom
     hit = _read_cache(path, key)
     if hit is not None:
         return hit
+    if config.allow_fallback and key in _FALLBACKS:
+        return _FALLBACKS[key]
 
     start = time.perf_counter()
     errors: list[str] = []
@@ -218,7 +224,9 @@ def decompose(mesh: trimesh.Trimesh, config: TrialConfig | None = None) -> Decom
         key=key,
         prepared=prepared,
     )
-    if not dec.fallback:
+    if dec.fallback:
+        _FALLBACKS[key] = dec
+    else:
         _write_cache(path, dec)
     return dec
 
@@ -289,6 +297,10 @@ def _run_child(
         )
         env = dict(os.environ)
         env.setdefault("OMP_NUM_THREADS", "1")
+        # the worker runs by path (sys.path[0] is envs/); it imports handlegrasp.manifold, so
+        # the checkout's root goes first, installed or not
+        root = str(Path(__file__).resolve().parents[1])
+        env["PYTHONPATH"] = os.pathsep.join(p for p in (root, env.get("PYTHONPATH")) if p)
         try:
             proc = subprocess.run(
                 [sys.executable, str(_WORKER), str(src), str(dst)],

@@ -16,6 +16,7 @@ from scipy.spatial import ConvexHull
 
 import envs
 from envs.decompose import decompose, tool_versions
+from handlegrasp.errors import DecompositionError
 
 pytestmark = pytest.mark.slow
 
@@ -86,14 +87,23 @@ def test_the_hole_point_is_outside_the_mug_and_inside_its_convex_hull() -> None:
     assert (hull.equations @ np.append(MUG_HOLE, 1.0)).max() < -HOLE_CLEARANCE
 
 
-def test_a_fallback_is_never_cached(tmp_path) -> None:
+def test_a_fallback_is_never_cached(tmp_path, monkeypatch) -> None:
+    from envs import decompose as module
+
+    monkeypatch.setattr(module, "_FALLBACKS", {})  # as in a new process
     mug = _ycb("025_mug")
     cfg = envs.TrialConfig(cache_dir=str(tmp_path), coacd_timeout=1e-3, coacd_attempts=1)
     dec = decompose(mug, cfg)
     assert dec.fallback and dec.n_hulls == 1 and dec.errors
-    assert list(tmp_path.glob("*.npz")) == []
+    assert list(tmp_path.glob("*.npz")) == []  # nothing on disk
+    # the same process does not spend coacd_timeout again on every trial of this object...
+    assert decompose(mug, cfg) is dec
+    # ...unless the caller refuses a fallback, and another process tries CoACD again
+    with pytest.raises(DecompositionError, match="timed out"):
+        decompose(mug, cfg.replace(allow_fallback=False))
+    monkeypatch.setattr(module, "_FALLBACKS", {})
     again = decompose(mug, cfg)
-    assert not again.cached and again.attempts == 1
+    assert again is not dec and again.fallback and again.attempts == 1 and not again.cached
 
 
 def test_the_cache_key_changes_with_the_tools_versions(monkeypatch) -> None:
