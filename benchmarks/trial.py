@@ -69,21 +69,23 @@ def caught_warnings(into: list[dict[str, str]]) -> Iterator[None]:
     block into ``into`` (``{"category", "message"}`` each) instead of printing them: in a
     worker process a printed warning would garble the bench's progress bar and repeat once per
     trial; the runner prints each once, and the record keeps them. Other warnings pass on."""
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always", HandleGraspWarning)
-        try:
-            yield
-        finally:
-            others = []
-            for w in caught:
-                if issubclass(w.category, HandleGraspWarning):
-                    item = {"category": w.category.__name__, "message": str(w.message)}
-                    if item not in into:
-                        into.append(item)
-                else:
-                    others.append(w)
-    for w in others:  # outside the block: through the caller's own filters
-        warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    others: list[warnings.WarningMessage] = []
+    try:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", HandleGraspWarning)
+            try:
+                yield
+            finally:
+                for w in caught:
+                    if issubclass(w.category, HandleGraspWarning):
+                        item = {"category": w.category.__name__, "message": str(w.message)}
+                        if item not in into:
+                            into.append(item)
+                    else:
+                        others.append(w)
+    finally:  # outside the block, even when it raised: through the caller's own filters
+        for w in others:
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
 
 
 def trial_seed(base: int, uid: str, trial: int) -> int:

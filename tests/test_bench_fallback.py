@@ -98,3 +98,21 @@ def test_progress_bar_lines_are_whole(tmp_path: Path, capfd: pytest.CaptureFixtu
     assert any(p.startswith("bench: WARNING synthetic/") and "timed out" in p
                for p in pieces), err
     assert "DecompositionFallbackWarning" not in err  # no raw warning from a worker
+
+
+def test_caught_warnings_passes_other_warnings_on_even_when_the_block_raises() -> None:
+    import warnings
+
+    from benchmarks.trial import caught_warnings
+    from handlegrasp.errors import HandleGraspWarning
+
+    into: list[dict[str, str]] = []
+    with warnings.catch_warnings(record=True) as outside:
+        warnings.simplefilter("always")
+        with pytest.raises(RuntimeError), caught_warnings(into):
+            warnings.warn("ours", HandleGraspWarning)
+            warnings.warn("someone else's", DeprecationWarning)
+            raise RuntimeError("the trial crashed")
+    assert into == [{"category": "HandleGraspWarning", "message": "ours"}]
+    assert [(w.category, str(w.message)) for w in outside] == [
+        (DeprecationWarning, "someone else's")]
