@@ -110,8 +110,8 @@ def test_caught_warnings_passes_other_warnings_on_even_when_the_block_raises() -
     with warnings.catch_warnings(record=True) as outside:
         warnings.simplefilter("always")
         with pytest.raises(RuntimeError), caught_warnings(into):
-            warnings.warn("ours", HandleGraspWarning)
-            warnings.warn("someone else's", DeprecationWarning)
+            warnings.warn("ours", HandleGraspWarning, stacklevel=1)
+            warnings.warn("someone else's", DeprecationWarning, stacklevel=1)
             raise RuntimeError("the trial crashed")
     assert into == [{"category": "HandleGraspWarning", "message": "ours"}]
     assert [(w.category, str(w.message)) for w in outside] == [
