@@ -138,8 +138,7 @@ def fallback_message(mesh: str, decomposition: Decomposition) -> str:
     """The text of a :class:`DecompositionFallbackWarning`: which mesh, why (the recorded
     CoACD errors) and what it means."""
     why = "; ".join(decomposition.errors) or "no error was recorded"
-    cached = " (read back from the decomposition cache)" if decomposition.cached else ""
-    return (f"CoACD failed on {mesh}{cached}, so ONE convex hull of the whole mesh stands in "
+    return (f"CoACD failed on {mesh}, so ONE convex hull of the whole mesh stands in "
             f"for the object: its concavities (a handle's loop) are filled and the trial does "
             f"not test the planned grasp. CoACD errors: {why}")
 

@@ -173,10 +173,6 @@ class GraspEnv(dm_env.Environment):
             except DecompositionError as exc:
                 scene.meta["refine_errors"] = [f"threshold {threshold:g}: {exc}"]
                 break
-            if dec.fallback:  # a fallback read back from the cache (allow_fallback is not keyed)
-                why = "; ".join(dec.errors) or "a cached fallback"
-                scene.meta["refine_errors"] = [f"threshold {threshold:g}: {why}"]
-                break
             scene = build_scene(obj, c, n, mu=mu, config=cfg, decomposition=dec)
             scene.meta["coacd_threshold"] = threshold
         return scene
