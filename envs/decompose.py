@@ -44,8 +44,9 @@ __all__ = ["Decomposition", "DecompositionFallbackWarning", "decompose", "cache_
 CACHE_VERSION = 3
 # the packages whose versions can change a decomposition; their versions join the cache key
 TOOLS = ("coacd", "manifold3d", "trimesh", "scipy", "numpy")
-# this process's fallbacks by cache key (never written to disk; see the module docstring)
-_FALLBACKS: dict[str, Decomposition] = {}
+# this process's fallbacks by cache key and the time and attempts CoACD was given (never written
+# to disk; see the module docstring): a caller who allows CoACD longer or more tries retries
+_FALLBACKS: dict[tuple[str, float, int], Decomposition] = {}
 _WORKER = Path(__file__).with_name("_coacd_worker.py")
 METHODS = ("coacd", "convex_hull")
 
@@ -182,8 +183,9 @@ def decompose(mesh: trimesh.Trimesh, config: TrialConfig | None = None) -> Decom
     hit = _read_cache(path, key)
     if hit is not None:
         return hit
-    if config.allow_fallback and key in _FALLBACKS:
-        return _FALLBACKS[key]
+    tried = (key, float(config.coacd_timeout), int(config.coacd_attempts))
+    if config.allow_fallback and tried in _FALLBACKS:
+        return _FALLBACKS[tried]
 
     start = time.perf_counter()
     errors: list[str] = []
@@ -224,7 +226,7 @@ def decompose(mesh: trimesh.Trimesh, config: TrialConfig | None = None) -> Decom
         prepared=prepared,
     )
     if dec.fallback:
-        _FALLBACKS[key] = dec
+        _FALLBACKS[tried] = dec
     else:
         _write_cache(path, dec)
     return dec

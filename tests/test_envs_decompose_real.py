@@ -98,9 +98,12 @@ def test_a_fallback_is_never_cached(tmp_path, monkeypatch) -> None:
     assert list(tmp_path.glob("*.npz")) == []  # nothing on disk
     # the same process does not spend coacd_timeout again on every trial of this object...
     assert decompose(mug, cfg) is dec
-    # ...unless the caller refuses a fallback, and another process tries CoACD again
+    # ...unless the caller refuses a fallback or gives CoACD more time or tries, and another
+    # process tries CoACD again
     with pytest.raises(DecompositionError, match="timed out"):
         decompose(mug, cfg.replace(allow_fallback=False))
+    assert decompose(mug, cfg.replace(coacd_timeout=2e-3)) is not dec
+    assert decompose(mug, cfg.replace(coacd_attempts=2)).attempts == 2
     monkeypatch.setattr(module, "_FALLBACKS", {})
     again = decompose(mug, cfg)
     assert again is not dec and again.fallback and again.attempts == 1 and not again.cached
