@@ -367,6 +367,6 @@ def _nondegenerate(mesh: trimesh.Trimesh) -> np.ndarray:
         & (faces[:, 2] != faces[:, 0])
     tri = np.asarray(mesh.vertices)[faces]
     longest = np.linalg.norm(tri - np.roll(tri, 1, axis=1), axis=2).max(axis=1)
-    extent = float(np.ptp(np.asarray(mesh.vertices)[np.unique(faces)], axis=0).max())
+    extent = float(np.ptp(tri.reshape(-1, 3), axis=0).max())  # of the referenced vertices
     height = 2.0 * np.asarray(mesh.area_faces) / np.maximum(longest, np.finfo(float).tiny)
     return distinct & (height > DEGENERATE_RTOL * extent)
