@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from .summary import summarize
+from .summary import fell_back, summarize
 
 __all__ = ["write_outputs", "machine_info", "summary_table", "render_report", "list_replays",
            "fallback_section", "SUMMARY_FILE", "REPORT_FILE"]
@@ -191,7 +191,7 @@ def _decompositions(records: Sequence[dict[str, Any]]) -> dict[str, dict[str, An
         entry = out.setdefault(f"{r['corpus']}/{r['object']}",
                                {"n_hulls": None, "fallback": False, "errors": []})
         entry["n_hulls"] = sim.get("n_hulls")
-        if r.get("fallback", sim.get("fallback")):
+        if fell_back(r):
             entry["fallback"] = True
             entry["errors"] = list((sim.get("decomposition") or {}).get("errors") or [])
     return out

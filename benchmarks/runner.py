@@ -316,7 +316,7 @@ def run_bench(config: BenchConfig, *, progress: bool = True,
                 append_record(fh, record)
                 done[record["key"]] = record
                 uid = f"{record['corpus']}/{record['object']}"
-                if record.get("fallback") and uid not in warned:  # e.g. a finer refinement
+                if record.get("fallback") and uid not in warned:  # not said when prepared
                     errors = (record.get("sim") or {}).get("decomposition", {}).get("errors")
                     say(_fallback_line(uid, errors))
                     warned.add(uid)

@@ -17,8 +17,8 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["wilson", "rate_block", "summarize", "check_targets", "fallback_counts", "TARGETS",
-           "Z95"]
+__all__ = ["wilson", "rate_block", "summarize", "check_targets", "fallback_counts", "fell_back",
+           "TARGETS", "Z95"]
 
 Z95 = 1.959963984540054  # two-sided 95% normal quantile
 
@@ -94,14 +94,19 @@ def _group(records: Iterable[dict[str, Any]], *keys: str) -> dict[tuple[Any, ...
     return out
 
 
+def fell_back(record: dict[str, Any]) -> bool:
+    """Whether a trial was simulated on the single-hull decomposition fallback (records written
+    before the top-level ``fallback`` field existed say so in ``sim.fallback``)."""
+    sim = record.get("sim") or {}
+    return bool(sim) and bool(record.get("fallback", sim.get("fallback")))
+
+
 def fallback_counts(records: Iterable[dict[str, Any]]) -> dict[str, int]:
     """``corpus/name -> trials simulated on the single-hull decomposition fallback``, for every
-    object with one or more, sorted (``summary.json["fallbacks"]``). Records written before the
-    top-level ``fallback`` field existed are read from ``sim.fallback``."""
+    object with one or more, sorted (``summary.json["fallbacks"]``; see :func:`fell_back`)."""
     out: dict[str, int] = {}
     for r in records:
-        sim = r.get("sim") or {}
-        if sim and r.get("fallback", sim.get("fallback")):
+        if fell_back(r):
             uid = f"{r['corpus']}/{r['object']}"
             out[uid] = out.get(uid, 0) + 1
     return dict(sorted(out.items()))
