@@ -4,8 +4,10 @@ on the handle?) and the stability of the choice under perturbations; plan_grasp 
 20k-face mesh; training time.
 
 Each accuracy row is the share of objects whose chosen part is the labelled one; a segment
-counts as the labelled part when most of its area lies on it. "net" is HandleNet alone, "net +
-rule" adds the thin-part rule (the default of ``choose_handle`` and ``plan_grasp``).
+counts as the labelled part when most of its area lies on it. The columns are the handle
+methods (``handlegrasp.handle.choose.HANDLE_METHODS``): "paper" is HandleNet alone,
+"thin-part" adds the thin-part rule, "geometric" (the default of ``plan_grasp``) adds the
+stand-out rule, measured on the welded mesh's parts (true parts for the ideal and fitted rows).
 
     python -m benchmarks.handle [--every N] [--per-object N] [--no-train] [--no-seeds]
         [--no-real] [--no-stability] [--stability-seeds N] [--out results/handle.md]
@@ -38,19 +40,20 @@ from handlegrasp.handle.data import ideal_codes, object_codes, pairs, recovered_
 from handlegrasp.synth import specs
 from handlegrasp.synth.novel import novel_specs
 
-MODES = {"net": False, "net + rule": True}
+#: column -> (thin-part rule, stand-out rule)
+MODES = {"paper": (False, False), "thin-part": (True, False), "geometric": (True, True)}
 SEEDS = (1, 2, 3)  # networks retrained from other seeds, to show the spread of novel accuracy
 
 
 def _score(items: Sequence, choose: Callable, weights) -> dict:
-    """choose(item, weights, geometry) -> chosen part's true index; accuracy per mode."""
+    """choose(item, weights, rules) -> chosen part's true index; accuracy per mode."""
     out: dict = {"n": len(items)}
     start = time.perf_counter()
-    for mode, geometry in MODES.items():
+    for mode, rules in MODES.items():
         misses: dict[str, int] = {}
         hits = 0
         for item in items:
-            ok = choose(item, weights, geometry) == item.handle
+            ok = choose(item, weights, rules) == item.handle
             hits += ok
             if not ok:
                 misses[item.name] = misses.get(item.name, 0) + 1
@@ -60,30 +63,37 @@ def _score(items: Sequence, choose: Callable, weights) -> dict:
 
 
 class _Codes:
-    """Choosers that compute an item's codes once and cache them (both modes reuse them)."""
+    """Choosers that compute an item's codes and part shapes once and cache them (every mode
+    reuses them)."""
 
     def __init__(self, source: str) -> None:
         self.source, self.cache = source, {}
 
-    def __call__(self, item, weights, geometry: bool) -> int:
+    def __call__(self, item, weights, rules: tuple[bool, bool]) -> int:
         key = (item.name, item.variation, item.category)
         if key not in self.cache:
             self.cache[key] = self._compute(item)
-        codes, to_true = self.cache[key]
-        return to_true[choose_handle(codes, weights, geometry=geometry)[0]]
+        codes, to_true, shapes = self.cache[key]
+        thin, standout = rules
+        index = choose_handle(codes, weights, geometry=thin,
+                              shapes=shapes if standout else None)[0]
+        return to_true[index]
 
     def _compute(self, item):
-        if self.source == "ideal":
-            codes = ideal_codes(item)
-            return codes, list(range(len(codes)))
+        from handlegrasp.handle.find import normalised
+        from handlegrasp.handle.standout import part_shapes
+
         obj = item.build()
-        if self.source == "fitted":
-            codes = recovered_codes(obj)
-            return codes, list(range(len(codes)))
+        if self.source in ("ideal", "fitted"):
+            codes = ideal_codes(item) if self.source == "ideal" else recovered_codes(obj)
+            true_parts = [obj.part_faces(i) for i in range(len(codes))]
+            shapes = part_shapes(normalised(obj.mesh)[2], true_parts)
+            return codes, list(range(len(codes))), shapes
         found = find_handle(obj.mesh, seed=0)  # segmented: the pipeline's own parts
         truth = [int(np.argmax(np.bincount(obj.face_labels[f], weights=found.unit.area_faces[f],
                                            minlength=len(obj.params)))) for f in found.part_faces]
-        return found.codes[found.candidates], [truth[i] for i in found.candidates]
+        shapes = found.shapes.subset(found.candidates) if found.shapes is not None else None
+        return found.codes[found.candidates], [truth[i] for i in found.candidates], shapes
 
 
 _SEGMENTED = _Codes("segmented")  # shared by the rows of the shipped and the other-seed nets
@@ -142,12 +152,12 @@ def train_row() -> dict:
 
 
 def table(rows: list[dict]) -> str:
-    lines = ["| set | codes | objects | net | net + rule | misses (net + rule) |",
-             "|---|---|---|---|---|---|"]
+    lines = ["| set | codes | objects | " + " | ".join(MODES) + " | misses (geometric) |",
+             "|---|---|---|" + "---|" * len(MODES) + "---|"]
     for r in rows:
-        misses = ", ".join(f"{k} {v}" for k, v in r["net + rule misses"].items()) or "-"
-        lines.append(f"| {r['set']} | {r['codes']} | {r['n']} | {100 * r['net']:.1f}% | "
-                     f"{100 * r['net + rule']:.1f}% | {misses} |")
+        misses = ", ".join(f"{k} {v}" for k, v in r["geometric misses"].items()) or "-"
+        lines.append(f"| {r['set']} | {r['codes']} | {r['n']} | "
+                     + " | ".join(f"{100 * r[m]:.1f}%" for m in MODES) + f" | {misses} |")
     return "\n".join(lines)
 
 

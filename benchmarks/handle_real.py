@@ -30,14 +30,20 @@ from benchmarks.regions import load_regions
 Method = Callable[..., object]
 
 
-def _paper(mesh: trimesh.Trimesh, seed: int, **opts: object) -> object:
-    from handlegrasp import plan_grasp
+def _method(name: str) -> Method:
+    def plan(mesh: trimesh.Trimesh, seed: int, **opts: object) -> object:
+        from handlegrasp import plan_grasp
 
-    return plan_grasp(mesh, seed=seed, **opts)
+        return plan_grasp(mesh, seed=seed, handle_method=name, **opts)
+    return plan
 
 
-#: column name -> planner; a second handle-choice method is one more entry
-METHODS: dict[str, Method] = {"paper (HandleNet, 8-number code)": _paper}
+#: column name -> planner (``plan_grasp(..., handle_method=...)``); a method is one more entry
+METHODS: dict[str, Method] = {
+    "paper (HandleNet, 8-number code)": _method("paper"),
+    "thin-part (net + thin-part rule)": _method("thin-part"),
+    "geometric (default: + stand-out rule)": _method("geometric"),
+}
 
 
 @dataclass

@@ -20,6 +20,7 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from handlegrasp.errors import HandleGraspError
+from handlegrasp.methods import DEFAULT_METHOD, HANDLE_METHODS
 
 __all__ = ["main", "build_parser", "int_at_least", "float_bounded", "finite_float",
            "positive_float", "non_negative_float"]
@@ -182,6 +183,7 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
     opts: dict[str, object] = {"load": _load_limits(args)}
     if args.fingertip_radius is not None:
         opts["fingertip_radius"] = float(args.fingertip_radius)
+    opts["handle_method"] = args.handle_method
     plan = plan_grasp(_mesh_arg(args), fingers=args.fingers, mu=args.mu, seed=args.seed,
                       gravity=gravity, **opts)
     if args.rrd:
@@ -279,6 +281,9 @@ def build_parser() -> argparse.ArgumentParser:
                        help="fingertip radius in the mesh's units, > 0 (default: the harness's "
                             "rule, 8%% of the largest extent clipped to 4-12 mm, the mesh taken "
                             "to be in metres)")
+    grasp.add_argument("--handle-method", choices=list(HANDLE_METHODS), default=DEFAULT_METHOD,
+                       help="which rules choose the handle (default %(default)s; 'paper': the "
+                            "paper's network alone)")
     grasp.add_argument("--json", metavar="OUT", help="write the plan as JSON to OUT ('-' = stdout)")
     grasp.add_argument("--rrd", metavar="FILE", help="write a rerun recording of the plan")
     _add_load_limits(grasp)

@@ -20,13 +20,15 @@ from typing import Any
 import numpy as np
 
 from handlegrasp.errors import GraspError, InputError, PlanError
-from handlegrasp.handle.find import FIT_POINTS, Clock, find_handle
+from handlegrasp.handle.find import FIT_POINTS, FIT_SEED, Clock, find_handle
 from handlegrasp.mesh import MeshSource
+from handlegrasp.methods import DEFAULT_METHOD
 from handlegrasp.plan import GraspPlan, Part
 
 __all__ = ["plan_grasp", "OPTIONS"]
 
-OPTIONS = ("segment", "fit_points", "budget", "edges", "fingertip_radius", "weights", "load")
+OPTIONS = ("segment", "fit_points", "budget", "edges", "fingertip_radius", "weights", "load",
+           "handle_method")
 
 
 #: Largest extent (mesh units) above which the default fingertip rule, stated in metres, is
@@ -112,9 +114,10 @@ def plan_grasp(
     rng = np.random.default_rng(seed)
     clock = Clock()
     total_start = time.perf_counter()
-    found = find_handle(mesh_or_path, rng, segment=opts.get("segment"),
-                    fit_points=int(opts.get("fit_points", FIT_POINTS)),
-                    weights=opts.get("weights"), load=opts.get("load"), clock=clock)
+    found = find_handle(mesh_or_path, FIT_SEED, segment=opts.get("segment"),
+                        fit_points=int(opts.get("fit_points", FIT_POINTS)),
+                        weights=opts.get("weights"), load=opts.get("load"), clock=clock,
+                        handle_method=opts.get("handle_method", DEFAULT_METHOD))
     frame, size, unit, part_faces = found.frame, found.size, found.unit, found.part_faces
     handle, scores = found.handle, found.scores
     face_index = np.asarray(found.mesh.metadata.get("face_index", np.arange(len(unit.faces))))
@@ -175,7 +178,7 @@ def plan_grasp(
                      frame=frame, fingertip_radius=radius,
                      fingertip_radius_source=radius_source, body=found.body, gravity=g_world,
                      input_path=str(mesh_or_path) if isinstance(mesh_or_path, str | PathLike)
-                     else None)
+                     else None, handle_method=found.method)
 
 
 def _fingertip(given: float | None, mesh: Any, notes: list[str]) -> tuple[float, str]:

@@ -152,6 +152,9 @@ class GraspPlan:
         weight was not considered).
     input_path : str or None
         The mesh file planned on (None when planned on a mesh object).
+    handle_method : str or None
+        The rules that chose the handle (:data:`handlegrasp.methods.HANDLE_METHODS`;
+        None: not recorded).
     """
 
     contacts: np.ndarray
@@ -171,6 +174,7 @@ class GraspPlan:
     body: Any = None
     gravity: np.ndarray | None = None
     input_path: str | None = None
+    handle_method: str | None = None
 
     def __post_init__(self) -> None:
         contacts = _array(self.contacts, (None, 3), "contacts")
@@ -219,4 +223,5 @@ class GraspPlan:
             else float(self.fingertip_radius),
             "fingertip_radius_source": self.fingertip_radius_source,
             "body": None if self.body is None else self.body.to_dict(),
+            "handle_method": self.handle_method,
         }

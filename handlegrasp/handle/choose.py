@@ -14,6 +14,12 @@ One part is its own handle.
 With ``geometry=True`` (the default) the pairs that :func:`~handlegrasp.handle.geometry.
 thin_part_veto` settles (a thin blade or shaft beside a grip) are decided by that rule; every
 other pair, and so every object the rule does not fire on, is decided by the network alone.
+Given the parts' :class:`~handlegrasp.handle.standout.PartShapes`, the pairs that
+:func:`~handlegrasp.handle.standout.standout_rule` settles (a slim grip standing out of a
+bulky body) are decided by that rule too, unless the thin-part rule settles them first.
+
+:data:`~handlegrasp.methods.HANDLE_METHODS` names the three combinations
+:func:`handlegrasp.plan_grasp` offers.
 """
 
 from __future__ import annotations
@@ -25,9 +31,12 @@ import numpy as np
 from handlegrasp.errors import InputError
 from handlegrasp.handle.geometry import thin_part_veto
 from handlegrasp.handle.net import CODE_SIZE, HandleNet
+from handlegrasp.handle.standout import PartShapes, standout_rule
 from handlegrasp.handle.weights import load_weights
+from handlegrasp.methods import DEFAULT_METHOD, HANDLE_METHODS
 
-__all__ = ["pair_scores", "pair_wins", "choose_handle", "TIE_ATOL"]
+__all__ = ["pair_scores", "pair_wins", "choose_handle", "TIE_ATOL", "HANDLE_METHODS",
+           "DEFAULT_METHOD"]
 
 TIE_ATOL = 1e-9  # pair scores this close to 1/2 are a tie (both orders gave the same answer)
 
@@ -44,7 +53,8 @@ def _check_codes(codes: np.ndarray) -> np.ndarray:
 
 
 def pair_scores(
-    codes: np.ndarray, weights: WeightsSource = None, *, geometry: bool = True
+    codes: np.ndarray, weights: WeightsSource = None, *, geometry: bool = True,
+    shapes: PartShapes | None = None,
 ) -> np.ndarray:
     """Order-symmetric pair scores between every two parts.
 
@@ -56,6 +66,9 @@ def pair_scores(
         A weights file, a :class:`HandleNet`, or None for the shipped weights.
     geometry
         Let the thin-part rule settle the pairs it fires on (score 1 for the grip).
+    shapes
+        The parts' measures (:func:`~handlegrasp.handle.standout.part_shapes`, same order):
+        the stand-out rule then settles the pairs it fires on and the thin-part rule does not.
 
     Returns
     -------
@@ -69,6 +82,11 @@ def pair_scores(
     i, j = np.meshgrid(np.arange(s), np.arange(s), indexing="ij")
     p = net.prob_first(np.concatenate([c[i.ravel()], c[j.ravel()]], axis=1)).reshape(s, s)
     scores = 0.5 * (p + 1.0 - p.T)
+    if shapes is not None:
+        if len(shapes.outside) != s:
+            raise InputError(f"shapes describe {len(shapes.outside)} parts, codes {s}")
+        stand = standout_rule(shapes)
+        scores = np.where(stand, 0.0, np.where(stand.T, 1.0, scores))
     if geometry:
         veto = thin_part_veto(c)
         scores = np.where(veto, 0.0, np.where(veto.T, 1.0, scores))
@@ -77,7 +95,8 @@ def pair_scores(
 
 
 def choose_handle(
-    codes: np.ndarray, weights: WeightsSource = None, *, geometry: bool = True
+    codes: np.ndarray, weights: WeightsSource = None, *, geometry: bool = True,
+    shapes: PartShapes | None = None,
 ) -> tuple[int, np.ndarray]:
     """The part people would grasp.
 
@@ -88,6 +107,8 @@ def choose_handle(
         A weights file, a :class:`HandleNet`, or None for the shipped weights.
     geometry
         Let the thin-part rule settle the pairs it fires on; False = the network alone.
+    shapes
+        The parts' measures, for the stand-out rule (None: no stand-out rule).
 
     Returns
     -------
@@ -100,7 +121,7 @@ def choose_handle(
     c = _check_codes(codes)
     if len(c) == 1:
         return 0, np.ones(1)
-    p = pair_scores(c, weights, geometry=geometry)
+    p = pair_scores(c, weights, geometry=geometry, shapes=shapes)
     scores = (p.sum(axis=1) - 0.5) / (len(c) - 1)
     return int(np.lexsort((-scores, -pair_wins(p)))[0]), scores
 

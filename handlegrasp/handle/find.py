@@ -20,14 +20,18 @@ from typing import Any
 import numpy as np
 import trimesh
 
-from handlegrasp.errors import FitError, PlanError
+from handlegrasp.errors import FitError, InputError, PlanError, choices
 from handlegrasp.frame import ObjectFrame
 from handlegrasp.mesh import MeshSource, load_mesh
+from handlegrasp.methods import HANDLE_METHODS
 
 __all__ = ["Analysis", "find_handle", "normalised", "sample_faces", "fit_parts",
-           "fit_parts_explained", "Clock", "FIT_POINTS", "MIN_CHOICE_AREA"]
+           "fit_parts_explained", "Clock", "FIT_POINTS", "FIT_SEED", "MIN_CHOICE_AREA"]
 
 FIT_POINTS = 1500  # points sampled on each part's surface for the superquadric fit
+# plan_grasp seeds the analysis with this, not with the plan's seed: which part is the handle
+# is a property of the object, and must not change with the seed of the contact search.
+FIT_SEED = 0
 MIN_CHOICE_AREA = 0.02  # parts under this share of the surface area are never the handle
 # A fit whose surface spans more than this many times its points' bounding box is no model of
 # them (an open shell, one wall of a scan, fitted by a huge superquadric): it is dropped, so
@@ -183,6 +187,11 @@ class Analysis:
         Per part, why it has no superquadric (None where it has one).
     body : BodyChoice or None
         Which body of the input ``mesh`` is (:mod:`handlegrasp.bodies`).
+    method : str
+        The handle method that chose (:data:`handlegrasp.methods.HANDLE_METHODS`).
+    shapes : PartShapes or None
+        Every part's stand-out measures (:mod:`handlegrasp.handle.standout`); None when the
+        method does not use them or the object is one part.
     """
 
     mesh: trimesh.Trimesh
@@ -198,12 +207,14 @@ class Analysis:
     handle: int
     fit_errors: list[str | None] = field(default_factory=list)
     body: Any = None
+    method: str = "geometric"
+    shapes: Any = None
 
 
 def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *,
             segment: dict | None = None, fit_points: int = FIT_POINTS,
             weights: Any = None, load: dict | None = None,
-            clock: Clock | None = None) -> Analysis:
+            clock: Clock | None = None, handle_method: str = "geometric") -> Analysis:
     """Load, frame, segment, fit and code the object, and choose its handle.
 
     A mesh that holds several separate bodies is taken apart on loading and only its largest
@@ -224,18 +235,28 @@ def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *
     load
         Keyword arguments for :func:`handlegrasp.mesh.load_mesh` (``max_faces``,
         ``max_bytes``).
+    handle_method
+        Which rules choose the handle: a key of
+        :data:`handlegrasp.methods.HANDLE_METHODS` (``"paper"``: the network alone).
 
     Raises
     ------
     MeshError
         The mesh cannot be used.
+    InputError
+        An unknown ``handle_method``.
     PlanError
         No part of several could be fitted (a single part is the handle, fitted or not).
     """
     from handlegrasp.bodies import choose_body
     from handlegrasp.coding import part_codes
-    from handlegrasp.handle import choose_handle
+    from handlegrasp.handle.choose import choose_handle
+    from handlegrasp.handle.standout import part_shapes
     from handlegrasp.segmentation import segment as segment_mesh
+
+    if handle_method not in HANDLE_METHODS:
+        raise InputError(f"unknown handle_method {handle_method!r}; valid: "
+                         f"{choices(HANDLE_METHODS)}")
 
     rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
     clock = clock or Clock()
@@ -259,13 +280,17 @@ def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *
                         f"points: flat or too few faces); part 0: {fit_errors[0]}")
     if not usable:  # the whole object is one part: there is nothing to choose between
         return Analysis(mesh, frame, size, unit, part_faces, areas, fitted,
-                        np.full((1, 8), np.nan), np.full(1, np.nan), [0], 0, fit_errors, body)
+                        np.full((1, 8), np.nan), np.full(1, np.nan), [0], 0, fit_errors, body,
+                        handle_method)
     with clock.stage("handle"):
         codes = np.full((len(part_faces), 8), np.nan)
         codes[usable] = part_codes([fitted[i] for i in usable])
         big = [i for i in usable if areas[i] >= MIN_CHOICE_AREA * areas.sum()] or usable
-        choice, big_scores = choose_handle(codes[big], weights=weights)
+        shapes = part_shapes(unit, part_faces) if handle_method == "geometric" else None
+        choice, big_scores = choose_handle(
+            codes[big], weights=weights, geometry=handle_method != "paper",
+            shapes=None if shapes is None else shapes.subset(big))
         scores = np.full(len(part_faces), np.nan)
         scores[big] = big_scores
     return Analysis(mesh, frame, size, unit, part_faces, areas, fitted, codes, scores, big,
-                    big[choice], fit_errors, body)
+                    big[choice], fit_errors, body, handle_method, shapes)

@@ -1,0 +1,167 @@
+"""A grip that stands out of a body: the loop of a mug, the arch of a bucket, a pan's bar.
+
+The 8-number code describes each part alone, fitted by a superquadric, so the network cannot see
+what a person sees first on a container: one bulky, compact body and, sticking out of it, a slim
+elongated part the hand closes around. On real cups the fits of the body's fragments (rim, base,
+inner wall) and of a C-shaped handle are poor, and the network then prefers the body. This rule
+states that configuration from the mesh itself, with no fit and no random sampling, so it is the
+same for every seed and for micrometre changes of the vertices:
+
+- a *body* is a part whose convex hull holds at least :data:`BODY_BULK` of the object's hull
+  volume and whose spread is compact (its second-largest principal spread at least
+  :data:`BODY_ROUNDNESS` of its largest): a cup, pot or pan, never a knife's or a
+  screwdriver's long grip;
+- a part *stands out* when at least :data:`STANDOUT_SHARE` of its area lies more than
+  :data:`STANDOUT_MARGIN` (of the object's diagonal) outside the convex hull of the rest of the
+  object, while it is slim (hull volume at most :data:`GRIP_BULK` of the object's) and elongated
+  (largest principal spread at least :data:`GRIP_ELONGATION` times its smallest).
+
+On an object with a body, a part that stands out wins its pair against every part that does
+not (the body and its fragments). Pairs between two parts that stand out (a teapot's spout and
+handle) and every pair of an object without a body are left to the network. Everything is
+computed on the normalised mesh, so pose and scale never reach it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+if TYPE_CHECKING:
+    import trimesh
+
+__all__ = ["BODY_BULK", "BODY_ROUNDNESS", "STANDOUT_SHARE", "STANDOUT_MARGIN", "GRIP_BULK",
+           "GRIP_ELONGATION", "PartShapes", "part_shapes", "standout_rule"]
+
+# A mug's, pot's or pitcher's body holds 0.6-0.95 of the object's hull; a tool's head or blade,
+# under 0.4 (the synthetic templates); half separates them with room either side.
+BODY_BULK = 0.5
+# Principal spreads (area-weighted standard deviations) of a cylinder's surface: 0.82 when it
+# is as tall as it is wide (or 1.5 times), 0.61 at twice, 0.43 for a screwdriver's grip three
+# times as long as thick, about 0.2 for a knife's. A body is at most about 2.2 diameters tall.
+BODY_ROUNDNESS = 0.55
+# A handle's loop lies mostly outside the body's hull (the ends that merge into the wall are
+# the rest); a rim, base ring or inner wall of the body lies mostly inside the hull of the rest.
+STANDOUT_SHARE = 0.5
+STANDOUT_MARGIN = 0.01  # of the diagonal: 1 mm on a 10 cm mug, well above a wall's noise
+GRIP_BULK = 0.2  # a handle's hull is a small share of the object's (0.01-0.15 on mugs)
+GRIP_ELONGATION = 2.0  # a C-loop of tube radius 0.2 R spreads 7:1; a cap or knob about 1.5:1
+
+
+@dataclass(frozen=True)
+class PartShapes:
+    """What the rule measures of each part, on the normalised mesh.
+
+    Attributes
+    ----------
+    outside : (S,) float
+        Share of the part's area more than :data:`STANDOUT_MARGIN` outside the convex hull of
+        every other face of the object (0 when that hull cannot be built).
+    bulk : (S,) float
+        Volume of the part's convex hull over the object's (0 for a flat or degenerate part).
+    spread : (S, 3) float
+        Area-weighted principal standard deviations of the part's face centres, descending.
+    """
+
+    outside: np.ndarray
+    bulk: np.ndarray
+    spread: np.ndarray
+
+    def __post_init__(self) -> None:
+        s = len(self.outside)
+        if self.bulk.shape != (s,) or self.spread.shape != (s, 3):
+            raise ValueError(f"PartShapes arrays disagree: outside {self.outside.shape}, "
+                             f"bulk {self.bulk.shape}, spread {self.spread.shape}")
+
+    def subset(self, index: Sequence[int]) -> PartShapes:
+        """The same measures for the parts ``index``, in that order."""
+        i = np.asarray(index, dtype=np.int64)
+        return PartShapes(self.outside[i], self.bulk[i], self.spread[i])
+
+
+def _hull(points: np.ndarray) -> object | None:
+    from scipy.spatial import ConvexHull, QhullError
+
+    if len(points) < 4:
+        return None
+    try:
+        return ConvexHull(points)
+    except (QhullError, ValueError):  # flat or degenerate: no volume
+        return None
+
+
+def _spread(centres: np.ndarray, weights: np.ndarray) -> np.ndarray:
+    w = weights / max(float(weights.sum()), np.finfo(float).tiny)
+    mean = w @ centres
+    d = centres - mean
+    cov = (d * w[:, None]).T @ d
+    return np.sqrt(np.clip(np.linalg.eigvalsh(cov)[::-1], 0.0, None))
+
+
+def part_shapes(unit: trimesh.Trimesh, part_faces: Sequence[np.ndarray]) -> PartShapes:
+    """Measure every part of a normalised mesh (unit bounding-box diagonal).
+
+    Parameters
+    ----------
+    unit : trimesh.Trimesh
+        The mesh in its object frame, scaled to a unit diagonal.
+    part_faces : sequence of (m_i,) int
+        Face indices of each part; together they may cover the faces or not.
+
+    Returns
+    -------
+    PartShapes
+    """
+    faces = np.asarray(unit.faces)
+    vertices = np.asarray(unit.vertices, dtype=float)
+    centres = np.asarray(unit.triangles_center)
+    area = np.asarray(unit.area_faces)
+    whole = _hull(vertices)
+    volume = float(whole.volume) if whole is not None else 0.0
+    s = len(part_faces)
+    outside, bulk, spread = np.zeros(s), np.zeros(s), np.zeros((s, 3))
+    for k, f in enumerate(part_faces):
+        f = np.asarray(f, dtype=np.int64)
+        if len(f) == 0:
+            continue
+        spread[k] = _spread(centres[f], area[f])
+        own = _hull(vertices[np.unique(faces[f])])
+        bulk[k] = float(own.volume) / volume if own is not None and volume > 0 else 0.0
+        keep = np.ones(len(faces), dtype=bool)
+        keep[f] = False
+        rest = _hull(vertices[np.unique(faces[keep])]) if keep.any() else None
+        if rest is None:
+            continue
+        eq = rest.equations  # type: ignore[attr-defined]
+        # the largest facet-plane distance is a lower bound of the distance outside the hull
+        beyond = (centres[f] @ eq[:, :3].T + eq[:, 3]).max(axis=1) > STANDOUT_MARGIN
+        outside[k] = float(area[f][beyond].sum() / max(float(area[f].sum()), np.finfo(float).tiny))
+    return PartShapes(outside, bulk, spread)
+
+
+def standout_rule(shapes: PartShapes) -> np.ndarray:
+    """Which pairs the rule settles.
+
+    Parameters
+    ----------
+    shapes : PartShapes
+        Of the S parts being compared.
+
+    Returns
+    -------
+    (S, S) bool
+        ``V[a, b]`` is True where part b stands out of the object's body and part a does not,
+        so b wins the pair; all False when no part is a body. Never True for both orders; the
+        diagonal is False.
+    """
+    spread = np.maximum(shapes.spread, np.finfo(float).tiny)
+    compact = spread[:, 1] / spread[:, 0] >= BODY_ROUNDNESS
+    body = (shapes.bulk >= BODY_BULK) & compact
+    stands = ((shapes.outside >= STANDOUT_SHARE) & (shapes.bulk <= GRIP_BULK)
+              & (spread[:, 0] / spread[:, 2] >= GRIP_ELONGATION))
+    if not body.any():
+        return np.zeros((len(body), len(body)), dtype=bool)
+    return ~stands[:, None] & stands[None, :]
