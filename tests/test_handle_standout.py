@@ -32,7 +32,7 @@ def _true_shapes(template: str, variation: int = 0) -> tuple[PartShapes, int]:
     return part_shapes(normalised(obj.mesh)[2], parts), obj.handle
 
 
-@pytest.mark.parametrize("template", ["mug", "bucket", "bag"])
+@pytest.mark.parametrize("template", ["mug", "cup", "bucket"])
 def test_a_loop_handle_stands_out_of_its_body(template: str) -> None:
     shapes, handle = _true_shapes(template)
     body = 1 - handle
@@ -42,8 +42,11 @@ def test_a_loop_handle_stands_out_of_its_body(template: str) -> None:
     assert rule[body, handle] and not rule[handle, body]
 
 
-@pytest.mark.parametrize("template", ["knife", "hammer", "screwdriver_like"])
+@pytest.mark.parametrize("template", ["knife", "hammer", "pocket_watch", "bag",
+                                      "screwdriver_like"])
 def test_objects_without_a_body_leave_every_pair_to_the_network(template: str) -> None:
+    # long tools have no compact part; the watch's disk and the bag are flat, and a flat body's
+    # loop is left to the network (the watch is grasped by its case, not its small bow)
     if template == "screwdriver_like":  # a grip and a thin shaft: long, never a body
         grip = trimesh.creation.cylinder(radius=0.015, height=0.1)
         shaft = trimesh.creation.cylinder(radius=0.003, height=0.1)

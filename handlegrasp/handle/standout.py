@@ -8,9 +8,10 @@ states that configuration from the mesh itself, with no fit and no random sampli
 same for every seed and for micrometre changes of the vertices:
 
 - a *body* is a part whose convex hull holds at least :data:`BODY_BULK` of the object's hull
-  volume and whose spread is compact (its second-largest principal spread at least
-  :data:`BODY_ROUNDNESS` of its largest): a cup, pot or pan, never a knife's or a
-  screwdriver's long grip;
+  volume and that is compact in all three directions (its smallest principal spread at least
+  :data:`BODY_ROUNDNESS` of its largest): a cup, mug, pot, pitcher or bucket; never a knife's or
+  a screwdriver's long grip, and never a plate or disk (a pan, a mirror, a pocket watch, whose
+  small bow people do not grasp: plates are the thin-part rule's);
 - a part *stands out* when at least :data:`STANDOUT_SHARE` of its area lies more than
   :data:`STANDOUT_MARGIN` (of the object's diagonal) outside the convex hull of the rest of the
   object, while it is slim (hull volume at most :data:`GRIP_BULK` of the object's) and elongated
@@ -39,10 +40,13 @@ __all__ = ["BODY_BULK", "BODY_ROUNDNESS", "STANDOUT_SHARE", "STANDOUT_MARGIN", "
 # A mug's, pot's or pitcher's body holds 0.6-0.95 of the object's hull; a tool's head or blade,
 # under 0.4 (the synthetic templates); half separates them with room either side.
 BODY_BULK = 0.5
-# Principal spreads (area-weighted standard deviations) of a cylinder's surface: 0.82 when it
-# is as tall as it is wide (or 1.5 times), 0.61 at twice, 0.43 for a screwdriver's grip three
-# times as long as thick, about 0.2 for a knife's. A body is at most about 2.2 diameters tall.
-BODY_ROUNDNESS = 0.55
+# Smallest over largest principal spread (area-weighted standard deviations). A cylinder's
+# surface gives 0.82 when it is as tall as it is wide (or 1.5 times), 0.61 at twice, 0.43 for
+# a screwdriver's grip three times as long as thick. On the synthetic sets the bodies of mugs,
+# cups, buckets, pots, pitchers, teapots and watering cans give 0.60-0.98, the pocket watch's
+# disk (labelled the grip: its bow is no handle) 0.27-0.47, pans and mirrors 0.17-0.33: the
+# threshold is the midpoint of the gap between the watch and the mugs.
+BODY_ROUNDNESS = 0.53
 # A handle's loop lies mostly outside the body's hull (the ends that merge into the wall are
 # the rest); a rim, base ring or inner wall of the body lies mostly inside the hull of the rest.
 STANDOUT_SHARE = 0.5
@@ -158,7 +162,7 @@ def standout_rule(shapes: PartShapes) -> np.ndarray:
         diagonal is False.
     """
     spread = np.maximum(shapes.spread, np.finfo(float).tiny)
-    compact = spread[:, 1] / spread[:, 0] >= BODY_ROUNDNESS
+    compact = spread[:, 2] / spread[:, 0] >= BODY_ROUNDNESS
     body = (shapes.bulk >= BODY_BULK) & compact
     stands = ((shapes.outside >= STANDOUT_SHARE) & (shapes.bulk <= GRIP_BULK)
               & (spread[:, 0] / spread[:, 2] >= GRIP_ELONGATION))
