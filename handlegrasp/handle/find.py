@@ -183,6 +183,9 @@ class Analysis:
         Per part, why it has no superquadric (None where it has one).
     body : BodyChoice or None
         Which body of the input ``mesh`` is (:mod:`handlegrasp.bodies`).
+    no_handle : str or None
+        Why no part is a handle (a ball, a box, an apple:
+        :func:`handlegrasp.handle.nohandle.no_handle_reason`); None when one is.
     """
 
     mesh: trimesh.Trimesh
@@ -198,6 +201,7 @@ class Analysis:
     handle: int
     fit_errors: list[str | None] = field(default_factory=list)
     body: Any = None
+    no_handle: str | None = None
 
 
 def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *,
@@ -235,6 +239,7 @@ def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *
     from handlegrasp.bodies import choose_body
     from handlegrasp.coding import part_codes
     from handlegrasp.handle import choose_handle
+    from handlegrasp.handle.nohandle import no_handle_reason
     from handlegrasp.segmentation import segment as segment_mesh
 
     rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
@@ -268,4 +273,5 @@ def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *
         scores = np.full(len(part_faces), np.nan)
         scores[big] = big_scores
     return Analysis(mesh, frame, size, unit, part_faces, areas, fitted, codes, scores, big,
-                    big[choice], fit_errors, body)
+                    big[choice], fit_errors, body,
+                    no_handle_reason(unit, part_faces, areas, codes, big, big[choice]))

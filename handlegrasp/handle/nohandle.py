@@ -1,0 +1,182 @@
+"""Whether an object has a handle at all: a ball, a box or an apple has none.
+
+The tournament always chooses some part (one part is its own handle), so on its own it cannot
+say "no handle". This rule states the human criterion from what :func:`~handlegrasp.handle.
+find.find_handle` knows: a handle is a part one closes a hand around, distinct from the body or
+the body itself when it is slender. An object has one when at least one of its candidate parts
+(fitted, not tiny) is
+
+- a **grip**: elongated (length at least ``GRIP_ELONGATION`` times its width) and not a small
+  bit of the object (length at least ``MIN_GRIP_LENGTH`` of the largest size among the parts):
+  a shaft, a handle bar, a slender bottle's body, a rod or screwdriver that is one part;
+- a **loop**: elongated and bent through at least ``LOOP_BEND`` (the code's bend half-angle): a
+  mug's or a pot's handle, a bucket's arch, a watch's ring, whatever its size;
+- a **bridge**: a part other than the largest whose surface is no disk: it meets the rest of
+  the object along two or more separate boundary curves, each at least ``BRIDGE_CURVE_SHARE``
+  of its boundary, or it has a hole through it (genus >= 1: an arch segmented together with
+  the strip of body between its feet). That is an arch or loop fixed at both ends, recognised
+  from the surface itself where its superquadric did not follow it (a bag's arch fitted by a
+  short tapered lump). A knob, cap, neck or stem is a disk: one boundary curve, no hole.
+
+Sizes come from the part codes (:mod:`handlegrasp.coding`: relative to the largest size of all
+the parts) and the boundary from the mesh's connectivity, so the answer does not depend on the
+object's pose or size, and it involves no random draw.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import trimesh
+
+from handlegrasp.handle.geometry import part_dimensions
+
+__all__ = ["GRIP_ELONGATION", "MIN_GRIP_LENGTH", "LOOP_BEND", "BRIDGE_CURVE_SHARE",
+           "boundary_curves", "genus", "no_handle_reason"]
+
+# Calibrated on synthetic objects only (``python -m benchmarks.nohandle``). The fitted parts of
+# the no-handle objects are at most 1.5 times as long as wide (short capsules, squeeze bottles,
+# bricks); every handle object's grip is at least 2.4 (the slenderest: the training bottle's
+# body, which people grasp). 2 sits in the gap, and is what "elongated" means in geometry.py.
+GRIP_ELONGATION = 2.0
+# A grip spans at least 0.4 of the object's largest half-size: an apple's stem, a bottle's cap
+# or neck is elongated but a fingertip's worth of the object (0.15-0.3). No synthetic handle
+# object needs a shorter grip (the shortest, a knife's handle beside its blade, is 0.7).
+MIN_GRIP_LENGTH = 0.4
+# A part bent through more than about 45 degrees each side of its middle (0.8 rad) is a loop
+# or arch: mugs', cups' and pots' handles fit at 1.2-2.4, straight parts below 0.3.
+LOOP_BEND = 0.8
+# A bridge's two ends are each at least a quarter of its boundary; a smaller second boundary
+# curve is an island of another part left by the segmentation, not a second end.
+BRIDGE_CURVE_SHARE = 0.25
+
+_BEND = 7  # index of the bend half-angle in the part code
+_TINY = 1e-12
+
+
+def boundary_curves(mesh: trimesh.Trimesh, faces: np.ndarray) -> np.ndarray:
+    """Lengths of the separate closed curves bounding a set of faces.
+
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh
+    faces : (m,) int
+        Indices of the part's faces.
+
+    Returns
+    -------
+    (c,) float
+        One length per connected curve of boundary edges (edges of exactly one of the faces),
+        longest first; ``(0,)`` for a closed part.
+    """
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    tri = np.asarray(mesh.faces)[np.asarray(faces, dtype=np.int64)]
+    edges = np.sort(np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]]), axis=1)
+    unique, count = np.unique(edges, axis=0, return_counts=True)
+    border = unique[count == 1]
+    if len(border) == 0:
+        return np.zeros(0)
+    nodes, ends = np.unique(border, return_inverse=True)
+    ends = ends.reshape(-1, 2)
+    graph = coo_matrix((np.ones(len(border)), (ends[:, 0], ends[:, 1])),
+                       shape=(len(nodes), len(nodes)))
+    n_curves, label = connected_components(graph, directed=False)
+    vertices = np.asarray(mesh.vertices)
+    length = np.linalg.norm(vertices[border[:, 0]] - vertices[border[:, 1]], axis=1)
+    return np.sort(np.bincount(label[ends[:, 0]], weights=length, minlength=n_curves))[::-1]
+
+
+def genus(mesh: trimesh.Trimesh, faces: np.ndarray) -> int:
+    """Number of handles (holes through it) of the surface made of some faces.
+
+    From the Euler characteristic ``V - E + F = 2 - 2 g - b`` with ``b`` its boundary curves
+    (:func:`boundary_curves`), for a connected set of faces.
+
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh
+    faces : (m,) int
+
+    Returns
+    -------
+    int
+        0 for a disk, an annulus or a closed sphere; 1 for an arch segmented with the strip of
+        body between its feet, or a torus.
+    """
+    tri = np.asarray(mesh.faces)[np.asarray(faces, dtype=np.int64)]
+    edges = np.unique(np.sort(np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]]),
+                              axis=1), axis=0)
+    euler = len(np.unique(tri)) - len(edges) + len(tri)
+    return max((2 - euler - len(boundary_curves(mesh, faces))) // 2, 0)
+
+
+def _bridges(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray], areas: np.ndarray,
+             parts: Sequence[int]) -> list[int]:
+    """The parts of ``parts`` (not the largest by area) with two or more real ends."""
+    body = int(np.argmax(areas))
+    found = []
+    for i in parts:
+        if i == body:
+            continue
+        curves = boundary_curves(mesh, part_faces[i])
+        if (len(curves) >= 2 and curves[1] >= BRIDGE_CURVE_SHARE * curves.sum()) \
+                or genus(mesh, part_faces[i]) >= 1:
+            found.append(i)
+    return found
+
+
+def no_handle_reason(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
+                     areas: np.ndarray, codes: np.ndarray, candidates: Sequence[int],
+                     handle: int) -> str | None:
+    """Why the object has no handle, or None when it has one (module docstring).
+
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh
+        The mesh the parts index into (any pose and scale: the normalised one of
+        :func:`~handlegrasp.handle.find.find_handle`).
+    part_faces : sequence of (m_i,) int, length S
+        Faces of each part.
+    areas : (S,) float
+        Part areas.
+    codes : (S, 8) float
+        Part codes (NaN rows for parts without a superquadric).
+    candidates : sequence of int
+        The parts that took part in the choice.
+    handle : int
+        The chosen part.
+
+    Returns
+    -------
+    str or None
+        One sentence for a user, or None: a handle was found, or it cannot be told (a single
+        part without a superquadric has no size to judge).
+    """
+    c = np.asarray(codes, dtype=float)
+    a = np.asarray(areas, dtype=float)
+    parts = [int(i) for i in candidates if np.isfinite(c[int(i)]).all()]
+    if not parts:
+        return None
+    dims = part_dimensions(c[parts])
+    width, length = dims[:, 1], dims[:, 2]
+    elongation = length / np.maximum(width, _TINY)
+    bend = np.abs(c[parts, _BEND])
+    elongated = elongation >= GRIP_ELONGATION
+    if np.any(elongated & ((length >= MIN_GRIP_LENGTH) | (bend >= LOOP_BEND))):
+        return None
+    if len(part_faces) > 1 and _bridges(mesh, part_faces, a, parts):
+        return None
+    if len(part_faces) == 1:
+        return (f"the object is one part with no elongated grip (it is {elongation[0]:.2g} times "
+                f"as long as wide, under {GRIP_ELONGATION:g}): a ball-, box- or fruit-like body")
+    if elongated.any():
+        detail = (f"the longest elongated part spans {length[elongated].max():.2g} of the "
+                  f"object, under {MIN_GRIP_LENGTH:g}")
+    else:
+        detail = (f"the most elongated is {elongation.max():.2g} times as long as wide, under "
+                  f"{GRIP_ELONGATION:g}")
+    return (f"no part stands out as a grip: none of the {len(parts)} parts is an elongated bar, "
+            f"a loop or an arch ({detail}); the body is compact")
