@@ -11,12 +11,14 @@ the body itself when it is slender. An object has one when at least one of its c
   a shaft, a handle bar, a slender bottle's body, a rod or screwdriver that is one part;
 - a **loop**: elongated and bent through at least ``LOOP_BEND`` (the code's bend half-angle): a
   mug's or a pot's handle, a bucket's arch, a watch's ring, whatever its size;
-- a **bridge**: a part other than the largest whose surface is no disk: it meets the rest of
-  the object along two or more separate boundary curves, each at least ``BRIDGE_CURVE_SHARE``
-  of its boundary, or it has a hole through it (genus >= 1: an arch segmented together with
-  the strip of body between its feet). That is an arch or loop fixed at both ends, recognised
-  from the surface itself where its superquadric did not follow it (a bag's arch fitted by a
-  short tapered lump). A knob, cap, neck or stem is a disk: one boundary curve, no hole.
+- a **bridge**: a part other than the largest that meets the rest of the object along two or
+  more separate boundary curves, each at least ``BRIDGE_CURVE_SHARE`` of its boundary: an arch
+  or loop fixed at both ends, recognised from the surface itself where its superquadric did not
+  follow it (a bag's arch fitted by a short tapered lump). A knob, cap, neck or stem meets the
+  body along one curve;
+- a **hole**: any part, the largest or the only one too, with a hole through its surface
+  (genus >= 1): a mug that segments into one part, an arch segmented together with the strip
+  of body between its feet. A ball, a box or a fruit is a sphere with no hole through it.
 
 Sizes come from the part codes (:mod:`handlegrasp.coding`: relative to the largest size of all
 the parts) and the boundary from the mesh's connectivity, so the answer does not depend on the
@@ -114,18 +116,18 @@ def genus(mesh: trimesh.Trimesh, faces: np.ndarray) -> int:
 
 
 def _bridges(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray], areas: np.ndarray,
-             parts: Sequence[int]) -> list[int]:
-    """The parts of ``parts`` (not the largest by area) with two or more real ends."""
+             parts: Sequence[int]) -> bool:
+    """Whether a part of ``parts`` has a hole through it or (not the largest) two real ends."""
     body = int(np.argmax(areas))
-    found = []
     for i in parts:
+        if genus(mesh, part_faces[i]) >= 1:
+            return True
         if i == body:
             continue
         curves = boundary_curves(mesh, part_faces[i])
-        if (len(curves) >= 2 and curves[1] >= BRIDGE_CURVE_SHARE * curves.sum()) \
-                or genus(mesh, part_faces[i]) >= 1:
-            found.append(i)
-    return found
+        if len(curves) >= 2 and curves[1] >= BRIDGE_CURVE_SHARE * curves.sum():
+            return True
+    return False
 
 
 def no_handle_reason(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
@@ -167,16 +169,17 @@ def no_handle_reason(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
     elongated = elongation >= GRIP_ELONGATION
     if np.any(elongated & ((length >= MIN_GRIP_LENGTH) | (bend >= LOOP_BEND))):
         return None
-    if len(part_faces) > 1 and _bridges(mesh, part_faces, a, parts):
+    if _bridges(mesh, part_faces, a, parts):
         return None
     if len(part_faces) == 1:
-        return (f"the object is one part with no elongated grip (it is {elongation[0]:.2g} times "
-                f"as long as wide, under {GRIP_ELONGATION:g}): a ball-, box- or fruit-like body")
+        return (f"the object is one part with no elongated grip and no hole through it (it is "
+                f"{elongation[0]:.2f} times as long as wide, under {GRIP_ELONGATION:g}): a ball-, "
+                "box- or fruit-like body")
     if elongated.any():
-        detail = (f"the longest elongated part spans {length[elongated].max():.2g} of the "
+        detail = (f"the longest elongated part spans {length[elongated].max():.2f} of the "
                   f"object, under {MIN_GRIP_LENGTH:g}")
     else:
-        detail = (f"the most elongated is {elongation.max():.2g} times as long as wide, under "
+        detail = (f"the most elongated is {elongation.max():.2f} times as long as wide, under "
                   f"{GRIP_ELONGATION:g}")
-    return (f"no part stands out as a grip: none of the {len(parts)} parts is an elongated bar, "
-            f"a loop or an arch ({detail}); the body is compact")
+    return (f"no part stands out as a grip: none of the {len(part_faces)} parts is an elongated "
+            f"bar, a loop or an arch ({detail}); the body is compact")
