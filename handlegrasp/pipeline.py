@@ -95,6 +95,8 @@ def plan_grasp(
         Contacts, normals and parts in the input mesh's coordinates. A mesh holding several
         separate bodies (two mugs, a mug and a hammer) is planned on its largest by surface
         area; ``plan.body`` and a note in ``plan.notes`` say so (:mod:`handlegrasp.bodies`).
+        When no part is a handle (a ball, a box, an apple), ``plan.handle_found`` is False,
+        ``plan.no_handle_reason`` and a note say why, and the grasp is on the body's best part.
 
     Raises
     ------
@@ -149,6 +151,8 @@ def plan_grasp(
     if grasp_part != handle:
         notes.append(f"no grasp closed on the handle (part {handle}); used part {grasp_part}: "
                      + tried[0])
+    if found.no_handle is not None:
+        notes.append(f"no handle: {found.no_handle}; the grasp is on the body, part {grasp_part}")
     contacts_unit, normals_unit = (np.asarray(v, dtype=float) for v in grasp)
     contacts = frame.to_world(contacts_unit * size)
     normals = frame.directions_to_world(normals_unit)
@@ -174,6 +178,7 @@ def plan_grasp(
                      fingers=int(fingers), seed=int(seed), grasp_part=grasp_part, notes=notes,
                      frame=frame, fingertip_radius=radius,
                      fingertip_radius_source=radius_source, body=found.body, gravity=g_world,
+                     handle_found=found.no_handle is None, no_handle_reason=found.no_handle,
                      input_path=str(mesh_or_path) if isinstance(mesh_or_path, str | PathLike)
                      else None)
 

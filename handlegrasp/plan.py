@@ -4,8 +4,9 @@
 :data:`PLAN_SCHEMA`. Every length in it is in the input mesh's own units (never converted),
 areas in those units squared, angles in radians, times in seconds. Its ``names`` entry says what
 each of a part's 15 ``superquadric`` numbers and 8 ``code`` numbers is; each part also gives
-them keyed by name (``superquadric_by_name``, ``code_by_name``). Keys of earlier versions keep
-their meaning.
+them keyed by name (``superquadric_by_name``, ``code_by_name``). ``handle_found`` says whether
+any part is a handle, ``no_handle_reason`` why not (None when one is); when none is, ``handle``
+keeps its meaning, the part chosen to grasp. Keys of earlier versions keep their meaning.
 """
 
 from __future__ import annotations
@@ -152,6 +153,12 @@ class GraspPlan:
         weight was not considered).
     input_path : str or None
         The mesh file planned on (None when planned on a mesh object).
+    handle_found : bool
+        Whether some part is a handle (False for a ball, a box, an apple:
+        :mod:`handlegrasp.handle.nohandle`). When False, :attr:`handle` is only the part the
+        grasp is on, the body's best.
+    no_handle_reason : str or None
+        Why no part is a handle; None exactly when ``handle_found``.
     """
 
     contacts: np.ndarray
@@ -171,6 +178,8 @@ class GraspPlan:
     body: Any = None
     gravity: np.ndarray | None = None
     input_path: str | None = None
+    handle_found: bool = True
+    no_handle_reason: str | None = None
 
     def __post_init__(self) -> None:
         contacts = _array(self.contacts, (None, 3), "contacts")
@@ -183,6 +192,15 @@ class GraspPlan:
             object.__setattr__(self, "grasp_part", self.handle)
         if self.gravity is not None:
             object.__setattr__(self, "gravity", _array(self.gravity, (3,), "gravity"))
+        if not isinstance(self.handle_found, bool | np.bool_):
+            raise InputError(f"handle_found must be a bool, got {self.handle_found!r}")
+        object.__setattr__(self, "handle_found", bool(self.handle_found))
+        reason = self.no_handle_reason
+        if self.handle_found != (reason is None) or not (reason is None or
+                                                          (isinstance(reason, str) and reason)):
+            raise InputError("no_handle_reason must be a non-empty str exactly when handle_found "
+                             f"is False, got handle_found={self.handle_found!r} and "
+                             f"no_handle_reason={reason!r}")
 
     @property
     def handle_part(self) -> Part:
@@ -202,6 +220,8 @@ class GraspPlan:
             "contacts": self.contacts.tolist(),
             "normals": self.normals.tolist(),
             "handle": int(self.handle),
+            "handle_found": self.handle_found,
+            "no_handle_reason": self.no_handle_reason,
             "grasp_part": int(self.grasp_part),
             "handle_faces": self.parts[self.handle].faces.tolist(),
             "grasp_part_faces": self.parts[self.grasp_part].faces.tolist(),
