@@ -197,8 +197,12 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
                 fh.write(text + "\n")
     if args.json != "-":
         part = plan.parts[plan.handle]
-        print(f"handle      part {plan.handle} of {len(plan.parts)} ({len(part.faces)} faces, "
-              f"score {part.score:.3f})")
+        if plan.handle_found:
+            print(f"handle      part {plan.handle} of {len(plan.parts)} ({len(part.faces)} faces, "
+                  f"score {part.score:.3f})")
+        else:
+            print(f"handle      no handle found: {plan.no_handle_reason}")
+            print(f"body        part {plan.handle} of {len(plan.parts)} ({len(part.faces)} faces)")
         if plan.grasp_part != plan.handle:
             print(f"grasped     part {plan.grasp_part} (no grasp closed on the handle)")
         fc = plan.force_closure

@@ -86,7 +86,9 @@ def log_plan(mesh_or_path: MeshSource, plan: GraspPlan, path: str | Path, *,
     rec.log("grasp/normals", rr.Arrows3D(vectors=plan.normals * length, origins=plan.contacts,
                                          colors=(40, 120, 250)), static=True)
     rec.log("grasp/summary", rr.TextDocument(
-        f"handle: part {plan.handle} of {len(plan.parts)}; force closure {plan.force_closure}"),
+        (f"handle: part {plan.handle} of {len(plan.parts)}" if plan.handle_found
+         else f"no handle found: {plan.no_handle_reason}; grasped part {plan.grasp_part}")
+        + f"; force closure {plan.force_closure}"),
         static=True)
     rec.flush()
     return path
