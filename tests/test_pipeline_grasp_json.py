@@ -113,6 +113,7 @@ def test_plan_json_names_its_numbers_and_says_its_schema(mug) -> None:
     assert data["grasp_part_faces"] == plan.parts[plan.grasp_part].faces.tolist()
     assert len(data["handle_faces"]) == data["parts"][data["handle"]]["n_faces"]
     assert data["body"]["count"] == 1
+    assert data["handle_found"] is True and data["no_handle_reason"] is None
     no_gravity = grasp_json(mug, "--seed", "0")
     assert no_gravity["gravity"] is None
 

@@ -148,6 +148,7 @@ def test_a_sphere_is_its_own_handle() -> None:
     plan = plan_grasp(trimesh.creation.icosphere(3, radius=0.05), seed=0)
     assert plan.handle == plan.grasp_part
     assert plan.force_closure["sufficient"]
+    assert not plan.handle_found and plan.no_handle_reason  # ... and no handle
 
 
 def test_a_flat_plate_gets_a_plan_or_a_clear_error() -> None:
