@@ -42,9 +42,9 @@ __all__ = ["GRIP_ELONGATION", "MIN_GRIP_LENGTH", "LOOP_BEND", "BRIDGE_CURVE_SHAR
 # bricks); every handle object's grip is at least 2.4 (the slenderest: the training bottle's
 # body, which people grasp). 2 sits in the gap, and is what "elongated" means in geometry.py.
 GRIP_ELONGATION = 2.0
-# A grip spans at least 0.4 of the object's largest half-size: an apple's stem, a bottle's cap
-# or neck is elongated but a fingertip's worth of the object (0.15-0.3). No synthetic handle
-# object needs a shorter grip (the shortest, a knife's handle beside its blade, is 0.7).
+# A grip spans at least 0.4 of the object's largest half-size: an apple's stem or a bottle's cap
+# is a fingertip's worth of the object (the squeeze bottles' caps fit at 0.27). The synthetic
+# handle objects get the same answers with 0.3 and with 0.5 (each has a longer grip or a loop).
 MIN_GRIP_LENGTH = 0.4
 # A part bent through more than about 45 degrees each side of its middle (0.8 rad) is a loop
 # or arch: mugs', cups' and pots' handles fit at 1.2-2.4, straight parts below 0.3.
