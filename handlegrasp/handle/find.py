@@ -192,6 +192,9 @@ class Analysis:
     shapes : PartShapes or None
         Every part's stand-out measures (:mod:`handlegrasp.handle.standout`); None when the
         method does not use them or the object is one part.
+    no_handle : str or None
+        Why no part is a handle (a ball, a box, an apple:
+        :func:`handlegrasp.handle.nohandle.no_handle_reason`); None when one is.
     """
 
     mesh: trimesh.Trimesh
@@ -209,6 +212,7 @@ class Analysis:
     body: Any = None
     method: str = "geometric"
     shapes: Any = None
+    no_handle: str | None = None
 
 
 def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *,
@@ -251,6 +255,7 @@ def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *
     from handlegrasp.bodies import choose_body
     from handlegrasp.coding import part_codes
     from handlegrasp.handle.choose import choose_handle
+    from handlegrasp.handle.nohandle import no_handle_reason
     from handlegrasp.handle.standout import part_shapes
     from handlegrasp.segmentation import segment as segment_mesh
 
@@ -293,4 +298,5 @@ def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *
         scores = np.full(len(part_faces), np.nan)
         scores[big] = big_scores
     return Analysis(mesh, frame, size, unit, part_faces, areas, fitted, codes, scores, big,
-                    big[choice], fit_errors, body, handle_method, shapes)
+                    big[choice], fit_errors, body, handle_method, shapes,
+                    no_handle_reason(unit, part_faces, areas, codes, big, big[choice]))
