@@ -18,16 +18,50 @@ import trimesh
 from handlegrasp.errors import MeshError
 from handlegrasp.manifold import mesh_solid
 
-__all__ = ["weld"]
+__all__ = ["weld", "to_manifold", "labelled_mesh"]
 
 
-def _to_manifold(mesh: trimesh.Trimesh, index: int):  # -> manifold3d.Manifold
+def to_manifold(mesh: trimesh.Trimesh, index: int):  # -> manifold3d.Manifold
+    """``mesh`` as a manifold3d solid with an original id of its own (provenance of its faces
+    through later booleans), or MeshError naming input ``index``."""
     if not mesh.is_watertight:
         raise MeshError(f"primitive {index} is not watertight; only closed meshes can be welded")
     solid, why = mesh_solid(mesh.vertices, mesh.faces)
     if solid is None:
         raise MeshError(f"primitive {index} is not a valid manifold solid ({why})")
     return solid.as_original()
+
+
+def labelled_mesh(solid, ids: dict[int, int]) -> tuple[trimesh.Trimesh, np.ndarray]:
+    """The triangle mesh of a manifold3d boolean result and the input each face came from.
+
+    Parameters
+    ----------
+    solid : manifold3d.Manifold
+        The result of booleans of solids made by :func:`to_manifold`.
+    ids : dict
+        ``original_id() -> label`` of those inputs.
+
+    Returns
+    -------
+    mesh : trimesh.Trimesh
+    labels : (n_faces,) int
+        The label of the input whose surface each face lies on.
+    """
+    out = solid.to_mesh()
+    faces = np.asarray(out.tri_verts, dtype=np.int64)
+    labels = np.full(len(faces), -1, dtype=np.int64)
+    starts = np.asarray(out.run_index, dtype=np.int64) // 3
+    for run, original in enumerate(np.asarray(out.run_original_id)):
+        labels[starts[run] : starts[run + 1]] = ids.get(int(original), -1)
+    if np.any(labels < 0):
+        raise MeshError("the boolean produced faces that belong to no input solid")
+    mesh = trimesh.Trimesh(
+        vertices=np.asarray(out.vert_properties[:, :3], dtype=np.float64),
+        faces=faces,
+        process=False,
+    )
+    return mesh, labels
 
 
 def weld(meshes: Sequence[trimesh.Trimesh]) -> tuple[trimesh.Trimesh, np.ndarray]:
@@ -56,7 +90,7 @@ def weld(meshes: Sequence[trimesh.Trimesh]) -> tuple[trimesh.Trimesh, np.ndarray
 
     if len(meshes) == 0:
         raise MeshError("weld needs at least one mesh, got none")
-    solids = [_to_manifold(m, i) for i, m in enumerate(meshes)]
+    solids = [to_manifold(m, i) for i, m in enumerate(meshes)]
     ids = {s.original_id(): i for i, s in enumerate(solids)}
     union = manifold3d.Manifold.batch_boolean(solids, manifold3d.OpType.Add)
     pieces = len(union.decompose())
@@ -65,19 +99,7 @@ def weld(meshes: Sequence[trimesh.Trimesh]) -> tuple[trimesh.Trimesh, np.ndarray
             f"the union of {len(meshes)} primitives has {pieces} separate bodies; "
             "the parts must touch or overlap to weld into one object"
         )
-    out = union.to_mesh()
-    faces = np.asarray(out.tri_verts, dtype=np.int64)
-    labels = np.full(len(faces), -1, dtype=np.int64)
-    starts = np.asarray(out.run_index, dtype=np.int64) // 3
-    for run, original in enumerate(np.asarray(out.run_original_id)):
-        labels[starts[run] : starts[run + 1]] = ids.get(int(original), -1)
-    if np.any(labels < 0):
-        raise MeshError("the union produced faces that belong to no input primitive")
-    mesh = trimesh.Trimesh(
-        vertices=np.asarray(out.vert_properties[:, :3], dtype=np.float64),
-        faces=faces,
-        process=False,
-    )
+    mesh, labels = labelled_mesh(union, ids)
     if not mesh.is_watertight:
         raise MeshError("the welded mesh is not watertight")
     return mesh, labels
