@@ -1,0 +1,111 @@
+"""The defects real container meshes have, applied to a carved container with its face labels.
+
+- ``"single-surface"``: the body modelled as one surface with no thickness (outer wall and
+  base; no inner wall, no rim), so the mesh is open (not watertight), as many CAD cups are.
+- ``"low-poly"``: about :data:`LOW_FACES` faces by vertex clustering on a grid (the route of
+  the bench's ``simplify``, ``envs.decompose.simplify``, which the library cannot import), as
+  a decimated scan or a coarse export; thin walls may collapse into one sheet, as they do there.
+- ``"noisy"``: Gaussian vertex noise of :data:`NOISE` of the bounding diagonal (a scan).
+
+Each keeps, for every face left, the index of the input solid it lies on.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import trimesh
+
+from handlegrasp.errors import InputError, choices
+
+__all__ = ["DEFECTS", "LOW_FACES", "NOISE", "apply_defect", "single_surface", "cluster",
+           "noisy"]
+
+DEFECTS = ("none", "single-surface", "low-poly", "noisy")
+LOW_FACES = 1000  # issue 13: "low face counts (decimate to ~1000 faces)"
+# Scanner noise: 0.1% of the diagonal is 0.1 mm on a 10 cm mug, well under the thinnest wall
+# (2% of the diameter), so the walls never cross.
+NOISE = 0.001
+RIM_NORMAL = 0.99  # a face of the outer solid this flat and at the rim height is the rim
+CLUSTER_GROWTH = 1.3  # the grid cell grows by this until the face count is under the target
+CLUSTER_ROUNDS = 12
+
+
+def _subset(mesh: trimesh.Trimesh, keep: np.ndarray) -> trimesh.Trimesh:
+    out = trimesh.Trimesh(mesh.vertices, mesh.faces[keep], process=False)
+    out.remove_unreferenced_vertices()
+    return out
+
+
+def single_surface(mesh: trimesh.Trimesh, surface: np.ndarray, height: float,
+                   inner: int = 1, outer: int = 0) -> tuple[trimesh.Trimesh, np.ndarray]:
+    """Drop the inner wall and the rim: the body keeps only its outside.
+
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh
+    surface : (n_faces,) int
+        Input solid of each face (``inner`` faces are removed, and ``outer`` faces on the rim).
+    height : float
+        The rim's height (z).
+    """
+    centre_z = mesh.triangles_center[:, 2]
+    rim = ((surface == outer) & (mesh.face_normals[:, 2] > RIM_NORMAL)
+           & (centre_z > height - 1e-6 * max(height, 1.0)))
+    keep = np.flatnonzero((surface != inner) & ~rim)
+    return _subset(mesh, keep), surface[keep]
+
+
+def cluster(mesh: trimesh.Trimesh, max_faces: int = LOW_FACES
+            ) -> tuple[trimesh.Trimesh, np.ndarray]:
+    """Vertex clustering on a grid to at most ``max_faces`` faces.
+
+    Returns
+    -------
+    mesh : trimesh.Trimesh
+    kept : (m,) int
+        For each face of the result, the face of ``mesh`` it came from.
+    """
+    vertices, faces = np.asarray(mesh.vertices), np.asarray(mesh.faces)
+    if len(faces) <= max_faces:
+        return mesh.copy(), np.arange(len(faces))
+    cell = float(np.max(np.ptp(vertices, axis=0))) / np.sqrt(max_faces / 2.0)
+    for _ in range(CLUSTER_ROUNDS):
+        key = np.floor((vertices - vertices.min(axis=0)) / cell).astype(np.int64)
+        _, inv, count = np.unique(key, axis=0, return_inverse=True, return_counts=True)
+        inv = inv.reshape(-1)
+        merged = np.zeros((len(count), 3))
+        np.add.at(merged, inv, vertices)
+        merged /= count[:, None]
+        f = inv[faces]
+        alive = np.flatnonzero((f[:, 0] != f[:, 1]) & (f[:, 1] != f[:, 2]) & (f[:, 0] != f[:, 2]))
+        _, first = np.unique(np.sort(f[alive], axis=1), axis=0, return_index=True)
+        kept = alive[np.sort(first)]  # one of each triangle, whatever its orientation
+        if len(kept) <= max_faces:
+            break
+        cell *= CLUSTER_GROWTH
+    out = trimesh.Trimesh(merged, f[kept], process=False)
+    out.remove_unreferenced_vertices()
+    return out, kept
+
+
+def noisy(mesh: trimesh.Trimesh, rng: np.random.Generator, share: float = NOISE
+          ) -> trimesh.Trimesh:
+    """``mesh`` with every vertex moved by N(0, (share * diagonal)^2) per axis."""
+    sigma = share * float(np.linalg.norm(mesh.extents))
+    moved = mesh.vertices + rng.normal(0.0, sigma, mesh.vertices.shape)
+    return trimesh.Trimesh(moved, mesh.faces.copy(), process=False)
+
+
+def apply_defect(defect: str, mesh: trimesh.Trimesh, surface: np.ndarray, height: float,
+                 rng: np.random.Generator) -> tuple[trimesh.Trimesh, np.ndarray]:
+    """The mesh with ``defect`` (one of :data:`DEFECTS`) and its faces' input solids (n_faces,)."""
+    if defect == "none":
+        return mesh, surface
+    if defect == "single-surface":
+        return single_surface(mesh, surface, height)
+    if defect == "low-poly":
+        out, kept = cluster(mesh)
+        return out, surface[kept]
+    if defect == "noisy":
+        return noisy(mesh, rng), surface
+    raise InputError(f"unknown defect {defect!r}; valid: {choices(DEFECTS)}")
