@@ -107,8 +107,11 @@ def _body(rng: np.random.Generator, r_base: float, r_top: float, height: float,
     return z, r, wall, wall * _u(rng, *BASE_SHARE)
 
 
-def _side_loop(z, r, wall, lo, hi, reach, cross, shape, rng) -> Handle:
-    """A C (half ellipse) or D (rounded rectangle: straight grip) loop at azimuth 0."""
+def _side_loop(z: np.ndarray, r: np.ndarray, wall: float, lo: float, hi: float, reach: float,
+               cross: tuple[float, float], shape: str, rng: np.random.Generator) -> Handle:
+    """A C (half ellipse) or D (rounded rectangle: straight grip) loop at azimuth 0, its ends
+    at heights ``lo``/``hi`` halfway into the wall, its grip ``reach`` outside the widest wall
+    between them; ``z``, ``r`` (n,) the body's profile."""
     x1, x2 = np.interp(lo, z, r) - wall / 2, np.interp(hi, z, r) - wall / 2
     span = np.linspace(lo, hi, 16)
     out = float(np.interp(span, z, r).max()) + reach  # the grip's axis, clear of the wall

@@ -73,7 +73,7 @@ def revolve(radii: Sequence[float], heights: Sequence[float],
         raise InputError("profile radii must be positive and heights strictly increasing")
     t = np.linspace(0.0, 2.0 * np.pi, sections, endpoint=False)
     rings = np.stack([np.stack([ri * np.cos(t), ri * np.sin(t), np.full(sections, zi)], -1)
-                      for ri, zi in zip(r, z)])
+                      for ri, zi in zip(r, z, strict=True)])
     return _capped(rings, np.array([0.0, 0.0, z[0]]), np.array([0.0, 0.0, z[-1]]))
 
 
