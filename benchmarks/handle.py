@@ -1,5 +1,6 @@
 """Handle-choice benchmark: HandleNet on the synthetic set, on fitted and segmented parts, on
-novel objects, on YCB scans; real objects (Princeton cups, YCB handle objects: are all contacts
+novel objects, on YCB scans, on hollow containers (and there: are all contacts on the handle?,
+benchmarks/handle_hollow.py); real objects (Princeton cups, YCB handle objects: are all contacts
 on the handle?) and the stability of the choice under perturbations; plan_grasp time on a
 20k-face mesh; training time.
 
@@ -10,7 +11,8 @@ methods (``handlegrasp.handle.choose.HANDLE_METHODS``): "paper" is HandleNet alo
 stand-out rule, measured on the welded mesh's parts (true parts for the ideal and fitted rows).
 
     python -m benchmarks.handle [--every N] [--per-object N] [--no-train] [--no-seeds]
-        [--no-real] [--no-stability] [--stability-seeds N] [--out results/handle.md]
+        [--no-real] [--no-stability] [--stability-seeds N] [--hollow-per-kind N]
+        [--hollow-defect-per-kind N] [--no-hollow-contacts] [--out results/handle.md]
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
+from benchmarks.handle_hollow import DEFECT_PER_KIND, PER_KIND, hollow_section, hollow_sets
 from benchmarks.handle_real import METHODS, real_section
 from benchmarks.handle_stability import (
     SAME_JACCARD,
@@ -90,8 +93,13 @@ class _Codes:
             shapes = part_shapes(normalised(obj.mesh)[2], true_parts)
             return codes, list(range(len(codes))), shapes
         found = find_handle(obj.mesh, seed=0)  # segmented: the pipeline's own parts
-        truth = [int(np.argmax(np.bincount(obj.face_labels[f], weights=found.unit.area_faces[f],
-                                           minlength=len(obj.params)))) for f in found.part_faces]
+        # the loaded mesh's faces are the input's through face_index (the identity unless
+        # loading dropped degenerate faces or kept one body of several: hollow defects)
+        index = found.mesh.metadata.get("face_index", np.arange(len(found.mesh.faces)))
+        labels = np.asarray(obj.face_labels)[np.asarray(index)]
+        n_labels = int(labels.max()) + 1
+        truth = [int(np.argmax(np.bincount(labels[f], weights=found.unit.area_faces[f],
+                                           minlength=n_labels))) for f in found.part_faces]
         shapes = found.shapes.subset(found.candidates) if found.shapes is not None else None
         return found.codes[found.candidates], [truth[i] for i in found.candidates], shapes
 
@@ -99,7 +107,8 @@ class _Codes:
 _SEGMENTED = _Codes("segmented")  # shared by the rows of the shipped and the other-seed nets
 
 
-def accuracy_rows(every: int, per_object: int, weights) -> list[dict]:
+def accuracy_rows(every: int, per_object: int, weights, hollow: int = PER_KIND,
+                  hollow_defects: int = DEFECT_PER_KIND) -> list[dict]:
     train, test = specs("train"), specs("test")
     novel, holdout = novel_specs(per_object), novel_specs(per_object, group="holdout")
     ideal, fitted, segmented = _Codes("ideal"), _Codes("fitted"), _SEGMENTED
@@ -114,6 +123,8 @@ def accuracy_rows(every: int, per_object: int, weights) -> list[dict]:
         ("held-out novel (8 kinds)", "ideal", holdout, ideal),
         ("held-out novel (8 kinds)", "segmented + fitted", holdout, segmented),
     ]
+    plan += [(name, "segmented + fitted", items, segmented)
+             for name, items in hollow_sets(hollow, hollow_defects)]
     rows = []
     for name, source, items, choose in plan:
         rows.append({"set": name, "codes": source, **_score(items, choose, weights)})
@@ -197,11 +208,18 @@ def main(argv: list[str] | None = None) -> int:
                         help="stability: seeds 1..N against seed 0")
     parser.add_argument("--stability-synthetic", type=int, default=3,
                         help="stability: this many synthetic objects besides the real ones")
+    parser.add_argument("--hollow-per-kind", type=int, default=PER_KIND,
+                        help="hollow containers: variations of each of the 6 kinds")
+    parser.add_argument("--hollow-defect-per-kind", type=int, default=DEFECT_PER_KIND,
+                        help="hollow containers: variations per kind of each defect (0: none)")
+    parser.add_argument("--no-hollow-contacts", action="store_true",
+                        help="skip the hollow containers' plan_grasp contacts section")
     parser.add_argument("--out", default="results/handle.md")
     args = parser.parse_args(argv)
     start = time.perf_counter()
     meta = weights_meta(args.weights)
-    rows = accuracy_rows(args.every, args.per_object, args.weights)
+    rows = accuracy_rows(args.every, args.per_object, args.weights, args.hollow_per_kind,
+                         args.hollow_defect_per_kind)
     if not args.no_seeds:
         rows += seed_rows(args.per_object)
     ycb = ycb_rows(args.weights)
@@ -214,6 +232,8 @@ def main(argv: list[str] | None = None) -> int:
         "random poses (rotation, translation, scale 0.5-2) of each kind. Misses: kind count.", "",
         table(rows), "", "## YCB scans (segmented + fitted, through find_handle)", "",
         ycb_table(ycb), "", *real_parts(args),
+        *([] if args.no_hollow_contacts else
+          [hollow_section(args.hollow_per_kind, args.hollow_defect_per_kind)]),
         "## plan_grasp time (one process, CoACD not used)", "", times, "",
     ]
     if not args.no_train:
