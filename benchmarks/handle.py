@@ -182,7 +182,10 @@ def real_parts(args: argparse.Namespace) -> list[str]:
     if args.no_stability:
         return out
     objects = objects + synthetic_objects(args.stability_synthetic)
-    result = stability(objects, METHODS, seeds=args.stability_seeds, base=plans)
+    # the paper's method against the default; the thin-part column differs from the paper's
+    # only on tools, and its stability adds run time and nothing new
+    compared = {k: v for k, v in METHODS.items() if not k.startswith("thin-part")}
+    result = stability(objects, compared, seeds=args.stability_seeds, base=plans)
     doc = " ".join(STABILITY_DOC.split("\n\n")[1].split())  # the definitions paragraph
     out += ["## Stability of the handle choice", "", doc, "",
             f"Same part: Jaccard >= {SAME_JACCARD}; target >= {100 * TARGET:.0f}% overall. "
