@@ -182,6 +182,26 @@ class MeshGraph:
         if not np.all(np.isfinite(v)):
             raise InputError("vertices contain NaN or infinite coordinates")
         v, f = weld_vertices(v, f.astype(np.int64))
+        return cls.from_indexed(v, f)
+
+    @classmethod
+    def from_indexed(
+        cls,
+        vertices: NDArray[np.float64],
+        faces: NDArray[np.int64],
+        diagonal: float | None = None,
+    ) -> MeshGraph:
+        """Index a mesh as given, without welding (coincident vertices stay apart).
+
+        Parameters
+        ----------
+        vertices : (n, 3) float, every one used by some face
+        faces : (m, 3) int into them
+        diagonal : the size to use (another graph's, so both see the same neighbourhood);
+            None: this mesh's :func:`principal_diagonal`
+        """
+        v = np.asarray(vertices, dtype=np.float64)
+        f = np.asarray(faces, dtype=np.int64)
         n = len(v)
         cross = np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]])
         dbl = np.linalg.norm(cross, axis=1)
@@ -197,7 +217,7 @@ class MeshGraph:
         upper = sp.triu(adj).tocoo()
         edges = np.stack([upper.row, upper.col], axis=1).astype(np.int64)
         lengths = np.linalg.norm(v[edges[:, 0]] - v[edges[:, 1]], axis=1)
-        diag = principal_diagonal(v, va)
+        diag = principal_diagonal(v, va) if diagonal is None else float(diagonal)
         return cls(v, f, fa, fn, va, vn, adj, edges, float(lengths.mean()), diag)
 
     @classmethod
