@@ -18,6 +18,7 @@ from handlegrasp.segmentation.adjacency import MeshGraph, face_adjacency
 from handlegrasp.segmentation.curvature import Curvature, HeatSmoother, curvature
 from handlegrasp.segmentation.merge import merge_regions
 from handlegrasp.segmentation.metrics import relabel
+from handlegrasp.segmentation.sheets import manifold_sheets
 from handlegrasp.segmentation.watershed import vertex_to_face_labels, watershed
 
 __all__ = [
@@ -155,8 +156,16 @@ class MergingSegmenter(Segmenter):
             )
 
     def height(self, graph: MeshGraph) -> NDArray[np.float64]:
-        """Boundary height (n,) per vertex over this segmenter's neighbourhood."""
-        return boundary_height(curvature(graph, HeatSmoother(graph, self.radius * graph.diagonal)))
+        """Boundary height (n,) per vertex over this segmenter's neighbourhood.
+
+        Measured on the mesh's manifold sheets (:func:`manifold_sheets`: the two sides of a
+        wall that simplification snapped together are apart again) and carried back to the
+        vertices of ``graph``; on a manifold mesh the sheets are the mesh.
+        """
+        sheets = manifold_sheets(graph)
+        g = sheets.graph
+        height = boundary_height(curvature(g, HeatSmoother(g, self.radius * graph.diagonal)))
+        return height if sheets.is_identity else sheets.to_vertices(height, len(graph.vertices))
 
     def merge(
         self, graph: MeshGraph, labels: NDArray[np.int64], height: NDArray[np.float64]
