@@ -18,6 +18,7 @@ from handlegrasp.segmentation.adjacency import MeshGraph, face_adjacency
 from handlegrasp.segmentation.curvature import Curvature, HeatSmoother, curvature
 from handlegrasp.segmentation.merge import merge_regions
 from handlegrasp.segmentation.metrics import relabel
+from handlegrasp.segmentation.refine import refine, to_parent_labels
 from handlegrasp.segmentation.sheets import manifold_sheets
 from handlegrasp.segmentation.watershed import vertex_to_face_labels, watershed
 
@@ -34,6 +35,13 @@ __all__ = [
 ]
 
 SEGMENTERS: dict[str, type[Segmenter]] = {}
+
+#: longest edge the curvature segmenters work with, in neighbourhood radii: a heat kernel of
+#: that radius then always reaches past a vertex's own ring (see segmentation/refine.py)
+REFINE_EDGE = 2.0
+#: refinement never makes more faces than this (a 20,000-face mesh segments in well under a
+#: second; a coarse mesh refined to this size costs about as much)
+MAX_REFINED_FACES = 40_000
 
 
 def register(name: str) -> Callable[[type[Segmenter]], type[Segmenter]]:
@@ -59,14 +67,37 @@ class Segmenter(ABC):
         ``faces`` (m, 3).
         """
         graph = MeshGraph.from_mesh(mesh)
-        if len(graph.faces) < 4 or float(graph.face_areas.sum()) <= 0.0:
-            return np.zeros(len(graph.faces), dtype=np.int64)
-        labels = np.asarray(self.segment_graph(graph), dtype=np.int64)
-        if labels.shape != (len(graph.faces),):
+        m = len(graph.faces)
+        if m < 4 or float(graph.face_areas.sum()) <= 0.0:
+            return np.zeros(m, dtype=np.int64)
+        fine, parent = self.refined(graph)
+        labels = np.asarray(self.segment_graph(fine), dtype=np.int64)
+        if labels.shape != (len(fine.faces),):
             raise SegmentationError(
-                f"{type(self).__name__} returned {labels.shape} labels for {len(graph.faces)} faces"
+                f"{type(self).__name__} returned {labels.shape} labels for {len(fine.faces)} faces"
             )
+        if parent is not None:
+            labels = to_parent_labels(parent, labels, fine.face_areas, m)
         return relabel(labels)
+
+    def max_edge(self, graph: MeshGraph) -> float | None:
+        """Longest edge (mesh units) this segmenter works with; longer ones are split first.
+
+        None (the default): the mesh is segmented as it is.
+        """
+        return None
+
+    def refined(self, graph: MeshGraph) -> tuple[MeshGraph, NDArray[np.int64] | None]:
+        """``graph`` with its edges longer than :meth:`max_edge` split, and each face's
+        original face (m',), or ``(graph, None)`` when no edge is too long."""
+        limit = self.max_edge(graph)
+        if limit is None:
+            return graph, None
+        v, e = graph.vertices, graph.edges
+        if not np.any(np.linalg.norm(v[e[:, 0]] - v[e[:, 1]], axis=1) > limit):
+            return graph, None
+        rv, rf, parent = refine(v, graph.faces, limit, MAX_REFINED_FACES)
+        return MeshGraph.from_indexed(rv, rf, diagonal=graph.diagonal), parent
 
     @abstractmethod
     def segment_graph(self, graph: MeshGraph) -> NDArray[np.int64]:
@@ -154,6 +185,10 @@ class MergingSegmenter(Segmenter):
             raise InputError(
                 f"max_parts must be a positive integer or None, got {self.max_parts!r}"
             )
+
+    def max_edge(self, graph: MeshGraph) -> float:
+        """``REFINE_EDGE`` neighbourhood radii, in mesh units (edges longer are split)."""
+        return REFINE_EDGE * self.radius * graph.diagonal
 
     def height(self, graph: MeshGraph) -> NDArray[np.float64]:
         """Boundary height (n,) per vertex over this segmenter's neighbourhood.
