@@ -38,7 +38,8 @@ IOU_GOAL = 0.8  # as benchmarks.segmentation: the handle is its own segment at t
 LOW_FACES = 1000  # vertex clustering of a ~3,000-face assembly to this gives 500-900 faces
 FINE_RESOLUTION = 60  # superquadric resolution giving ~25,000 faces, a YCB scan's order
 MIN_FACES = 4  # the clustering can collapse a thin object (a pencil) to nothing: left out
-MUG_AXIS_RADIUS = 0.0401  # m: mug.off's wall is a 0.04 m cylinder (its faces' centroids lie inside it)
+#: m: mug.off's wall is a 0.04 m cylinder (its faces' centroids lie inside it), the handle beyond
+MUG_AXIS_RADIUS = 0.0401
 
 
 def decimated(mesh: trimesh.Trimesh, labels: np.ndarray, target: trimesh.Trimesh) -> np.ndarray:
@@ -53,7 +54,7 @@ def decimated(mesh: trimesh.Trimesh, labels: np.ndarray, target: trimesh.Trimesh
 def objects(per_template: int) -> list[tuple[str, Callable[[int], object]]]:
     """(name, build(resolution) -> SynthObject): ``per_template`` train variations of every
     template, evenly spread, and variation 0 of every novel object."""
-    from handlegrasp.synth import NOVEL, N_TRAIN, TEMPLATES, make_novel, make_object
+    from handlegrasp.synth import N_TRAIN, NOVEL, TEMPLATES, make_novel, make_object
 
     out: list[tuple[str, Callable[[int], object]]] = []
     for template in TEMPLATES:
@@ -138,7 +139,8 @@ def table(rows: dict[str, dict[str, list]], mug_line: str) -> str:
     for level, r in rows.items():
         lines.append(f"- misses, {level}: {', '.join(r['misses']) or 'none'}")
         if r["collapsed"]:
-            lines.append(f"- left out, {level} (simplify left no faces): {', '.join(r['collapsed'])}")
+            gone = ", ".join(r["collapsed"])
+            lines.append(f"- left out, {level} (simplify left no faces): {gone}")
     return "\n".join(lines) + "\n"
 
 
