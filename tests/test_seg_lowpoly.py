@@ -43,6 +43,8 @@ AREA_RTOL = 1e-12
 # Same partition under a rigid motion and scale of the input: up to float noise in the
 # curvature, which may move a few faces along a cut.
 POSE_RI = 0.01
+# The scan-like copies of benchmarks/segmentation.py: this share of the faces removed at random.
+HOLES_FRACTION = 0.03
 # Gauss-Bonnet on the sheets of a closed surface made of two closed sheets: 2 x 4 pi.
 GAUSS_BONNET_ATOL = 1e-9
 
@@ -170,28 +172,42 @@ def test_to_parent_labels_takes_the_area_majority() -> None:
 
 
 def _pinched_spheres() -> trimesh.Trimesh:
-    """Two unit icospheres touching along a shared edge loop: each closed, welded together
-    where they meet (what clustering does to two walls closer than its cell)."""
+    """Two unit icospheres welded along one edge (what clustering does to two walls closer than
+    its cell): that edge has four faces, its two vertices the corners of both spheres."""
     a = trimesh.creation.icosphere(2)
+    edge = a.edges_unique[np.argmax(a.vertices[a.edges_unique].mean(axis=1)[:, 0])]
     b = a.copy()
     b.apply_translation([2.0, 0.0, 0.0])
-    # Snap the vertices of b nearest to a onto a's nearest ones, so the spheres share them.
-    va, vb = a.vertices, b.vertices.copy()
-    near_b = np.flatnonzero(vb[:, 0] < 1.0 + 1e-9)
-    near_a = np.argmin(np.linalg.norm(va[None, :] - vb[near_b, None], axis=2), axis=1)
-    vb[near_b] = va[near_a]
-    return trimesh.Trimesh(np.vstack([va, vb]), np.vstack([a.faces, b.faces + len(va)]),
-                           process=False)
+    vb = b.vertices.copy()
+    near = [int(np.argmin(np.linalg.norm(vb - a.vertices[i], axis=1))) for i in edge]
+    assert sorted(near) in np.sort(b.edges_unique, axis=1).tolist()  # b's facing edge
+    vb[near] = a.vertices[edge]
+    return trimesh.Trimesh(np.vstack([a.vertices, vb]),
+                           np.vstack([a.faces, b.faces + len(a.vertices)]), process=False)
 
 
-def test_sheets_part_surfaces_that_only_touch() -> None:
-    mesh = _pinched_spheres()
-    g = MeshGraph.from_mesh(mesh)
+def _faces_per_edge(faces: np.ndarray) -> np.ndarray:
+    e = np.sort(faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
+    return np.unique(e, axis=0, return_counts=True)[1]
+
+
+def test_sheets_part_surfaces_snapped_together() -> None:
+    g = MeshGraph.from_mesh(_pinched_spheres())
+    assert _faces_per_edge(g.faces).max() == 4
+    assert angle_deficit(g).min() < -np.pi  # the shared vertices: a strong false saddle
     sheets = manifold_sheets(g)
     assert not sheets.is_identity
-    assert len(sheets.graph.vertices) > len(g.vertices)
     np.testing.assert_array_equal(sheets.face, np.arange(len(g.faces)))
-    # Each sphere is a closed sheet again: total curvature 2 x 4 pi, where the welded graph
-    # counts the shared vertex's corners of both spheres against one 2 pi.
-    assert abs(angle_deficit(sheets.graph).sum() - 8 * np.pi) < GAUSS_BONNET_ATOL
-    assert abs(angle_deficit(g).sum() - 8 * np.pi) > 1.0
+    assert len(sheets.graph.vertices) == len(g.vertices) + 2  # the two shared ones, twice
+    assert _faces_per_edge(sheets.graph.faces).max() == 2
+    # Each sphere is a closed sheet again: total curvature 2 x 4 pi, no false saddle.
+    d = angle_deficit(sheets.graph)
+    assert abs(d.sum() - 8 * np.pi) < GAUSS_BONNET_ATOL
+    assert d.min() > -np.pi
+
+
+def test_sheets_leave_a_manifold_mesh_with_holes_as_it_is() -> None:
+    mesh = make_object("mug", 40).mesh
+    keep = np.random.default_rng(0).random(len(mesh.faces)) > HOLES_FRACTION
+    holed = trimesh.Trimesh(mesh.vertices, mesh.faces[keep], process=False)
+    assert manifold_sheets(MeshGraph.from_mesh(holed)).is_identity

@@ -9,17 +9,19 @@ heat kernel there diffuses from one side of the wall to the other, so nearly eve
 as a strong saddle and the watershed finds one region.
 
 :func:`manifold_sheets` undoes that for the curvature estimate only. It keeps one face of each
-set of faces on the same three vertices; joins two faces across an edge they share when they run
-along it in opposite directions (consistent windings) and, on an edge of more than two faces,
-when they also do not fold back onto each other (normals less than ``FOLD`` apart) and are each
-other's best-aligned partner; and gives each fan of joined faces around a vertex its own copy of
-the vertex. Every face keeps its winding. So the two sides of a snapped wall come apart, while a
-handle that meets its body along a non-manifold crease stays joined to it (cutting there too
-would hide the concave crease the segmentation needs). A cut edge is a border, whose curvature
+set of faces on the same three vertices; joins two faces across an edge they share when they
+run along it in opposite directions (consistent windings) and, on an edge of more than two
+faces, when they also do not fold back onto each other (normals less than ``FOLD`` apart) and
+each is the other's best-aligned such partner; and, at the ends of the edges it leaves cut,
+gives each fan of joined faces around a vertex its own copy of the vertex. Every face keeps its
+winding. So the two sides of a snapped wall come apart, while a handle that meets its body
+along a non-manifold crease mostly stays joined to it (cutting there would hide the concave
+crease the segmentation needs). A cut edge is a border, whose curvature
 :func:`handlegrasp.segmentation.curvature.angle_deficit` leaves unknown (0).
 
-A mesh that is already a manifold (every edge a seam or a border, every vertex one fan) is
-returned as it is, so its segmentation does not change.
+A mesh with no edge to cut (every edge a seam or a border) and no doubled face is returned as
+it is, so its segmentation does not change; two fans that only touch at a vertex (where two
+holes meet, say) are left joined there.
 """
 
 from __future__ import annotations
@@ -92,8 +94,9 @@ def _kept_faces(faces: NDArray[np.int64]) -> NDArray[np.int64]:
 
 def _seam_corners(
     faces: NDArray[np.int64], normals: NDArray[np.float64]
-) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
-    """Pairs of face corners (3 * face + slot) that one fan joins, (s,) and (s,).
+) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64]]:
+    """Pairs of face corners (3 * face + slot) that one fan joins, (s,) and (s,), and the
+    vertices (c,) at the ends of the edges cut (more than two faces, or two that disagree).
 
     Two faces that share an edge are joined across it when they run along it in opposite
     directions (consistent windings) and, where the edge has more than two faces, they do not
@@ -116,7 +119,8 @@ def _seam_corners(
         h1_all.append(order[i])
         h2_all.append(order[i + d])
     if not h1_all:
-        return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
+        none = np.zeros(0, dtype=np.int64)
+        return none, none, none
     h1, h2 = np.concatenate(h1_all), np.concatenate(h2_all)
     size = group_size[np.searchsorted(ks, key[h1], side="left")]
     face1, slot1 = np.divmod(h1, 3)
@@ -124,6 +128,8 @@ def _seam_corners(
     consistent = start[h1] == end[h2]  # opposite directions (then also end[h1] == start[h2])
     dot = np.einsum("ij,ij->i", normals[face1], normals[face2])
     join = consistent & (size == 2)
+    cut = np.flatnonzero((size > 2) | ((size == 2) & ~consistent))
+    cut_vertices = np.unique(np.concatenate([start[h1[cut]], end[h1[cut]]]))
     # On an edge of more than two faces, a face joins at most one other: its best-aligned
     # consistent, unfolded partner, when that partner's best is it too (mutual best).
     cand = np.flatnonzero(consistent & (size > 2) & (dot > np.cos(FOLD)))
@@ -141,7 +147,7 @@ def _seam_corners(
     # Corner at the start of h1 meets the corner at the end of h2, and the other way round.
     a = np.concatenate([3 * face1 + slot1, 3 * face1 + (slot1 + 1) % 3])
     b = np.concatenate([3 * face2 + (slot2 + 1) % 3, 3 * face2 + slot2])
-    return a, b
+    return a, b, cut_vertices
 
 
 def manifold_sheets(graph: MeshGraph) -> Sheets:
@@ -158,10 +164,16 @@ def manifold_sheets(graph: MeshGraph) -> Sheets:
     n, m = len(graph.vertices), len(graph.faces)
     kept = _kept_faces(graph.faces)
     faces = graph.faces[kept]
-    a, b = _seam_corners(faces, graph.face_normals[kept])
+    a, b, cut_vertices = _seam_corners(faces, graph.face_normals[kept])
     corners = 3 * len(faces)
     link = sp.csr_matrix((np.ones(len(a)), (a, b)), shape=(corners, corners))
-    _, fan = csgraph.connected_components(link, directed=False)
+    k, fan = csgraph.connected_components(link, directed=False)
+    # Only a vertex on a cut edge is split into its fans; elsewhere (two fans touching at a
+    # vertex, as a hole next to a hole leaves) the vertex stays one.
+    on_cut = np.zeros(n, dtype=bool)
+    on_cut[cut_vertices] = True
+    corner_vertex = faces.ravel()
+    fan = np.where(on_cut[corner_vertex], fan, k + corner_vertex)
     # Number the fans in order of their first corner, so the result does not depend on scipy's
     # component numbering.
     _, first, fan = np.unique(fan, return_index=True, return_inverse=True)
