@@ -24,6 +24,7 @@ from handlegrasp.handle.find import FIT_POINTS, FIT_SEED, Clock, find_handle
 from handlegrasp.mesh import MeshSource
 from handlegrasp.methods import DEFAULT_METHOD
 from handlegrasp.plan import GraspPlan, Part
+from handlegrasp.region import interior_faces
 
 __all__ = ["plan_grasp", "OPTIONS"]
 
@@ -133,13 +134,18 @@ def plan_grasp(
     radius, radius_source = _fingertip(opts.get("fingertip_radius"), found.mesh, notes)
     order = [handle] + [i for i in np.argsort(-np.nan_to_num(scores, nan=-1.0)).tolist()
                         if i != handle and i in found.candidates]
+    # the handle's interior first (away from its seams with the rest), then the whole part
+    inner = interior_faces(unit, part_faces[handle], radius / size)
+    regions = [(p, part_faces[p]) for p in order]
+    if inner is not None and len(inner) < len(part_faces[handle]):
+        regions.insert(0, (handle, inner))
     tried: list[str] = []
     grasp, grasp_part = None, handle
     with clock.stage("grasp"):
-        for part in order:
+        for part, faces in regions:
             try:
                 grasp = fc.synthesize(
-                    unit, part_faces[part], int(fingers), float(mu), rng, gravity=g_local,
+                    unit, faces, int(fingers), float(mu), rng, gravity=g_local,
                     center=np.zeros(3), edges=edges,
                     fingertip_radius=radius / size if radius > 0 else None,
                     **({"budget": opts["budget"]} if "budget" in opts else {}),
@@ -147,13 +153,14 @@ def plan_grasp(
                 grasp_part = part
                 break
             except GraspError as exc:
-                tried.append(f"part {part} ({len(part_faces[part])} faces): {exc}")
+                where = "" if len(faces) == len(part_faces[part]) else ", away from its seams"
+                tried.append(f"part {part} ({len(faces)} faces{where}): {exc}")
     if grasp is None:
         raise PlanError(f"no {fingers}-finger force-closure grasp (mu {mu}) on any of the "
                         f"{len(order)} candidate parts; tried " + "; ".join(tried))
     if grasp_part != handle:
         notes.append(f"no grasp closed on the handle (part {handle}); used part {grasp_part}: "
-                     + tried[0])
+                     + "; ".join(t for t in tried if t.startswith(f"part {handle} ")))
     if found.no_handle is not None:
         notes.append(f"no handle: {found.no_handle}; the grasp is on the body, part {grasp_part}")
     contacts_unit, normals_unit = (np.asarray(v, dtype=float) for v in grasp)
