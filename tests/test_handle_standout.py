@@ -126,3 +126,20 @@ def test_find_handle_records_the_method_and_the_paper_method_uses_no_shapes() ->
     assert paper.method == "paper" and paper.shapes is None
     with pytest.raises(InputError, match="unknown handle_method 'nope'; valid: 'paper'"):
         find_handle(mesh, handle_method="nope")
+
+
+def test_a_body_cut_into_fragments_is_still_a_body() -> None:
+    # a scanned cup's wall, rim and base come out as separate segments, none bulky alone
+    obj = make_object("mug", 0)
+    unit = normalised(obj.mesh)[2]
+    body, handle = obj.part_faces(1 - obj.handle), obj.part_faces(obj.handle)
+    height = unit.triangles_center[body] @ np.linalg.svd(unit.vertices - unit.vertices.mean(0),
+                                                         full_matrices=False)[2][0]
+    cuts = np.quantile(height, [1 / 3, 2 / 3])
+    fragments = [body[height < cuts[0]], body[(height >= cuts[0]) & (height < cuts[1])],
+                 body[height >= cuts[1]]]
+    shapes = part_shapes(unit, [*fragments, handle])
+    assert (shapes.bulk[:3] < BODY_BULK).all()  # no fragment is a body alone
+    assert shapes.has_body
+    rule = standout_rule(shapes)
+    assert rule[:3, 3].all() and not rule[3, :3].any()

@@ -7,8 +7,9 @@ inner wall) and of a C-shaped handle are poor, and the network then prefers the 
 states that configuration from the mesh itself, with no fit and no random sampling, so it is the
 same for every seed and for micrometre changes of the vertices:
 
-- a *body* is a part whose convex hull holds at least :data:`BODY_BULK` of the object's hull
-  volume and that is compact in all three directions (its smallest principal spread at least
+- the *body* is every part that does not stand out (below), taken together; the object has one
+  when their convex hull holds at least :data:`BODY_BULK` of the object's hull volume and
+  they are compact in all three directions (its smallest principal spread at least
   :data:`BODY_ROUNDNESS` of its largest): a cup, mug, pot, pitcher or bucket; never a knife's or
   a screwdriver's long grip, and never a plate or disk (a pan, a mirror, a pocket watch, whose
   small bow people do not grasp: plates are the thin-part rule's);
@@ -17,8 +18,10 @@ same for every seed and for micrometre changes of the vertices:
   object, while it is slim (hull volume at most :data:`GRIP_BULK` of the object's) and elongated
   (largest principal spread at least :data:`GRIP_ELONGATION` times its smallest).
 
-On an object with a body, a part that stands out wins its pair against every part that does
-not (the body and its fragments). Pairs between two parts that stand out (a teapot's spout and
+Taking the body as a union, not as one part, matters on real meshes: a scanned cup's wall, rim,
+base and inner wall often come out as separate segments, none of them bulky alone. On an object
+with a body, a part that stands out wins its pair against every part that does not (the body's
+fragments). Pairs between two parts that stand out (a teapot's spout and
 handle) and every pair of an object without a body are left to the network. Everything is
 computed on the normalised mesh, so pose and scale never reach it.
 """
@@ -68,11 +71,16 @@ class PartShapes:
         Volume of the part's convex hull over the object's (0 for a flat or degenerate part).
     spread : (S, 3) float
         Area-weighted principal standard deviations of the part's face centres, descending.
+    has_body : bool
+        Whether the parts that do not stand out, together, make a body (measured over all the
+        object's parts, so it stays with a :meth:`subset`). None: not measured, then the rule
+        takes the body to be a single part that is one.
     """
 
     outside: np.ndarray
     bulk: np.ndarray
     spread: np.ndarray
+    has_body: bool | None = None
 
     def __post_init__(self) -> None:
         s = len(self.outside)
@@ -83,7 +91,17 @@ class PartShapes:
     def subset(self, index: Sequence[int]) -> PartShapes:
         """The same measures for the parts ``index``, in that order."""
         i = np.asarray(index, dtype=np.int64)
-        return PartShapes(self.outside[i], self.bulk[i], self.spread[i])
+        return PartShapes(self.outside[i], self.bulk[i], self.spread[i], self.has_body)
+
+    def stands_out(self) -> np.ndarray:
+        """(S,) bool: the parts that stand out (outside, slim and elongated)."""
+        spread = np.maximum(self.spread, np.finfo(float).tiny)
+        return ((self.outside >= STANDOUT_SHARE) & (self.bulk <= GRIP_BULK)
+                & (spread[:, 0] / spread[:, 2] >= GRIP_ELONGATION))
+
+
+def _is_body(bulk: float, spread: np.ndarray) -> bool:
+    return bool(bulk >= BODY_BULK and spread[2] >= BODY_ROUNDNESS * max(spread[0], 1e-300))
 
 
 def _hull(points: np.ndarray) -> object | None:
@@ -143,7 +161,16 @@ def part_shapes(unit: trimesh.Trimesh, part_faces: Sequence[np.ndarray]) -> Part
         # the largest facet-plane distance is a lower bound of the distance outside the hull
         beyond = (centres[f] @ eq[:, :3].T + eq[:, 3]).max(axis=1) > STANDOUT_MARGIN
         outside[k] = float(area[f][beyond].sum() / max(float(area[f].sum()), np.finfo(float).tiny))
-    return PartShapes(outside, bulk, spread)
+    shapes = PartShapes(outside, bulk, spread)
+    rest = [np.asarray(f, dtype=np.int64) for f, out in zip(part_faces, shapes.stands_out(),
+                                                            strict=True) if not out]
+    if not rest or volume <= 0:
+        return PartShapes(outside, bulk, spread, False)
+    body = np.concatenate(rest)
+    hull = _hull(vertices[np.unique(faces[body])])
+    body_bulk = float(hull.volume) / volume if hull is not None else 0.0  # type: ignore
+    return PartShapes(outside, bulk, spread,
+                      _is_body(body_bulk, _spread(centres[body], area[body])))
 
 
 def standout_rule(shapes: PartShapes) -> np.ndarray:
@@ -158,14 +185,13 @@ def standout_rule(shapes: PartShapes) -> np.ndarray:
     -------
     (S, S) bool
         ``V[a, b]`` is True where part b stands out of the object's body and part a does not,
-        so b wins the pair; all False when no part is a body. Never True for both orders; the
+        so b wins the pair; all False when the object has no body. Never True for both orders; the
         diagonal is False.
     """
-    spread = np.maximum(shapes.spread, np.finfo(float).tiny)
-    compact = spread[:, 2] / spread[:, 0] >= BODY_ROUNDNESS
-    body = (shapes.bulk >= BODY_BULK) & compact
-    stands = ((shapes.outside >= STANDOUT_SHARE) & (shapes.bulk <= GRIP_BULK)
-              & (spread[:, 0] / spread[:, 2] >= GRIP_ELONGATION))
-    if not body.any():
-        return np.zeros((len(body), len(body)), dtype=bool)
+    stands = shapes.stands_out()
+    has_body = shapes.has_body
+    if has_body is None:
+        has_body = any(_is_body(b, s) for b, s in zip(shapes.bulk, shapes.spread, strict=True))
+    if not has_body:
+        return np.zeros((len(stands), len(stands)), dtype=bool)
     return ~stands[:, None] & stands[None, :]
