@@ -38,7 +38,7 @@ if TYPE_CHECKING:
     import trimesh
 
 __all__ = ["BODY_BULK", "BODY_ROUNDNESS", "STANDOUT_SHARE", "STANDOUT_MARGIN", "GRIP_BULK",
-           "GRIP_ELONGATION", "PartShapes", "part_shapes", "standout_rule"]
+           "GRIP_ELONGATION", "MEASURED_FACES", "PartShapes", "part_shapes", "standout_rule"]
 
 # A mug's, pot's or pitcher's body holds 0.6-0.95 of the object's hull; a tool's head or blade,
 # under 0.4 (the synthetic templates); half separates them with room either side.
@@ -56,6 +56,11 @@ STANDOUT_SHARE = 0.5
 STANDOUT_MARGIN = 0.01  # of the diagonal: 1 mm on a 10 cm mug, well above a wall's noise
 GRIP_BULK = 0.2  # a handle's hull is a small share of the object's (0.01-0.15 on mugs)
 GRIP_ELONGATION = 2.0  # a C-loop of tube radius 0.2 R spreads 7:1; a cap or knob about 1.5:1
+# The outside share is measured on every k-th face of a part, at most about this many: the same
+# faces whatever the noise, an area share within a few per cent of all faces' (the rule's
+# thresholds sit 0.3 and more from the shares it meets), and a 20k-face mug measured in tens
+# of milliseconds instead of seconds (faces x hull facets).
+MEASURED_FACES = 500
 
 
 @dataclass(frozen=True)
@@ -66,7 +71,8 @@ class PartShapes:
     ----------
     outside : (S,) float
         Share of the part's area more than :data:`STANDOUT_MARGIN` outside the convex hull of
-        every other face of the object (0 when that hull cannot be built).
+        every other face of the object (0 when that hull cannot be built), measured on every
+        k-th face (:data:`MEASURED_FACES`).
     bulk : (S,) float
         Volume of the part's convex hull over the object's (0 for a flat or degenerate part).
     spread : (S, 3) float
@@ -115,6 +121,13 @@ def _hull(points: np.ndarray) -> object | None:
         return None
 
 
+def _used(faces: np.ndarray, n_vertices: int) -> np.ndarray:
+    """(n_vertices,) bool: the vertices the (m, 3) faces use (a mask: no sort, unlike unique)."""
+    used = np.zeros(n_vertices, dtype=bool)
+    used[faces.ravel()] = True
+    return used
+
+
 def _spread(centres: np.ndarray, weights: np.ndarray) -> np.ndarray:
     w = weights / max(float(weights.sum()), np.finfo(float).tiny)
     mean = w @ centres
@@ -141,33 +154,44 @@ def part_shapes(unit: trimesh.Trimesh, part_faces: Sequence[np.ndarray]) -> Part
     vertices = np.asarray(unit.vertices, dtype=float)
     centres = np.asarray(unit.triangles_center)
     area = np.asarray(unit.area_faces)
-    whole = _hull(vertices)
-    volume = float(whole.volume) if whole is not None else 0.0
     s = len(part_faces)
     outside, bulk, spread = np.zeros(s), np.zeros(s), np.zeros((s, 3))
-    for k, f in enumerate(part_faces):
-        f = np.asarray(f, dtype=np.int64)
+    groups = [np.asarray(f, dtype=np.int64) for f in part_faces]
+    covered = np.zeros(len(faces), dtype=bool)
+    for f in groups:
+        covered[f] = True
+    # the hull of a union is the hull of its members' hull vertices: each part's hull is built
+    # once, and the hull of "everything but part k" from the few extreme points of the others
+    extreme: list[np.ndarray] = []
+    for k, f in enumerate(groups + [np.flatnonzero(~covered)]):
+        points = vertices[_used(faces[f], len(vertices))] if len(f) else np.zeros((0, 3))
+        own = _hull(points)
+        extreme.append(points if own is None else points[own.vertices])  # type: ignore
+        if k < s and own is not None:
+            bulk[k] = float(own.volume)  # type: ignore[attr-defined]
+    whole = _hull(np.concatenate(extreme))
+    volume = float(whole.volume) if whole is not None else 0.0  # type: ignore[attr-defined]
+    bulk = bulk / volume if volume > 0 else np.zeros(s)
+    for k, f in enumerate(groups):
         if len(f) == 0:
             continue
         spread[k] = _spread(centres[f], area[f])
-        own = _hull(vertices[np.unique(faces[f])])
-        bulk[k] = float(own.volume) / volume if own is not None and volume > 0 else 0.0
-        keep = np.ones(len(faces), dtype=bool)
-        keep[f] = False
-        rest = _hull(vertices[np.unique(faces[keep])]) if keep.any() else None
+        rest = _hull(np.concatenate([e for j, e in enumerate(extreme) if j != k]))
         if rest is None:
             continue
         eq = rest.equations  # type: ignore[attr-defined]
+        pick = f[::max(1, len(f) // MEASURED_FACES)]
         # the largest facet-plane distance is a lower bound of the distance outside the hull
-        beyond = (centres[f] @ eq[:, :3].T + eq[:, 3]).max(axis=1) > STANDOUT_MARGIN
-        outside[k] = float(area[f][beyond].sum() / max(float(area[f].sum()), np.finfo(float).tiny))
+        beyond = (centres[pick] @ eq[:, :3].T + eq[:, 3]).max(axis=1) > STANDOUT_MARGIN
+        outside[k] = float(area[pick][beyond].sum()
+                           / max(float(area[pick].sum()), np.finfo(float).tiny))
     shapes = PartShapes(outside, bulk, spread)
     rest = [np.asarray(f, dtype=np.int64) for f, out in zip(part_faces, shapes.stands_out(),
                                                             strict=True) if not out]
     if not rest or volume <= 0:
         return PartShapes(outside, bulk, spread, False)
     body = np.concatenate(rest)
-    hull = _hull(vertices[np.unique(faces[body])])
+    hull = _hull(vertices[_used(faces[body], len(vertices))])
     body_bulk = float(hull.volume) / volume if hull is not None else 0.0  # type: ignore
     return PartShapes(outside, bulk, spread,
                       _is_body(body_bulk, _spread(centres[body], area[body])))
