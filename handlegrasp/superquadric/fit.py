@@ -28,11 +28,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from handlegrasp.errors import FitError, choices
-from handlegrasp.superquadric.axes import arc_start, normal_axes, principal_axes
+from handlegrasp.superquadric.arc import arc_start
+from handlegrasp.superquadric.axes import normal_axes, principal_axes
 from handlegrasp.superquadric.lm import Candidates, levenberg_marquardt, project
 from handlegrasp.superquadric.model import Superquadric
 from handlegrasp.superquadric.residual import COSTS, residuals
 from handlegrasp.superquadric.rotation import matrix_to_euler_zyz
+from handlegrasp.superquadric.select import two_way
 
 __all__ = [
     "FitConfig",
@@ -42,6 +44,7 @@ __all__ = [
     "MIN_POINTS",
     "BEND_SEEDS",
     "AXIS_SOURCES",
+    "SELECTIONS",
 ]
 
 MIN_POINTS = 20
@@ -49,6 +52,7 @@ _SIZE_BOUNDS = (1e-3, 20.0)  # sizes in units of the points' RMS radius
 _START_POINTS = 500  # points used for the moment and mid-line estimates of the starts
 AXIS_SOURCES = ("both", "moments", "normals")
 BEND_SEEDS = ("parabola", "straight", "flip")
+SELECTIONS = ("two-way", "cost")
 
 
 @dataclass(frozen=True)
@@ -65,9 +69,15 @@ class FitConfig:
         (robust to an unseen side), or ``"both"`` (twice the starts)
     arc : also start along a circular arc (strong bends: handles), once per e seed
     bend_seeds : per start, ``"parabola"`` (mid-line curvature), ``"straight"``, ``"flip"``
-    stages : (points, LM iterations, starts kept) of each multi-start stage; the best start
-        of the last stage goes on to the refinement
-    refine_points : points of the final refinement of the winner (None: all)
+    stages : (points, LM iterations, starts kept) of each multi-start stage; the best arc
+        start (``arc``) is kept too, whatever its rank
+    refine_keep : how many of the last stage's survivors are refined (the best by cost, and
+        the best arc start in place of the last when it is not among them)
+    select : how the refined candidates are chosen: ``"two-way"`` (default; the two-way
+        Chamfer distance of :mod:`select`, so a surface far from every point loses) or
+        ``"cost"`` (the fit's own one-way cost)
+    select_points : points of the two-way comparison
+    refine_points : points of the final refinement (None: all)
     refine_iter : LM iterations of the refinement
     ftol : a start stops when an accepted step lowers its cost by less than this fraction
     """
@@ -78,6 +88,9 @@ class FitConfig:
     axis_choices: tuple[int, ...] = (0, 1, 2)
     bend_seeds: tuple[str, ...] = ("parabola",)
     stages: tuple[tuple[int, int, int], ...] = ((128, 5, 2),)
+    refine_keep: int = 1
+    select: str = "two-way"
+    select_points: int = 300
     refine_points: int | None = 600
     refine_iter: int = 15
     ftol: float = 1e-4
@@ -92,6 +105,10 @@ class FitConfig:
             raise FitError(f"bend_seeds must be some of {choices(BEND_SEEDS)}, got {unknown}")
         if self.axes not in AXIS_SOURCES:
             raise FitError(f"axes must be {choices(AXIS_SOURCES)}, got {self.axes!r}")
+        if self.select not in SELECTIONS:
+            raise FitError(f"select must be {choices(SELECTIONS)}, got {self.select!r}")
+        if self.refine_keep < 1:
+            raise FitError(f"refine_keep must be >= 1, got {self.refine_keep}")
         if not self.e_seeds or not self.axis_choices or not set(self.axis_choices) <= {0, 1, 2}:
             raise FitError("e_seeds must be non-empty and axis_choices some of 0, 1, 2")
 
@@ -178,6 +195,48 @@ def _starts(p: np.ndarray, axes: np.ndarray, config: FitConfig) -> Candidates:
     return Candidates(project(np.array(shapes), _SIZE_BOUNDS), np.array(rots), np.array(trans))
 
 
+def _n_straight(config: FitConfig) -> int:
+    """How many of :func:`_starts`' candidates come before the arc's (which come last)."""
+    sets = 2 if config.axes == "both" else 1
+    return sets * len(config.axis_choices) * len(config.e_seeds) * len(config.bend_seeds)
+
+
+def _survivors(costs: np.ndarray, is_arc: np.ndarray, keep: int) -> np.ndarray:
+    """Indices of the ``keep`` cheapest candidates, best first, with the cheapest arc start
+    in place of the last when none is among them (an arc's one-way cost can be the higher
+    while it is the better model, see :mod:`select`).
+
+    Parameters
+    ----------
+    costs : (S,) float (non-finite: never chosen first)
+    is_arc : (S,) bool
+
+    Returns
+    -------
+    (min(keep, S),) int
+    """
+    order = np.argsort(np.where(np.isfinite(costs), costs, np.inf), kind="stable")
+    chosen = order[:keep]
+    arcs = order[is_arc[order]]
+    if arcs.size and not np.any(is_arc[chosen]) and keep > 1:
+        chosen = np.r_[chosen[:-1], arcs[0]]
+    return chosen
+
+
+def _choose(cands: Candidates, start_ids: np.ndarray, points: np.ndarray, config: FitConfig,
+            keep: int) -> tuple[Candidates, np.ndarray]:
+    """The ``keep`` best of the candidates (in their order, best by cost first) by
+    ``config.select``: their two-way distance to ``points`` (n, 3), or their order."""
+    if len(start_ids) <= keep:
+        return cands, start_ids
+    if config.select == "two-way":
+        score = two_way(cands.shape, cands.rot, cands.trans, points[: config.select_points])
+        order = np.argsort(np.where(np.isfinite(score), score, np.inf), kind="stable")[:keep]
+    else:
+        order = np.arange(keep)
+    return cands.take(order), start_ids[order]
+
+
 def _to_superquadric(c: Candidates, i: int, centre: np.ndarray, scale: float) -> Superquadric:
     a1, a2, a3, e1, e2, kx, ky, u, v = c.shape[i]
     rot = c.rot[i]
@@ -229,17 +288,24 @@ def fit_with_info(
 
     cands = _starts(_subsample(pn, _START_POINTS, gen), axes, cfg)
     start_ids = np.arange(len(cands.shape))
+    n_straight = _n_straight(cfg)
+    costs = np.zeros(len(start_ids))
     for n_pts, n_iter, keep in cfg.stages:
         cands, costs, _ = levenberg_marquardt(
             cands, _subsample(pn, n_pts, gen), max_iter=n_iter, **lm_opts
         )
-        order = np.argsort(np.where(np.isfinite(costs), costs, np.inf), kind="stable")
-        order = order[: max(int(keep), 1)]
-        cands, start_ids = cands.take(order), start_ids[order]
-    top, _, iters = levenberg_marquardt(
-        cands.take(np.array([0])), _subsample(pn, cfg.refine_points, gen),
-        max_iter=cfg.refine_iter, **lm_opts,
+        order = _survivors(costs, start_ids >= n_straight, max(int(keep), 1))
+        cands, start_ids, costs = cands.take(order), start_ids[order], costs[order]
+    refine = _subsample(pn, cfg.refine_points, gen)
+    cands, start_ids = _choose(cands, start_ids, refine, cfg, cfg.refine_keep)
+    top, costs, iters = levenberg_marquardt(
+        cands, refine, max_iter=cfg.refine_iter, **lm_opts
     )  # fmt: skip
+    if len(costs) > 1:
+        pick = (_choose(top, start_ids, refine, cfg, 1)[1] if cfg.select == "two-way"
+                else start_ids[[int(np.argmin(np.where(np.isfinite(costs), costs, np.inf)))]])
+        best = np.flatnonzero(start_ids == pick[0])[:1]
+        top, iters, start_ids = top.take(best), iters[best], start_ids[best]
     r, _ = residuals(top.shape, top.rot, top.trans, pn, cost=cfg.cost, jacobian=False)
     if not (np.all(np.isfinite(top.shape)) and np.all(np.isfinite(top.trans))):
         raise FitError("the fit did not converge to finite parameters (points too degenerate?)")

@@ -1,0 +1,129 @@
+"""Choosing among fitted candidates by a two-way distance, not by the fit's one-way cost alone.
+
+The least-squares cost only asks that every point lie near the surface, not that the surface
+lie near the points. An open C- or U-shaped tube (a mug handle cut from the cup) lies on the
+surface of a blob tapered to a dome as well as on a bent tube: the blob's one-way cost can be
+the lower one (the tube's circular bend fits a flattened U only approximately) while most of
+its surface is far from every point. So the few candidates that survive the multi-start are
+compared by a cheap two-way Chamfer distance:
+
+* points to surface: each point's distance to the tangent plane of its nearest surface cell;
+* surface to points: the area-weighted mean distance of the surface cells to their nearest
+  point.
+
+The surface is a coarse grid of each candidate, evaluated in batch (no arc-length tables: the
+profiles are walked along their two branches of slope <= 1, so cells are within a factor
+sqrt(2) of equal length even for square profiles).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from handlegrasp.superquadric.deform import bend, taper
+
+__all__ = ["GRID", "surface_cells", "two_way"]
+
+GRID = (12, 24)  # (pole-to-pole, around) cells: a thin tube's section is a 24-gon (sagitta <1%)
+
+
+def _branch_walk(sigma: np.ndarray, e: float) -> tuple[np.ndarray, np.ndarray]:
+    """First-quadrant unit superellipse point for sigma in [0, 2m], m = 2**(-e/2).
+
+    (1, 0) at 0, (m', m') near m, (0, 1) at 2m; each branch parameterised by its
+    smaller coordinate, so the walk's speed is between 1 and sqrt(2).
+    """
+    m = 2.0 ** (-e / 2.0)
+    low = sigma <= m
+    t = np.where(low, sigma, 2.0 * m - sigma)
+    other = np.clip(1.0 - np.clip(t, 0.0, 1.0) ** (2.0 / e), 0.0, 1.0) ** (e / 2.0)
+    return np.where(low, other, t), np.where(low, t, other)
+
+
+def _profile(n: int, e: float, closed: bool) -> tuple[np.ndarray, np.ndarray]:
+    """(n + 1,) signed cos/sin profile values at the grid lines.
+
+    Open (eta): from the south pole (0, -1) through (1, 0) to the north pole (0, 1).
+    Closed (omega): a full turn from (1, 0), counter-clockwise.
+    """
+    m2 = 2.0 * 2.0 ** (-e / 2.0)
+    quarters = 4 if closed else 2
+    f = np.linspace(0.0, quarters, n + 1)  # quarter index + fraction
+    quad = np.minimum(np.floor(f).astype(int), quarters - 1)
+    local = f - quad
+    rev = (quad % 2) == 1
+    c, s = _branch_walk(np.where(rev, 1.0 - local, local) * m2, e)
+    if closed:
+        sx = np.where((quad == 1) | (quad == 2), -1.0, 1.0)
+        sy = np.where(quad >= 2, -1.0, 1.0)
+        return sx * c, sy * s
+    # open: quarter 0 runs from the south pole (reversed) to the equator, quarter 1 on up
+    c0, s0 = _branch_walk((1.0 - local) * m2, e)
+    c1, s1 = _branch_walk(local * m2, e)
+    return np.where(quad == 0, c0, c1), np.where(quad == 0, -s0, s1)
+
+
+def surface_cells(shape: np.ndarray, rot: np.ndarray, trans: np.ndarray,
+                  grid: tuple[int, int] = GRID) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Cell centres, unit normals and areas of a coarse grid on one candidate's surface.
+
+    Parameters
+    ----------
+    shape : (9,) float -- a1, a2, a3, e1, e2, kx, ky, u, v (the fit parameterisation)
+    rot : (3, 3) float; trans : (3,) float
+    grid : (pole-to-pole, around) cell counts
+
+    Returns
+    -------
+    centres : (m, 3) float, m = grid[0] * grid[1]
+    normals : (m, 3) float, unit (sign arbitrary: only used for point-to-plane distances)
+    areas : (m,) float
+    """
+    a1, a2, a3, e1, e2, kx, ky, u, v = shape
+    c1, s1 = _profile(grid[0], e1, closed=False)
+    c2, s2 = _profile(grid[1], e2, closed=True)
+    canon = np.stack(
+        [a1 * np.outer(c1, c2), a2 * np.outer(c1, s2), a3 * np.outer(s1, np.ones_like(c2))], -1
+    ).reshape(-1, 3)
+    k = float(np.hypot(u, v))
+    pts = bend(taper(canon, a3, kx, ky), k, float(np.arctan2(v, u)))
+    g = (pts @ rot.T + trans).reshape(grid[0] + 1, grid[1] + 1, 3)
+    d1 = g[1:, 1:] - g[:-1, :-1]
+    d2 = g[1:, :-1] - g[:-1, 1:]
+    cross = np.cross(d1, d2).reshape(-1, 3)
+    area2 = np.linalg.norm(cross, axis=1)
+    centres = 0.25 * (g[1:, 1:] + g[:-1, :-1] + g[1:, :-1] + g[:-1, 1:]).reshape(-1, 3)
+    normals = cross / np.maximum(area2, 1e-300)[:, None]
+    return centres, normals, 0.5 * area2
+
+
+def two_way(shape: np.ndarray, rot: np.ndarray, trans: np.ndarray, points: np.ndarray,
+            grid: tuple[int, int] = GRID) -> np.ndarray:
+    """Two-way Chamfer distance between the points and each candidate's surface.
+
+    Parameters
+    ----------
+    shape : (S, 9) float; rot : (S, 3, 3) float; trans : (S, 3) float
+    points : (n, 3) float
+
+    Returns
+    -------
+    (S,) float
+        ``mean point-to-plane distance of the points + area-weighted mean distance of the
+        surface to the points``, in the points' units; inf where a candidate is not finite.
+    """
+    from scipy.spatial import cKDTree
+
+    tree = cKDTree(points)
+    out = np.full(len(shape), np.inf)
+    for i in range(len(shape)):
+        if not (np.all(np.isfinite(shape[i])) and np.all(np.isfinite(trans[i]))):
+            continue
+        centres, normals, areas = surface_cells(shape[i], rot[i], trans[i], grid)
+        if not (np.all(np.isfinite(centres)) and areas.sum() > 0):
+            continue
+        _, near = cKDTree(centres).query(points)
+        to_surface = np.abs(np.einsum("ij,ij->i", points - centres[near], normals[near]))
+        to_points, _ = tree.query(centres)
+        out[i] = float(to_surface.mean() + np.sum(areas * to_points) / areas.sum())
+    return out
