@@ -53,6 +53,10 @@ _START_POINTS = 500  # points used for the moment and mid-line estimates of the 
 AXIS_SOURCES = ("both", "moments", "normals")
 BEND_SEEDS = ("parabola", "straight", "flip")
 SELECTIONS = ("two-way", "cost")
+# Another candidate replaces the one with the lowest cost only when its two-way distance is
+# below this fraction of that one's: a tube beats a blob through its points by 2-5x, while
+# between two poor fits (plain least squares on outliers) the two-way distance is noise too.
+SELECT_MARGIN = 0.8
 
 
 @dataclass(frozen=True)
@@ -226,11 +230,13 @@ def _survivors(costs: np.ndarray, is_arc: np.ndarray, keep: int) -> np.ndarray:
 def _choose(cands: Candidates, start_ids: np.ndarray, points: np.ndarray, config: FitConfig,
             keep: int) -> tuple[Candidates, np.ndarray]:
     """The ``keep`` best of the candidates (in their order, best by cost first) by
-    ``config.select``: their two-way distance to ``points`` (n, 3), or their order."""
+    ``config.select``: their two-way distance to ``points`` (n, 3) (the first one's
+    favoured by :data:`SELECT_MARGIN`), or their order."""
     if len(start_ids) <= keep:
         return cands, start_ids
     if config.select == "two-way":
         score = two_way(cands.shape, cands.rot, cands.trans, points[: config.select_points])
+        score[1:] /= SELECT_MARGIN  # the fit's own choice stands unless clearly beaten
         order = np.argsort(np.where(np.isfinite(score), score, np.inf), kind="stable")[:keep]
     else:
         order = np.arange(keep)

@@ -25,6 +25,10 @@ from handlegrasp.superquadric.deform import bend, taper
 __all__ = ["GRID", "surface_cells", "two_way"]
 
 GRID = (12, 24)  # (pole-to-pole, around) cells: a thin tube's section is a 24-gon (sagitta <1%)
+# Distances are capped at this, in units of the points' RMS radius (the fit's normalisation),
+# so that outliers, each as far as the part's size, do not decide the choice; a blob's dome
+# over a U lies 0.3-1 RMS radii from the points, so the cap keeps most of that difference.
+CAP = 0.25
 
 
 def _branch_walk(sigma: np.ndarray, e: float) -> tuple[np.ndarray, np.ndarray]:
@@ -98,19 +102,24 @@ def surface_cells(shape: np.ndarray, rot: np.ndarray, trans: np.ndarray,
 
 
 def two_way(shape: np.ndarray, rot: np.ndarray, trans: np.ndarray, points: np.ndarray,
-            grid: tuple[int, int] = GRID) -> np.ndarray:
+            grid: tuple[int, int] = GRID, cap: float = CAP) -> np.ndarray:
     """Two-way Chamfer distance between the points and each candidate's surface.
 
     Parameters
     ----------
     shape : (S, 9) float; rot : (S, 3, 3) float; trans : (S, 3) float
     points : (n, 3) float
+        Normalised as the fit normalises them (centred, unit RMS radius): ``cap`` is in
+        those units.
+    grid : (pole-to-pole, around) cells of each candidate's surface
+    cap : every distance is capped at this (outliers)
 
     Returns
     -------
     (S,) float
         ``mean point-to-plane distance of the points + area-weighted mean distance of the
-        surface to the points``, in the points' units; inf where a candidate is not finite.
+        surface to the points``, each distance capped at ``cap``, in the points' units; inf
+        where a candidate is not finite.
     """
     from scipy.spatial import cKDTree
 
@@ -125,5 +134,6 @@ def two_way(shape: np.ndarray, rot: np.ndarray, trans: np.ndarray, points: np.nd
         _, near = cKDTree(centres).query(points)
         to_surface = np.abs(np.einsum("ij,ij->i", points - centres[near], normals[near]))
         to_points, _ = tree.query(centres)
-        out[i] = float(to_surface.mean() + np.sum(areas * to_points) / areas.sum())
+        to_points = np.minimum(to_points, cap)
+        out[i] = float(np.minimum(to_surface, cap).mean() + np.sum(areas * to_points) / areas.sum())
     return out
