@@ -92,10 +92,11 @@ def tube_points(tube: Tube, n: int, rng: np.random.Generator) -> tuple[np.ndarra
         # area element: |d/ds| ~ (1 - kappa * r_in cos t), |d/dt| ~ ellipse speed
         speed = np.hypot(tube.r_in * np.sin(t), tube.r_across * np.cos(t))
         dens = (1.0 - curv * tube.r_in * np.cos(t)) * speed
-        keep = rng.random(m) * (1.0 + tube.r_in / tube.radius) * max(tube.r_in, tube.r_across) < dens
+        top = (1.0 + tube.r_in / tube.radius) * max(tube.r_in, tube.r_across)  # max of dens
+        keep = rng.random(m) * top < dens
         y = np.array([0.0, 1.0, 0.0])
         p = c + tube.r_in * np.cos(t)[:, None] * nrm + tube.r_across * np.sin(t)[:, None] * y
-        # outward normal of the ellipse (r_in cos t, r_across sin t): (cos t / r_in, sin t / r_across)
+        # outward normal of the ellipse (r_in cos t, r_across sin t): (cos t/r_in, sin t/r_across)
         g = np.cos(t)[:, None] * nrm / tube.r_in + np.sin(t)[:, None] * y / tube.r_across
         g /= np.linalg.norm(g, axis=1, keepdims=True)
         out_p.append(p[keep])

@@ -8,9 +8,15 @@ analytic, vectorised Jacobian (:mod:`residual`) and a batched, bounded LM (:mod:
    of the points' moments and of their estimated normals (:mod:`axes`; the normals' axes do
    not turn when one side of the part is unseen, the moments' do), times a few (e1, e2)
    seeds; sizes from the spread of the points about a parabola fitted to their mid-line,
-   whose curvature seeds the bend. All starts iterate together on a small subsample for a
-   few steps; the best survive each stage (``FitConfig.stages``).
-3. Refine the winner on a larger subsample (``FitConfig.refine_points``).
+   whose curvature seeds the bend; and a tube along the circular arc of the points'
+   centreline (:mod:`arc`; handles bend beyond a parabola's reach). All starts iterate
+   together on a small subsample for a few steps; the best survive each stage
+   (``FitConfig.stages``), the best arc start among them whatever its rank.
+3. Choose among the survivors by a two-way distance (:mod:`select`): the one-way cost alone
+   prefers a blob tapered to a dome through an open U- or C-shaped tube's points (a mug
+   handle cut from its cup) to the bent tube, whose circular bend fits a flattened U only
+   approximately, while most of the blob's surface is far from every point.
+4. Refine the winner on a larger subsample (``FitConfig.refine_points``).
 
 Accuracy is measured on all points and on the true surface by ``benchmarks/superquadric.py``.
 The residual is the radial distance with a soft-L1 loss (:mod:`residual`), chosen over the

@@ -55,16 +55,14 @@ def _profile(n: int, e: float, closed: bool) -> tuple[np.ndarray, np.ndarray]:
     f = np.linspace(0.0, quarters, n + 1)  # quarter index + fraction
     quad = np.minimum(np.floor(f).astype(int), quarters - 1)
     local = f - quad
-    rev = (quad % 2) == 1
+    if not closed:  # quarter 0 from the south pole up to the equator, quarter 1 on to the north
+        c, s = _branch_walk(np.where(quad == 0, 1.0 - local, local) * m2, e)
+        return c, np.where(quad == 0, -s, s)
+    rev = (quad % 2) == 1  # quarters II and IV run from the y axis back to the x axis
     c, s = _branch_walk(np.where(rev, 1.0 - local, local) * m2, e)
-    if closed:
-        sx = np.where((quad == 1) | (quad == 2), -1.0, 1.0)
-        sy = np.where(quad >= 2, -1.0, 1.0)
-        return sx * c, sy * s
-    # open: quarter 0 runs from the south pole (reversed) to the equator, quarter 1 on up
-    c0, s0 = _branch_walk((1.0 - local) * m2, e)
-    c1, s1 = _branch_walk(local * m2, e)
-    return np.where(quad == 0, c0, c1), np.where(quad == 0, -s0, s1)
+    sx = np.where((quad == 1) | (quad == 2), -1.0, 1.0)
+    sy = np.where(quad >= 2, -1.0, 1.0)
+    return sx * c, sy * s
 
 
 def surface_cells(shape: np.ndarray, rot: np.ndarray, trans: np.ndarray,
