@@ -14,6 +14,9 @@ Rows for the default fit (radial residual, soft-L1 loss) and the paper's Solina 
 least squares as in Solina & Bajcsy and with the same soft-L1 loss, so that the effect of the
 residual is seen apart from that of the loss.
 
+Then open C- and U-shaped tubes (mug handles cut from their cup, :mod:`benchmarks.tubes`):
+Chamfer distance between the points and the fit, and the fitted bend against the true one.
+
 A last row fits the parts of real objects as the pipeline segments them (Princeton cups, YCB
 handle objects; :mod:`benchmarks.superquadric_real`; skipped where the data is absent).
 
@@ -214,6 +217,9 @@ def main(argv: list[str] | None = None) -> str:
         f"Default fit configuration: `{asdict(FitConfig())}`",
         "",
     ]
+    from benchmarks.tubes import tubes_row
+
+    lines += tubes_row(args.n, args.seed)
     if not args.no_real:
         from benchmarks.superquadric_real import real_parts_row
 

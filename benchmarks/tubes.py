@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Tube", "random_tube", "tube_points", "points_chamfer"]
+__all__ = ["Tube", "random_tube", "tube_points", "points_chamfer", "tubes_row"]
 
 _GRID = 4096  # centreline samples for the arc-length table
 
@@ -149,3 +149,41 @@ def points_chamfer(points: np.ndarray, normals: np.ndarray, sq: object,
     da = np.abs(np.einsum("ij,ij->i", points - pb[ib], nb[ib]))
     db = np.abs(np.einsum("ij,ij->i", pb - points[ia], normals[ia]))
     return 0.5 * (float(da.mean()) + float(db.mean()))
+
+
+TUBE_NOISE = 0.002  # Gaussian noise per coordinate, fraction of the points' diagonal
+TUBE_POINTS = 1500  # points per tube, as find_handle samples a part (FIT_POINTS)
+
+
+def tubes_row(n: int, seed: int) -> list[str]:
+    """Markdown lines: the default fit on ``n`` random open C and U tubes each.
+
+    Chamfer (:func:`points_chamfer`) over the points' bounding-box diagonal, median and p90,
+    and the fitted bend ``|k| a3`` (the code's 8th number) against the true half-turn.
+    """
+    from handlegrasp.superquadric import fit
+
+    rng = np.random.default_rng([seed, 13])
+    lines = ["## Open C- and U-shaped tubes (benchmarks.tubes)", "",
+             f"{n} random tubes of each kind, {TUBE_POINTS} points, noise "
+             f"{100 * TUBE_NOISE:g}% of the diagonal, ends open as where a handle joins its "
+             "body. Chamfer: two-way point-to-plane between the points (true normals) and the "
+             "fit, over the points' diagonal. Bend: the fit's |k| a3 against the true half-turn.",
+             "", "| tubes | median Chamfer/diag | p90 Chamfer/diag | median bend (true) "
+             "| min bend |", "|---|---|---|---|---|"]
+    for kind in ("C", "U"):
+        errs, bends, true = [], [], []
+        for _ in range(n):
+            tube = random_tube(rng, kind)
+            p, nrm = tube_points(tube, TUBE_POINTS, rng)
+            diag = float(np.linalg.norm(np.ptp(p, axis=0)))
+            p = p + rng.normal(scale=TUBE_NOISE * diag, size=p.shape)
+            sq = fit(p, rng=0)
+            errs.append(points_chamfer(p, nrm, sq, np.random.default_rng(1)) / diag)
+            bends.append(abs(float(sq.params[7])) * float(sq.params[2]))
+            true.append(0.5 * tube.angle)
+        lines.append(f"| {kind} | {100 * np.median(errs):.2f}% | "
+                     f"{100 * np.percentile(errs, 90):.2f}% | {np.median(bends):.2f} "
+                     f"({np.median(true):.2f}) | {np.min(bends):.2f} |")
+        print(lines[-1], flush=True)
+    return [*lines, ""]
