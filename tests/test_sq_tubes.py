@@ -100,7 +100,7 @@ def test_surface_cells_cover_the_surface() -> None:
                                      ((0.1, 0.1, 1.0), (0.3, 1.0), (0.2, 0.1), (1.5, 0.3))]:
         sq = Superquadric.from_parts(size=size, shape=shape, taper=taper, bend=bend)
         fit_shape = np.r_[size, shape, taper, bend[0] * np.cos(bend[1]), bend[0] * np.sin(bend[1])]
-        _, _, areas = surface_cells(fit_shape, np.eye(3), np.zeros(3))
+        _, _, areas = surface_cells(fit_shape[None], np.eye(3)[None], np.zeros((1, 3)))
         assert areas.sum() == pytest.approx(sq.to_mesh(64).area, rel=GRID_AREA_TOL)
 
 

@@ -20,8 +20,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from handlegrasp.superquadric.deform import bend, taper
-
 __all__ = ["GRID", "surface_cells", "two_way"]
 
 GRID = (12, 24)  # (pole-to-pole, around) cells: a thin tube's section is a 24-gon (sagitta <1%)
@@ -31,11 +29,11 @@ GRID = (12, 24)  # (pole-to-pole, around) cells: a thin tube's section is a 24-g
 CAP = 0.25
 
 
-def _branch_walk(sigma: np.ndarray, e: float) -> tuple[np.ndarray, np.ndarray]:
-    """First-quadrant unit superellipse point for sigma in [0, 2m], m = 2**(-e/2).
+def _branch_walk(sigma: np.ndarray, e: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """First-quadrant unit superellipse points for sigma in [0, 2m], m = 2**(-e/2).
 
-    (1, 0) at 0, (m', m') near m, (0, 1) at 2m; each branch parameterised by its
-    smaller coordinate, so the walk's speed is between 1 and sqrt(2).
+    (1, 0) at 0, the diagonal at m, (0, 1) at 2m; each branch parameterised by its smaller
+    coordinate, so the walk's speed is between 1 and sqrt(2). ``e`` broadcasts with sigma.
     """
     m = 2.0 ** (-e / 2.0)
     low = sigma <= m
@@ -44,22 +42,22 @@ def _branch_walk(sigma: np.ndarray, e: float) -> tuple[np.ndarray, np.ndarray]:
     return np.where(low, other, t), np.where(low, t, other)
 
 
-def _profile(n: int, e: float, closed: bool) -> tuple[np.ndarray, np.ndarray]:
-    """(n + 1,) signed cos/sin profile values at the grid lines.
+def _profile(n: int, e: np.ndarray, closed: bool) -> tuple[np.ndarray, np.ndarray]:
+    """(S, n + 1) signed cos/sin profile values at the grid lines, for exponents e (S,).
 
     Open (eta): from the south pole (0, -1) through (1, 0) to the north pole (0, 1).
     Closed (omega): a full turn from (1, 0), counter-clockwise.
     """
-    m2 = 2.0 * 2.0 ** (-e / 2.0)
+    m2 = 2.0 * 2.0 ** (-e[:, None] / 2.0)
     quarters = 4 if closed else 2
     f = np.linspace(0.0, quarters, n + 1)  # quarter index + fraction
     quad = np.minimum(np.floor(f).astype(int), quarters - 1)
     local = f - quad
     if not closed:  # quarter 0 from the south pole up to the equator, quarter 1 on to the north
-        c, s = _branch_walk(np.where(quad == 0, 1.0 - local, local) * m2, e)
+        c, s = _branch_walk(np.where(quad == 0, 1.0 - local, local) * m2, e[:, None])
         return c, np.where(quad == 0, -s, s)
     rev = (quad % 2) == 1  # quarters II and IV run from the y axis back to the x axis
-    c, s = _branch_walk(np.where(rev, 1.0 - local, local) * m2, e)
+    c, s = _branch_walk(np.where(rev, 1.0 - local, local) * m2, e[:, None])
     sx = np.where((quad == 1) | (quad == 2), -1.0, 1.0)
     sy = np.where(quad >= 2, -1.0, 1.0)
     return sx * c, sy * s
@@ -67,36 +65,39 @@ def _profile(n: int, e: float, closed: bool) -> tuple[np.ndarray, np.ndarray]:
 
 def surface_cells(shape: np.ndarray, rot: np.ndarray, trans: np.ndarray,
                   grid: tuple[int, int] = GRID) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Cell centres, unit normals and areas of a coarse grid on one candidate's surface.
+    """Cell centres, unit normals and areas of a coarse grid on each candidate's surface.
 
     Parameters
     ----------
-    shape : (9,) float -- a1, a2, a3, e1, e2, kx, ky, u, v (the fit parameterisation)
-    rot : (3, 3) float; trans : (3,) float
+    shape : (S, 9) float -- a1, a2, a3, e1, e2, kx, ky, u, v (the fit parameterisation)
+    rot : (S, 3, 3) float; trans : (S, 3) float
     grid : (pole-to-pole, around) cell counts
 
     Returns
     -------
-    centres : (m, 3) float, m = grid[0] * grid[1]
-    normals : (m, 3) float, unit (sign arbitrary: only used for point-to-plane distances)
-    areas : (m,) float
+    centres : (S, m, 3) float, m = grid[0] * grid[1]
+    normals : (S, m, 3) float, unit (sign arbitrary: only used for point-to-plane distances)
+    areas : (S, m) float
     """
-    a1, a2, a3, e1, e2, kx, ky, u, v = shape
-    c1, s1 = _profile(grid[0], e1, closed=False)
-    c2, s2 = _profile(grid[1], e2, closed=True)
-    canon = np.stack(
-        [a1 * np.outer(c1, c2), a2 * np.outer(c1, s2), a3 * np.outer(s1, np.ones_like(c2))], -1
-    ).reshape(-1, 3)
-    k = float(np.hypot(u, v))
-    pts = bend(taper(canon, a3, kx, ky), k, float(np.arctan2(v, u)))
-    g = (pts @ rot.T + trans).reshape(grid[0] + 1, grid[1] + 1, 3)
-    d1 = g[1:, 1:] - g[:-1, :-1]
-    d2 = g[1:, :-1] - g[:-1, 1:]
-    cross = np.cross(d1, d2).reshape(-1, 3)
-    area2 = np.linalg.norm(cross, axis=1)
-    centres = 0.25 * (g[1:, 1:] + g[:-1, :-1] + g[1:, :-1] + g[:-1, 1:]).reshape(-1, 3)
-    normals = cross / np.maximum(area2, 1e-300)[:, None]
-    return centres, normals, 0.5 * area2
+    n_e, n_w = grid
+    a1, a2, a3, e1, e2, kx, ky, u, v = (shape[:, i, None, None] for i in range(9))
+    c1, s1 = _profile(n_e, shape[:, 3], closed=False)
+    c2, s2 = _profile(n_w, shape[:, 4], closed=True)
+    z = a3 * s1[:, :, None] * np.ones_like(c2)[:, None, :]  # (S, n_e + 1, n_w + 1)
+    x = a1 * c1[:, :, None] * c2[:, None, :] * (kx * z / a3 + 1.0)  # tapered (deform.taper)
+    y = a2 * c1[:, :, None] * s2[:, None, :] * (ky * z / a3 + 1.0)
+    t = np.hypot(u, v) * z  # bent (deform.bend, through the bending vector)
+    arm = 1.0 - u * x - v * y
+    lift = arm * z * z * 0.5 * np.sinc(t / (2.0 * np.pi)) ** 2
+    local = np.stack([x + u * lift, y + v * lift, arm * z * np.sinc(t / np.pi)], axis=-1)
+    g = np.einsum("sij,sabj->sabi", rot, local) + trans[:, None, None, :]
+    d1 = g[:, 1:, 1:] - g[:, :-1, :-1]
+    d2 = g[:, 1:, :-1] - g[:, :-1, 1:]
+    cross = np.cross(d1, d2).reshape(len(shape), -1, 3)
+    area2 = np.linalg.norm(cross, axis=-1)
+    centres = 0.25 * (g[:, 1:, 1:] + g[:, :-1, :-1] + g[:, 1:, :-1] + g[:, :-1, 1:])
+    normals = cross / np.maximum(area2, 1e-300)[..., None]
+    return centres.reshape(len(shape), -1, 3), normals, 0.5 * area2
 
 
 def two_way(shape: np.ndarray, rot: np.ndarray, trans: np.ndarray, points: np.ndarray,
@@ -121,17 +122,17 @@ def two_way(shape: np.ndarray, rot: np.ndarray, trans: np.ndarray, points: np.nd
     """
     from scipy.spatial import cKDTree
 
+    with np.errstate(all="ignore"):
+        centres, normals, areas = surface_cells(shape, rot, trans, grid)
     tree = cKDTree(points)
     out = np.full(len(shape), np.inf)
     for i in range(len(shape)):
-        if not (np.all(np.isfinite(shape[i])) and np.all(np.isfinite(trans[i]))):
+        total = areas[i].sum()
+        if not (np.all(np.isfinite(centres[i])) and np.isfinite(total) and total > 0):
             continue
-        centres, normals, areas = surface_cells(shape[i], rot[i], trans[i], grid)
-        if not (np.all(np.isfinite(centres)) and areas.sum() > 0):
-            continue
-        _, near = cKDTree(centres).query(points)
-        to_surface = np.abs(np.einsum("ij,ij->i", points - centres[near], normals[near]))
-        to_points, _ = tree.query(centres)
-        to_points = np.minimum(to_points, cap)
-        out[i] = float(np.minimum(to_surface, cap).mean() + np.sum(areas * to_points) / areas.sum())
+        _, near = cKDTree(centres[i]).query(points)
+        to_surface = np.abs(np.einsum("ij,ij->i", points - centres[i, near], normals[i, near]))
+        to_points, _ = tree.query(centres[i])
+        out[i] = (float(np.minimum(to_surface, cap).mean())
+                  + float(np.sum(areas[i] * np.minimum(to_points, cap)) / total))
     return out
