@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from benchmarks.tubes import Tube, points_chamfer, random_tube, tube_points
+from handlegrasp.errors import FitError
 from handlegrasp.superquadric import FitConfig, Superquadric, fit
 from handlegrasp.superquadric.arc import arc_start
 from handlegrasp.superquadric.axes import principal_axes
@@ -117,3 +118,10 @@ def test_two_way_prefers_the_tube_to_a_blob_through_its_points() -> None:
     score = two_way(shape, rot, trans, points)
     assert bend_of(blob) < U_MIN_BEND  # without the arc, the one-way cost takes a blob
     assert score[1] < 0.5 * score[0]
+
+
+def test_config_rejects_an_unknown_selection() -> None:
+    with pytest.raises(FitError, match="select"):
+        FitConfig(select="nearest")
+    with pytest.raises(FitError, match="refine_keep"):
+        FitConfig(refine_keep=0)
