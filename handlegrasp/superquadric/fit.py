@@ -8,9 +8,15 @@ analytic, vectorised Jacobian (:mod:`residual`) and a batched, bounded LM (:mod:
    of the points' moments and of their estimated normals (:mod:`axes`; the normals' axes do
    not turn when one side of the part is unseen, the moments' do), times a few (e1, e2)
    seeds; sizes from the spread of the points about a parabola fitted to their mid-line,
-   whose curvature seeds the bend. All starts iterate together on a small subsample for a
-   few steps; the best survive each stage (``FitConfig.stages``).
-3. Refine the winner on a larger subsample (``FitConfig.refine_points``).
+   whose curvature seeds the bend; and a tube along the circular arc of the points'
+   centreline (:mod:`arc`; handles bend beyond a parabola's reach). All starts iterate
+   together on a small subsample for a few steps; the best survive each stage
+   (``FitConfig.stages``), the best arc start among them whatever its rank.
+3. Choose among the survivors by a two-way distance (:mod:`select`): the one-way cost alone
+   prefers a blob tapered to a dome through an open U- or C-shaped tube's points (a mug
+   handle cut from its cup) to the bent tube, whose circular bend fits a flattened U only
+   approximately, while most of the blob's surface is far from every point.
+4. Refine the winner on a larger subsample (``FitConfig.refine_points``).
 
 Accuracy is measured on all points and on the true surface by ``benchmarks/superquadric.py``.
 The residual is the radial distance with a soft-L1 loss (:mod:`residual`), chosen over the
@@ -28,11 +34,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from handlegrasp.errors import FitError, choices
-from handlegrasp.superquadric.axes import arc_start, normal_axes, principal_axes
+from handlegrasp.superquadric.arc import arc_start
+from handlegrasp.superquadric.axes import normal_axes, principal_axes
 from handlegrasp.superquadric.lm import Candidates, levenberg_marquardt, project
 from handlegrasp.superquadric.model import Superquadric
 from handlegrasp.superquadric.residual import COSTS, residuals
 from handlegrasp.superquadric.rotation import matrix_to_euler_zyz
+from handlegrasp.superquadric.select import two_way
 
 __all__ = [
     "FitConfig",
@@ -42,6 +50,7 @@ __all__ = [
     "MIN_POINTS",
     "BEND_SEEDS",
     "AXIS_SOURCES",
+    "SELECTIONS",
 ]
 
 MIN_POINTS = 20
@@ -49,6 +58,11 @@ _SIZE_BOUNDS = (1e-3, 20.0)  # sizes in units of the points' RMS radius
 _START_POINTS = 500  # points used for the moment and mid-line estimates of the starts
 AXIS_SOURCES = ("both", "moments", "normals")
 BEND_SEEDS = ("parabola", "straight", "flip")
+SELECTIONS = ("two-way", "cost")
+# Another candidate replaces the one with the lowest cost only when its two-way distance is
+# below this fraction of that one's: a tube beats a blob through its points by 2-5x, while
+# between two poor fits (plain least squares on outliers) the two-way distance is noise too.
+SELECT_MARGIN = 0.8
 
 
 @dataclass(frozen=True)
@@ -65,9 +79,15 @@ class FitConfig:
         (robust to an unseen side), or ``"both"`` (twice the starts)
     arc : also start along a circular arc (strong bends: handles), once per e seed
     bend_seeds : per start, ``"parabola"`` (mid-line curvature), ``"straight"``, ``"flip"``
-    stages : (points, LM iterations, starts kept) of each multi-start stage; the best start
-        of the last stage goes on to the refinement
-    refine_points : points of the final refinement of the winner (None: all)
+    stages : (points, LM iterations, starts kept) of each multi-start stage; the best arc
+        start (``arc``) is kept too, whatever its rank
+    refine_keep : how many of the last stage's survivors are refined (the best by cost, and
+        the best arc start in place of the last when it is not among them)
+    select : how the refined candidates are chosen: ``"two-way"`` (default; the two-way
+        Chamfer distance of :mod:`select`, so a surface far from every point loses) or
+        ``"cost"`` (the fit's own one-way cost)
+    select_points : points of the two-way comparison
+    refine_points : points of the final refinement (None: all)
     refine_iter : LM iterations of the refinement
     ftol : a start stops when an accepted step lowers its cost by less than this fraction
     """
@@ -78,6 +98,9 @@ class FitConfig:
     axis_choices: tuple[int, ...] = (0, 1, 2)
     bend_seeds: tuple[str, ...] = ("parabola",)
     stages: tuple[tuple[int, int, int], ...] = ((128, 5, 2),)
+    refine_keep: int = 1
+    select: str = "two-way"
+    select_points: int = 300
     refine_points: int | None = 600
     refine_iter: int = 15
     ftol: float = 1e-4
@@ -92,6 +115,10 @@ class FitConfig:
             raise FitError(f"bend_seeds must be some of {choices(BEND_SEEDS)}, got {unknown}")
         if self.axes not in AXIS_SOURCES:
             raise FitError(f"axes must be {choices(AXIS_SOURCES)}, got {self.axes!r}")
+        if self.select not in SELECTIONS:
+            raise FitError(f"select must be {choices(SELECTIONS)}, got {self.select!r}")
+        if self.refine_keep < 1:
+            raise FitError(f"refine_keep must be >= 1, got {self.refine_keep}")
         if not self.e_seeds or not self.axis_choices or not set(self.axis_choices) <= {0, 1, 2}:
             raise FitError("e_seeds must be non-empty and axis_choices some of 0, 1, 2")
 
@@ -178,6 +205,50 @@ def _starts(p: np.ndarray, axes: np.ndarray, config: FitConfig) -> Candidates:
     return Candidates(project(np.array(shapes), _SIZE_BOUNDS), np.array(rots), np.array(trans))
 
 
+def _n_straight(config: FitConfig) -> int:
+    """How many of :func:`_starts`' candidates come before the arc's (which come last)."""
+    sets = 2 if config.axes == "both" else 1
+    return sets * len(config.axis_choices) * len(config.e_seeds) * len(config.bend_seeds)
+
+
+def _survivors(costs: np.ndarray, is_arc: np.ndarray, keep: int) -> np.ndarray:
+    """Indices of the ``keep`` cheapest candidates, best first, with the cheapest arc start
+    in place of the last when none is among them (an arc's one-way cost can be the higher
+    while it is the better model, see :mod:`select`).
+
+    Parameters
+    ----------
+    costs : (S,) float (non-finite: never chosen first)
+    is_arc : (S,) bool
+
+    Returns
+    -------
+    (min(keep, S),) int
+    """
+    order = np.argsort(np.where(np.isfinite(costs), costs, np.inf), kind="stable")
+    chosen = order[:keep]
+    arcs = order[is_arc[order]]
+    if arcs.size and not np.any(is_arc[chosen]) and keep > 1:
+        chosen = np.r_[chosen[:-1], arcs[0]]
+    return chosen
+
+
+def _choose(cands: Candidates, start_ids: np.ndarray, points: np.ndarray, config: FitConfig,
+            keep: int) -> tuple[Candidates, np.ndarray]:
+    """The ``keep`` best of the candidates (in their order, best by cost first) by
+    ``config.select``: their two-way distance to ``points`` (n, 3) (the first one's
+    favoured by :data:`SELECT_MARGIN`), or their order."""
+    if len(start_ids) <= keep:
+        return cands, start_ids
+    if config.select == "two-way":
+        score = two_way(cands.shape, cands.rot, cands.trans, points[: config.select_points])
+        score[1:] /= SELECT_MARGIN  # the fit's own choice stands unless clearly beaten
+        order = np.argsort(np.where(np.isfinite(score), score, np.inf), kind="stable")[:keep]
+    else:
+        order = np.arange(keep)
+    return cands.take(order), start_ids[order]
+
+
 def _to_superquadric(c: Candidates, i: int, centre: np.ndarray, scale: float) -> Superquadric:
     a1, a2, a3, e1, e2, kx, ky, u, v = c.shape[i]
     rot = c.rot[i]
@@ -229,17 +300,24 @@ def fit_with_info(
 
     cands = _starts(_subsample(pn, _START_POINTS, gen), axes, cfg)
     start_ids = np.arange(len(cands.shape))
+    n_straight = _n_straight(cfg)
+    costs = np.zeros(len(start_ids))
     for n_pts, n_iter, keep in cfg.stages:
         cands, costs, _ = levenberg_marquardt(
             cands, _subsample(pn, n_pts, gen), max_iter=n_iter, **lm_opts
         )
-        order = np.argsort(np.where(np.isfinite(costs), costs, np.inf), kind="stable")
-        order = order[: max(int(keep), 1)]
-        cands, start_ids = cands.take(order), start_ids[order]
-    top, _, iters = levenberg_marquardt(
-        cands.take(np.array([0])), _subsample(pn, cfg.refine_points, gen),
-        max_iter=cfg.refine_iter, **lm_opts,
+        order = _survivors(costs, start_ids >= n_straight, max(int(keep), 1))
+        cands, start_ids, costs = cands.take(order), start_ids[order], costs[order]
+    refine = _subsample(pn, cfg.refine_points, gen)
+    cands, start_ids = _choose(cands, start_ids, refine, cfg, cfg.refine_keep)
+    top, costs, iters = levenberg_marquardt(
+        cands, refine, max_iter=cfg.refine_iter, **lm_opts
     )  # fmt: skip
+    if len(costs) > 1:
+        pick = (_choose(top, start_ids, refine, cfg, 1)[1] if cfg.select == "two-way"
+                else start_ids[[int(np.argmin(np.where(np.isfinite(costs), costs, np.inf)))]])
+        best = np.flatnonzero(start_ids == pick[0])[:1]
+        top, iters, start_ids = top.take(best), iters[best], start_ids[best]
     r, _ = residuals(top.shape, top.rot, top.trans, pn, cost=cfg.cost, jacobian=False)
     if not (np.all(np.isfinite(top.shape)) and np.all(np.isfinite(top.trans))):
         raise FitError("the fit did not converge to finite parameters (points too degenerate?)")
