@@ -103,10 +103,11 @@ def test_the_answer_is_deterministic(compact) -> None:
 def test_one_part_with_a_hole_through_it_has_a_handle() -> None:
     from handlegrasp.assets import bundled_path
 
-    found = find_handle(str(bundled_path("mug")), seed=0)  # the watershed keeps it one part
-    assert len(found.part_faces) == 1 and found.no_handle is None
+    # the bundled low-poly mug: a handle, whether it segments into one part or (refined) two
+    assert find_handle(str(bundled_path("mug")), seed=0).no_handle is None
     ring = trimesh.creation.torus(major_radius=0.04, minor_radius=0.03)  # squat, but a loop
-    assert find_handle(ring, seed=0).no_handle is None
+    found = find_handle(ring, seed=0)
+    assert len(found.part_faces) == 1 and found.no_handle is None
 
 
 def test_one_part_elongated_is_its_own_grip() -> None:
