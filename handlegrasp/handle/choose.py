@@ -16,7 +16,9 @@ thin_part_veto` settles (a thin blade or shaft beside a grip) are decided by tha
 other pair, and so every object the rule does not fire on, is decided by the network alone.
 Given the parts' :class:`~handlegrasp.handle.standout.PartShapes`, the pairs that
 :func:`~handlegrasp.handle.standout.standout_rule` settles (a slim grip standing out of a
-bulky body) are decided by that rule too, unless the thin-part rule settles them first.
+bulky body) are decided by that rule too, unless the thin-part rule settles them first, and
+before both :func:`~handlegrasp.handle.cap.cap_rule` (a cap or knob is not the grip beside a
+long round part).
 
 :data:`~handlegrasp.methods.HANDLE_METHODS` names the three combinations
 :func:`handlegrasp.plan_grasp` offers.
@@ -29,6 +31,7 @@ import os
 import numpy as np
 
 from handlegrasp.errors import InputError
+from handlegrasp.handle.cap import cap_rule
 from handlegrasp.handle.geometry import thin_part_veto
 from handlegrasp.handle.net import CODE_SIZE, HandleNet
 from handlegrasp.handle.standout import PartShapes, standout_rule
@@ -85,8 +88,8 @@ def pair_scores(
     if shapes is not None:
         if len(shapes.outside) != s:
             raise InputError(f"shapes describe {len(shapes.outside)} parts, codes {s}")
-        stand = standout_rule(shapes)
-        scores = np.where(stand, 0.0, np.where(stand.T, 1.0, scores))
+        for rule in (cap_rule(shapes), standout_rule(shapes)):  # the later one prevails
+            scores = np.where(rule, 0.0, np.where(rule.T, 1.0, scores))
     if geometry:
         veto = thin_part_veto(c)
         scores = np.where(veto, 0.0, np.where(veto.T, 1.0, scores))
