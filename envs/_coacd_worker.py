@@ -29,6 +29,8 @@ from typing import Any
 
 from handlegrasp.manifold import build_solid, mesh_solid
 
+CLUSTER_ROUNDS = 8  # grid growths tried before the clustered mesh is taken as it is
+
 BLUR_SIGMA = 0.5  # cells; smooths the voxel staircase, keeps a one-cell-thick shell (peak ~0.8)
 # Occupancy level meshed: 0.5 puts the surface half a cell outside the cells the surface touches
 # (+12 % volume on a mug); higher shrinks it back, but above ~0.65 a thin blade (YCB knife) breaks.
@@ -121,26 +123,9 @@ def prepare(vertices: Any, faces: Any, max_faces: int, voxels: int) -> tuple[Any
 
 def _cluster(vertices: Any, faces: Any, max_faces: int) -> tuple[Any, Any]:
     """Vertex clustering on a grid to about ``max_faces`` faces (not watertight in general)."""
-    import numpy as np
+    from handlegrasp.clustering import cluster_vertices
 
-    if len(faces) <= max_faces:
-        return vertices, faces
-    cell = float(np.max(np.ptp(vertices, axis=0))) / np.sqrt(max_faces / 2.0)
-    v, f = vertices, faces
-    for _ in range(8):
-        key = np.floor((vertices - vertices.min(axis=0)) / cell).astype(np.int64)
-        _, inv, cnt = np.unique(key, axis=0, return_inverse=True, return_counts=True)
-        inv = inv.reshape(-1)
-        v = np.zeros((len(cnt), 3))
-        np.add.at(v, inv, vertices)
-        v /= cnt[:, None]
-        f = inv[faces]
-        f = f[(f[:, 0] != f[:, 1]) & (f[:, 1] != f[:, 2]) & (f[:, 0] != f[:, 2])]
-        _, first = np.unique(np.sort(f, axis=1), axis=0, return_index=True)
-        f = f[np.sort(first)]  # one of each triangle, whatever its orientation, in order
-        if len(f) <= max_faces:
-            break
-        cell *= 1.3
+    v, f, _ = cluster_vertices(vertices, faces, max_faces, rounds=CLUSTER_ROUNDS)
     return v, f
 
 

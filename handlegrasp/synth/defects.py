@@ -26,7 +26,6 @@ LOW_FACES = 1000  # issue 13: "low face counts (decimate to ~1000 faces)"
 # (2% of the diameter), so the walls never cross.
 NOISE = 0.001
 RIM_NORMAL = 0.99  # a face of the outer solid this flat and at the rim height is the rim
-CLUSTER_GROWTH = 1.3  # the grid cell grows by this until the face count is under the target
 CLUSTER_ROUNDS = 12
 
 
@@ -65,25 +64,12 @@ def cluster(mesh: trimesh.Trimesh, max_faces: int = LOW_FACES
     kept : (m,) int
         For each face of the result, the face of ``mesh`` it came from.
     """
-    vertices, faces = np.asarray(mesh.vertices), np.asarray(mesh.faces)
-    if len(faces) <= max_faces:
-        return mesh.copy(), np.arange(len(faces))
-    cell = float(np.max(np.ptp(vertices, axis=0))) / np.sqrt(max_faces / 2.0)
-    for _ in range(CLUSTER_ROUNDS):
-        key = np.floor((vertices - vertices.min(axis=0)) / cell).astype(np.int64)
-        _, inv, count = np.unique(key, axis=0, return_inverse=True, return_counts=True)
-        inv = inv.reshape(-1)
-        merged = np.zeros((len(count), 3))
-        np.add.at(merged, inv, vertices)
-        merged /= count[:, None]
-        f = inv[faces]
-        alive = np.flatnonzero((f[:, 0] != f[:, 1]) & (f[:, 1] != f[:, 2]) & (f[:, 0] != f[:, 2]))
-        _, first = np.unique(np.sort(f[alive], axis=1), axis=0, return_index=True)
-        kept = alive[np.sort(first)]  # one of each triangle, whatever its orientation
-        if len(kept) <= max_faces:
-            break
-        cell *= CLUSTER_GROWTH
-    out = trimesh.Trimesh(merged, f[kept], process=False)
+    from handlegrasp.clustering import cluster_vertices
+
+    if len(mesh.faces) <= max_faces:
+        return mesh.copy(), np.arange(len(mesh.faces))
+    merged, faces, kept = cluster_vertices(mesh.vertices, mesh.faces, max_faces, CLUSTER_ROUNDS)
+    out = trimesh.Trimesh(merged, faces, process=False)
     out.remove_unreferenced_vertices()
     return out, kept
 
