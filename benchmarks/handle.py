@@ -38,7 +38,8 @@ from benchmarks.handle_stability import (
 from benchmarks.handle_stability import __doc__ as STABILITY_DOC
 from benchmarks.handle_ycb import plan_times, ycb_rows, ycb_table
 from benchmarks.publish import publish
-from handlegrasp.handle import choose_handle, find_handle, load_weights, weights_meta
+from handlegrasp.analysis import find_handle
+from handlegrasp.handle import choose_handle, load_weights, weights_meta
 from handlegrasp.handle.data import ideal_codes, object_codes, pairs, recovered_codes
 from handlegrasp.synth import specs
 from handlegrasp.synth.novel import novel_specs
@@ -83,7 +84,7 @@ class _Codes:
         return to_true[index]
 
     def _compute(self, item):
-        from handlegrasp.handle.find import normalised
+        from handlegrasp.frame import normalised
         from handlegrasp.handle.standout import part_shapes
 
         obj = item.build()

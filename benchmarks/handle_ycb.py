@@ -63,7 +63,7 @@ def ycb_dir() -> Path:
 
 
 def ycb_rows(weights=None, seed: int = 0) -> list[dict]:
-    from handlegrasp.handle import find_handle
+    from handlegrasp.analysis import find_handle
 
     rows = []
     for name, (grip, region) in YCB_HANDLES.items():

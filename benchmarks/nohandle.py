@@ -4,7 +4,7 @@ Handle objects: the 12 training templates (``handlegrasp.synth.dataset``) and th
 held-out kinds (``handlegrasp.synth.novel``), all labelled with a handle. No-handle objects:
 balls, boxes, short capsules, apples, squat bottles and a mustard-like bottle built here with
 trimesh (:func:`no_handle_objects`). Each object goes through
-:func:`handlegrasp.handle.find.find_handle` (seed 0) as ``plan_grasp`` runs it, and the table
+:func:`handlegrasp.analysis.find_handle` (seed 0) as ``plan_grasp`` runs it, and the table
 gives, per kind, the share the rule answers as the label says.
 
     python -m benchmarks.nohandle [--per-object N] [--split train] [--out results/nohandle.md]
@@ -121,7 +121,7 @@ class Row:
 def rows(per_object: int = 5, split: str = "train", per_kind: int = 8,
          seed: int = 0) -> Iterator[Row]:
     """Every calibration object through ``find_handle`` and the rule."""
-    from handlegrasp.handle.find import find_handle
+    from handlegrasp.analysis import find_handle
     from handlegrasp.synth import dataset
     from handlegrasp.synth.novel import novel_dataset
 

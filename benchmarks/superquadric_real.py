@@ -1,5 +1,5 @@
 """Superquadric fits on real parts: every part of the Princeton cups and the YCB handle objects,
-as the pipeline segments them (:func:`handlegrasp.handle.find_handle`, seed 0, on the meshes of
+as the pipeline segments them (:func:`handlegrasp.analysis.find_handle`, seed 0, on the meshes of
 :mod:`benchmarks.handle_real`), against its fitted superquadric.
 
 The distance is the two-way point-to-plane Chamfer distance of
@@ -48,8 +48,8 @@ def part_chamfer(mesh: trimesh.Trimesh, faces: np.ndarray, sq: object,
 
 
 def _errors(objects: list[RealObject], rng: np.random.Generator) -> tuple[list[float], int, dict]:
+    from handlegrasp.analysis import find_handle
     from handlegrasp.errors import HandleGraspError
-    from handlegrasp.handle import find_handle
 
     errors, failed, worst = [], 0, {}
     for obj in objects:

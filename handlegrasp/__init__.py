@@ -15,6 +15,8 @@ __version__ = "0.1.0"
 _EXPORTS: dict[str, str] = {
     "load_mesh": "handlegrasp.mesh",
     "plan_grasp": "handlegrasp.pipeline",
+    "find_handle": "handlegrasp.analysis",
+    "Analysis": "handlegrasp.analysis",
     "GraspPlan": "handlegrasp.plan",
     "Part": "handlegrasp.plan",
     "ObjectFrame": "handlegrasp.frame",

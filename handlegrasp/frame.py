@@ -25,7 +25,7 @@ import trimesh
 
 from handlegrasp.errors import InputError
 
-__all__ = ["ObjectFrame", "EIGEN_TIE_RTOL", "SKEW_RTOL"]
+__all__ = ["ObjectFrame", "normalised", "EIGEN_TIE_RTOL", "SKEW_RTOL"]
 
 # Relative gap between eigenvalues below which they count as tied.
 EIGEN_TIE_RTOL = 1e-3
@@ -187,6 +187,26 @@ class ObjectFrame:
             "method": self.method,
             "ties": [list(g) for g in self.ties],
         }
+
+
+def normalised(mesh: trimesh.Trimesh) -> tuple[ObjectFrame, float, trimesh.Trimesh]:
+    """The mesh in its object frame, scaled to a unit bounding-box diagonal.
+
+    Everything of the analysis runs on this copy, so where the object lies, how it is turned
+    and how large it is never reach the segmentation, the fit or the network.
+
+    Returns
+    -------
+    frame : ObjectFrame
+    size : float
+        The bounding-box diagonal in the frame, in the mesh's units.
+    unit : trimesh.Trimesh
+        Same faces; vertices ``frame.to_local(v) / size``.
+    """
+    frame = ObjectFrame.from_mesh(mesh)
+    local = frame.to_local(mesh.vertices)
+    size = float(np.linalg.norm(np.ptp(local, axis=0)))
+    return frame, size, trimesh.Trimesh(local / size, mesh.faces, process=False)
 
 
 def _points(points: np.ndarray) -> np.ndarray:

@@ -4,7 +4,7 @@ load -> object frame (paper III.A) -> segmentation (III.B) -> one superquadric p
 -> 8-number codes (III.D) -> the handle network picks the part people grasp (IV) -> n-finger
 force-closure contacts on that part (V).
 
-The first five steps are :func:`handlegrasp.handle.find.find_handle`, on a copy of the mesh
+The first five steps are :func:`handlegrasp.analysis.find_handle`, on a copy of the mesh
 normalised to its object frame and a unit size, so pose and scale never reach the segmentation,
 the fit, the network or the contact search; the results are mapped back to the input mesh's
 coordinates at the end.
@@ -19,12 +19,14 @@ from typing import Any
 
 import numpy as np
 
+from handlegrasp.analysis import FIT_SEED, find_handle
 from handlegrasp.errors import GraspError, InputError, PlanError
-from handlegrasp.handle.find import FIT_POINTS, FIT_SEED, Clock, find_handle
 from handlegrasp.mesh import MeshSource
 from handlegrasp.methods import DEFAULT_METHOD
 from handlegrasp.plan import GraspPlan, Part
 from handlegrasp.region import interior_faces
+from handlegrasp.superquadric.parts import FIT_POINTS
+from handlegrasp.timing import Clock
 
 __all__ = ["plan_grasp", "OPTIONS"]
 
@@ -132,8 +134,7 @@ def plan_grasp(
                   f"be chosen as the handle: {why}"
                   for i, why in enumerate(found.fit_errors or []) if why]
     radius, radius_source = _fingertip(opts.get("fingertip_radius"), found.mesh, notes)
-    order = [handle] + [i for i in np.argsort(-np.nan_to_num(scores, nan=-1.0)).tolist()
-                        if i != handle and i in found.candidates]
+    order = found.part_order()
     # the handle's interior first (away from its seams with the rest), then the whole part
     inner = interior_faces(unit, part_faces[handle], radius / size)
     regions = [(p, part_faces[p]) for p in order]

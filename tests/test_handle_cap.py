@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import trimesh
 
+from handlegrasp.frame import normalised
 from handlegrasp.handle.cap import cap_rule
-from handlegrasp.handle.find import normalised
 from handlegrasp.handle.standout import part_shapes
 
 

@@ -15,8 +15,8 @@ import trimesh
 from scipy.spatial.transform import Rotation
 
 from handlegrasp import plan_grasp
+from handlegrasp.analysis import find_handle
 from handlegrasp.errors import InputError
-from handlegrasp.handle.find import find_handle
 from handlegrasp.handle.nohandle import (
     GRIP_ELONGATION,
     MIN_GRIP_LENGTH,

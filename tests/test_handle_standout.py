@@ -6,9 +6,10 @@ import numpy as np
 import pytest
 import trimesh
 
+from handlegrasp.analysis import find_handle
 from handlegrasp.errors import InputError
-from handlegrasp.handle import choose_handle, find_handle, pair_scores
-from handlegrasp.handle.find import normalised
+from handlegrasp.frame import normalised
+from handlegrasp.handle import choose_handle, pair_scores
 from handlegrasp.handle.standout import (
     BODY_BULK,
     GRIP_BULK,

@@ -64,6 +64,29 @@ def test_the_source_imports_one_way() -> None:
     assert ("handlegrasp", "mujoco") not in graph and ("handlegrasp", "dm_control") not in graph
 
 
+#: the pipeline layer of the library: it assembles the stages and the choice, nothing below
+#: it imports it
+PIPELINE_LAYER = ("handlegrasp.analysis", "handlegrasp.pipeline", "handlegrasp.plan",
+                  "handlegrasp.cli", "handlegrasp.viz")
+#: the stages the analysis runs before the choice: they know nothing of the network
+STAGES = ("handlegrasp.mesh", "handlegrasp.bodies", "handlegrasp.frame",
+          "handlegrasp.segmentation", "handlegrasp.superquadric", "handlegrasp.coding",
+          "handlegrasp.parts")
+
+
+def test_the_network_package_runs_no_pipeline() -> None:
+    # handle/ is the network, the choice rules, the weights and training: the analysis that
+    # runs the stages and calls the choice lives above it (docs/ARCHITECTURE.md, "Layers")
+    graph = _graph_tool().graph(depth=2)
+    up = {b: modules for (a, b), modules in graph.items()
+          if a == "handlegrasp.handle" and b in PIPELINE_LAYER}
+    assert not up, up
+    below = {(a, b): modules for (a, b), modules in graph.items()
+             if a in STAGES and (b == "handlegrasp.handle" or b in PIPELINE_LAYER)}
+    assert not below, below
+    assert "handlegrasp.pipeline" in graph[("handlegrasp.pipeline", "handlegrasp.analysis")]
+
+
 def test_the_graph_tool_sees_known_edges() -> None:
     # guards the test above against a tool that finds nothing
     graph = _graph_tool().graph(depth=1)

@@ -239,7 +239,7 @@ def test_a_mesh_in_millimetres_is_told_the_default_assumes_metres() -> None:
 
 
 def test_fit_failures_say_why() -> None:
-    from handlegrasp.handle.find import fit_parts_explained
+    from handlegrasp.superquadric.parts import fit_parts_explained
 
     box = trimesh.creation.box((1.0, 0.5, 0.25))
     top = np.flatnonzero(box.face_normals[:, 2] > 0.5)  # one flat face: coplanar points

@@ -22,7 +22,7 @@ THIRD_PARTY = ("torch", "mujoco", "dm_control", "dm_env", "coacd", "rerun", "ray
 
 
 def module_name(path: Path) -> str:
-    """``handlegrasp/handle/find.py`` -> ``handlegrasp.handle.find`` (packages without
+    """``handlegrasp/handle/choose.py`` -> ``handlegrasp.handle.choose`` (packages without
     ``.__init__``)."""
     parts = path.relative_to(REPO).with_suffix("").parts
     return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)

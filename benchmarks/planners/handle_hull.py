@@ -16,7 +16,7 @@ __all__ = ["HandleHullPlanner"]
 
 
 class HandleHullPlanner(Planner):
-    """``handlegrasp.handle.find_handle`` (segment, fit, code, the network's choice), then up to
+    """``handlegrasp.analysis.find_handle`` (segment, fit, code, the network's choice), then up to
     ``budget.sets`` random sets of ``fingers`` points on the handle's faces, the first that is
     force-closure by qhull; when none is, the next candidate parts by score, as ``plan_grasp``
     does. The pair with ``handle`` measures what the paper's synthesis (sufficient test,
@@ -28,13 +28,12 @@ class HandleHullPlanner(Planner):
     def plan(self, mesh: trimesh.Trimesh, *, fingers: int, mu: float, gravity: np.ndarray,
              rng: np.random.Generator, seed: int,
              fingertip_radius: float | None = None) -> PlannedGrasp:
-        from handlegrasp.handle.find import Clock, find_handle
+        from handlegrasp.analysis import find_handle
+        from handlegrasp.timing import Clock
 
         clock = Clock()
         found = find_handle(mesh, rng, clock=clock)
-        scores = np.nan_to_num(np.asarray(found.scores, dtype=float), nan=-1.0)
-        order = [found.handle] + [int(i) for i in np.argsort(-scores)
-                                  if int(i) != found.handle and int(i) in found.candidates]
+        order = found.part_order()
         timings = dict(clock.timings)
         for part in order:
             t0 = time.perf_counter()

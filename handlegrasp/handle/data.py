@@ -5,9 +5,10 @@ Three sources of codes:
 - ``"ideal"``: from the superquadric parameters the object was built from;
 - ``"recovered"``: from superquadrics *fitted* to points sampled on each part's true faces of the
   welded mesh;
-- ``"segmented"``: the pipeline's own parts (:func:`~handlegrasp.handle.find.find_handle`:
-  segmentation, then fitting), each labelled by the true part holding most of its area: what
-  the network meets at run time.
+- ``"segmented"``: the pipeline's own parts (:func:`handlegrasp.parts.take_apart`:
+  segmentation, then fitting, as :func:`handlegrasp.analysis.find_handle` takes an object
+  apart), each labelled by the true part holding most of its area: what the network meets at
+  run time.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from handlegrasp.errors import FitError, InputError, choices
-from handlegrasp.handle.find import FIT_POINTS
+from handlegrasp.superquadric.parts import FIT_POINTS
 from handlegrasp.synth.objects import SynthObject, SynthSpec
 
 __all__ = ["SOURCES", "FIT_POINTS", "ideal_codes", "recovered_codes", "segmented_codes",
@@ -44,7 +45,8 @@ def recovered_codes(obj: SynthObject, seed: int = 0, n_points: int = FIT_POINTS)
     sampling and fit), only on the true parts instead of the segmentation's. Seeded by ``seed``
     and the object's variation.
     """
-    from handlegrasp.handle.find import fit_parts, normalised
+    from handlegrasp.frame import normalised
+    from handlegrasp.superquadric.parts import fit_parts
 
     _, _, unit = normalised(obj.mesh)
     rng = np.random.default_rng([int(seed), obj.spec.variation, len(obj.mesh.faces)])
@@ -68,14 +70,15 @@ def segmented_codes(obj: SynthObject, seed: int = 0) -> tuple[np.ndarray, np.nda
     handle : (K,) bool
         Segments whose area lies mostly on the labelled handle.
     """
-    from handlegrasp.handle.find import find_handle
+    from handlegrasp.parts import take_apart
 
-    found = find_handle(obj.mesh, seed=seed)
-    area = found.unit.area_faces
+    parts = take_apart(obj.mesh, seed)
+    area = parts.unit.area_faces
     truth = [int(np.argmax(np.bincount(obj.face_labels[f], weights=area[f],
-                                       minlength=len(obj.params)))) for f in found.part_faces]
-    cands = found.candidates
-    return found.codes[cands], np.array([truth[i] == obj.handle for i in cands])
+                                       minlength=len(obj.params)))) for f in parts.part_faces]
+    # one part without a superquadric: its code is NaN, the only candidate (as find_handle)
+    cands = parts.candidates() or [0]
+    return parts.codes()[cands], np.array([truth[i] == obj.handle for i in cands])
 
 
 def object_codes(

@@ -1,8 +1,8 @@
 """Whether an object has a handle at all: a ball, a box or an apple has none.
 
 The tournament always chooses some part (one part is its own handle), so on its own it cannot
-say "no handle". This rule states the human criterion from what :func:`~handlegrasp.handle.
-find.find_handle` knows: a handle is a part one closes a hand around, distinct from the body or
+say "no handle". This rule states the human criterion from what :func:`handlegrasp.analysis.
+find_handle` knows: a handle is a part one closes a hand around, distinct from the body or
 the body itself when it is slender. An object has one when at least one of its candidate parts
 (fitted, not tiny) is
 
@@ -139,7 +139,7 @@ def no_handle_reason(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
     ----------
     mesh : trimesh.Trimesh
         The mesh the parts index into (any pose and scale: the normalised one of
-        :func:`~handlegrasp.handle.find.find_handle`).
+        :func:`handlegrasp.analysis.find_handle`).
     part_faces : sequence of (m_i,) int, length S
         Faces of each part.
     areas : (S,) float

@@ -13,6 +13,12 @@ from handlegrasp.superquadric.model import (
     Superquadric,
     max_curvature,
 )
+from handlegrasp.superquadric.parts import (
+    FIT_POINTS,
+    MAX_MODEL_SPAN,
+    fit_parts,
+    fit_parts_explained,
+)
 from handlegrasp.superquadric.shapes import (
     SHAPE_NAMES,
     representative_shapes,
@@ -35,6 +41,10 @@ __all__ = [
     "FitConfig",
     "FitResult",
     "MIN_POINTS",
+    "FIT_POINTS",
+    "MAX_MODEL_SPAN",
+    "fit_parts",
+    "fit_parts_explained",
     "chamfer_distance",
     "bbox_diagonal",
     "surface_normals",

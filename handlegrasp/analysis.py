@@ -1,0 +1,169 @@
+"""Finding the handle of a mesh (paper III-IV): the object taken apart
+(:func:`handlegrasp.parts.take_apart`: load, object frame, segmentation, one superquadric per
+part), the parts' codes, then the network's choice and the geometric rules
+(:mod:`handlegrasp.handle`), and whether any part is a handle at all.
+
+:func:`handlegrasp.plan_grasp` then puts fingers on the handle; the bench's ``handle-hull``
+planner samples contact sets on it. All of it runs on the normalised copy of the mesh
+(:func:`handlegrasp.frame.normalised`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import trimesh
+
+from handlegrasp.errors import InputError, choices
+from handlegrasp.frame import ObjectFrame
+from handlegrasp.mesh import MeshSource
+from handlegrasp.methods import DEFAULT_METHOD, HANDLE_METHODS
+from handlegrasp.parts import take_apart
+from handlegrasp.superquadric.parts import FIT_POINTS
+from handlegrasp.timing import Clock
+
+__all__ = ["Analysis", "find_handle", "FIT_SEED"]
+
+# plan_grasp seeds the analysis with this, not with the plan's seed: which part is the handle
+# is a property of the object, and must not change with the seed of the contact search.
+FIT_SEED = 0
+
+
+@dataclass(frozen=True)
+class Analysis:
+    """The object taken apart: everything :func:`plan_grasp` knows before placing fingers.
+
+    All geometry is in the normalised frame (see :func:`handlegrasp.frame.normalised`).
+
+    Attributes
+    ----------
+    mesh : trimesh.Trimesh
+        The loaded (validated, repaired) mesh, input coordinates; only its largest body when it
+        holds several (``metadata["face_index"]`` maps its faces to the input's either way).
+    frame : ObjectFrame
+    size : float
+        Normalisation length (input units).
+    unit : trimesh.Trimesh
+        The normalised mesh.
+    part_faces : list of (m_i,) int
+        Faces of each part, indices into ``mesh`` / ``unit``.
+    areas : (S,) float
+        Part areas in the normalised frame.
+    fitted : list of Superquadric or None
+        Each part's superquadric in the normalised frame (None where the fit failed).
+    codes : (S, 8) float
+        Part codes (NaN rows for parts without a superquadric).
+    scores : (S,) float
+        Tournament scores of the candidate parts (NaN for parts that were not candidates).
+    candidates : list of int
+        Parts that took part in the choice (fitted, and not tiny).
+    handle : int
+        The chosen part.
+    fit_errors : list of str or None
+        Per part, why it has no superquadric (None where it has one).
+    body : BodyChoice or None
+        Which body of the input ``mesh`` is (:mod:`handlegrasp.bodies`).
+    method : str
+        The handle method that chose (:data:`handlegrasp.methods.HANDLE_METHODS`).
+    shapes : PartShapes or None
+        Every part's stand-out measures (:mod:`handlegrasp.handle.standout`); None when the
+        method does not use them or the object is one part.
+    no_handle : str or None
+        Why no part is a handle (a ball, a box, an apple:
+        :func:`handlegrasp.handle.nohandle.no_handle_reason`); None when one is.
+    """
+
+    mesh: trimesh.Trimesh
+    frame: ObjectFrame
+    size: float
+    unit: trimesh.Trimesh
+    part_faces: list[np.ndarray]
+    areas: np.ndarray
+    fitted: list[Any]
+    codes: np.ndarray
+    scores: np.ndarray
+    candidates: list[int]
+    handle: int
+    fit_errors: list[str | None] = field(default_factory=list)
+    body: Any = None
+    method: str = DEFAULT_METHOD
+    shapes: Any = None
+    no_handle: str | None = None
+
+    def part_order(self) -> list[int]:
+        """The parts to place a grasp on, in the order to try them: the handle, then the other
+        candidates by falling score (a part with no score last)."""
+        scores = np.nan_to_num(np.asarray(self.scores, dtype=float), nan=-1.0)
+        return [self.handle] + [i for i in np.argsort(-scores).tolist()
+                                if i != self.handle and i in self.candidates]
+
+
+def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *,
+                segment: dict | None = None, fit_points: int = FIT_POINTS,
+                weights: Any = None, load: dict | None = None,
+                clock: Clock | None = None, handle_method: str = DEFAULT_METHOD) -> Analysis:
+    """Load, frame, segment, fit and code the object, and choose its handle.
+
+    A mesh that holds several separate bodies is taken apart on loading and only its largest
+    is analysed (:func:`handlegrasp.bodies.choose_body`; ``Analysis.body`` says which).
+
+    Parameters
+    ----------
+    mesh_or_path
+        A mesh file path or a ``trimesh.Trimesh``.
+    seed
+        Seed (or generator) of the point samples and fits.
+    segment
+        Options for :func:`handlegrasp.segment` (e.g. ``{"method": "coacd"}``).
+    fit_points
+        Points sampled on each part for its fit.
+    weights
+        HandleNet weights (a path or a HandleNet); None = the shipped ones.
+    load
+        Keyword arguments for :func:`handlegrasp.mesh.load_mesh` (``max_faces``,
+        ``max_bytes``).
+    clock
+        Times the stages ``load``, ``frame``, ``segment``, ``fit`` and ``handle``.
+    handle_method
+        Which rules choose the handle: a key of
+        :data:`handlegrasp.methods.HANDLE_METHODS` (``"paper"``: the network alone).
+
+    Raises
+    ------
+    MeshError
+        The mesh cannot be used.
+    InputError
+        An unknown ``handle_method``.
+    PlanError
+        No part of several could be fitted (a single part is the handle, fitted or not).
+    """
+    from handlegrasp.handle.choose import choose_handle
+    from handlegrasp.handle.nohandle import no_handle_reason
+    from handlegrasp.handle.standout import part_shapes
+
+    if handle_method not in HANDLE_METHODS:
+        raise InputError(f"unknown handle_method {handle_method!r}; valid: "
+                         f"{choices(HANDLE_METHODS)}")
+    clock = clock or Clock()
+    parts = take_apart(mesh_or_path, seed, segment=segment, fit_points=fit_points, load=load,
+                       clock=clock)
+    mesh, frame, size, unit = parts.mesh, parts.frame, parts.size, parts.unit
+    part_faces, areas, fitted = parts.part_faces, parts.areas, parts.fitted
+    if not parts.usable:  # the whole object is one part: there is nothing to choose between
+        return Analysis(mesh, frame, size, unit, part_faces, areas, fitted,
+                        np.full((1, 8), np.nan), np.full(1, np.nan), [0], 0, parts.fit_errors,
+                        parts.body, handle_method)
+    with clock.stage("handle"):
+        codes = parts.codes()
+        big = parts.candidates()
+        shapes = part_shapes(unit, part_faces) if handle_method == "geometric" else None
+        choice, big_scores = choose_handle(
+            codes[big], weights=weights, geometry=handle_method != "paper",
+            shapes=None if shapes is None else shapes.subset(big))
+        scores = np.full(len(part_faces), np.nan)
+        scores[big] = big_scores
+    return Analysis(mesh, frame, size, unit, part_faces, areas, fitted, codes, scores, big,
+                    big[choice], parts.fit_errors, parts.body, handle_method, shapes,
+                    no_handle_reason(unit, part_faces, areas, codes, big, big[choice]))

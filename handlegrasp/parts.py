@@ -1,0 +1,145 @@
+"""The object taken apart: load, object frame, segmentation, one superquadric per part, codes.
+
+The first half of the analysis (paper III), everything before the handle is chosen:
+:func:`take_apart` runs the stages and :class:`Parts` holds what they found. It sits below the
+network's package: :func:`handlegrasp.analysis.find_handle` adds the choice (IV) on top, and the
+network's training data (:mod:`handlegrasp.handle.data`, the ``"segmented"`` codes) takes
+synthetic objects apart the same way.
+
+Everything after loading runs on a *normalised* copy of the mesh
+(:func:`handlegrasp.frame.normalised`): in the object frame and scaled to a unit bounding-box
+diagonal, so the same seed draws the same samples whatever the pose.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import trimesh
+
+from handlegrasp.errors import PlanError
+from handlegrasp.frame import ObjectFrame, normalised
+from handlegrasp.mesh import MeshSource, load_mesh
+from handlegrasp.superquadric.parts import FIT_POINTS, MAX_MODEL_SPAN, fit_parts_explained
+from handlegrasp.timing import Clock
+
+__all__ = ["Parts", "take_apart", "MIN_CHOICE_AREA"]
+
+MIN_CHOICE_AREA = 0.02  # parts under this share of the surface area are never the handle
+
+
+@dataclass(frozen=True)
+class Parts:
+    """What :func:`take_apart` found, all geometry in the normalised frame.
+
+    Attributes
+    ----------
+    mesh : trimesh.Trimesh
+        The loaded (validated, repaired) mesh, input coordinates; only its largest body when it
+        holds several (``metadata["face_index"]`` maps its faces to the input's either way).
+    body : BodyChoice or None
+        Which body of the input ``mesh`` is (:mod:`handlegrasp.bodies`).
+    frame : ObjectFrame
+    size : float
+        Normalisation length (input units).
+    unit : trimesh.Trimesh
+        The normalised mesh.
+    part_faces : list of (m_i,) int
+        Faces of each part, indices into ``mesh`` / ``unit``.
+    areas : (S,) float
+        Part areas in the normalised frame.
+    fitted : list of Superquadric or None
+        Each part's superquadric in the normalised frame (None where there is none).
+    fit_errors : list of str or None
+        Per part, why it has no superquadric (None where it has one).
+    """
+
+    mesh: trimesh.Trimesh
+    body: Any
+    frame: ObjectFrame
+    size: float
+    unit: trimesh.Trimesh
+    part_faces: list[np.ndarray]
+    areas: np.ndarray
+    fitted: list[Any]
+    fit_errors: list[str | None]
+
+    @property
+    def usable(self) -> list[int]:
+        """The parts with a superquadric."""
+        return [i for i, s in enumerate(self.fitted) if s is not None]
+
+    def codes(self) -> np.ndarray:
+        """(S, 8) float: the parts' codes (paper III.D, scaled over the fitted parts), NaN rows
+        for parts without a superquadric."""
+        from handlegrasp.coding import part_codes
+
+        usable = self.usable
+        codes = np.full((len(self.part_faces), 8), np.nan)
+        if usable:
+            codes[usable] = part_codes([self.fitted[i] for i in usable])
+        return codes
+
+    def candidates(self) -> list[int]:
+        """The parts that compete to be the handle: fitted, and at least
+        :data:`MIN_CHOICE_AREA` of the surface (every fitted part when none is that big)."""
+        usable = self.usable
+        return [i for i in usable
+                if self.areas[i] >= MIN_CHOICE_AREA * self.areas.sum()] or usable
+
+
+def take_apart(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *,
+               segment: dict | None = None, fit_points: int = FIT_POINTS,
+               load: dict | None = None, clock: Clock | None = None) -> Parts:
+    """Load, frame, segment and fit the object (stages ``load``, ``frame``, ``segment``,
+    ``fit`` of ``clock``).
+
+    A mesh that holds several separate bodies is taken apart on loading and only its largest
+    is analysed (:func:`handlegrasp.bodies.choose_body`; ``Parts.body`` says which).
+
+    Parameters
+    ----------
+    mesh_or_path
+        A mesh file path or a ``trimesh.Trimesh``.
+    seed
+        Seed (or generator) of the point samples and fits, drawn in part order.
+    segment
+        Options for :func:`handlegrasp.segment` (e.g. ``{"method": "coacd"}``).
+    fit_points
+        Points sampled on each part for its fit.
+    load
+        Keyword arguments for :func:`handlegrasp.mesh.load_mesh` (``max_faces``,
+        ``max_bytes``).
+
+    Raises
+    ------
+    MeshError
+        The mesh cannot be used.
+    PlanError
+        No part of several could be fitted (a single part is kept, fitted or not).
+    """
+    from handlegrasp.bodies import choose_body
+    from handlegrasp.segmentation import segment as segment_mesh
+
+    rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
+    clock = clock or Clock()
+    with clock.stage("load"):
+        mesh, body = choose_body(load_mesh(mesh_or_path, **dict(load or {})))
+    with clock.stage("frame"):
+        frame, size, unit = normalised(mesh)
+    with clock.stage("segment"):
+        raw = np.asarray(segment_mesh(unit, **dict(segment or {})))
+        _, labels = np.unique(raw, return_inverse=True)
+        part_faces = [np.flatnonzero(labels == i) for i in range(int(labels.max()) + 1)]
+        areas = np.array([float(unit.area_faces[f].sum()) for f in part_faces])
+    with clock.stage("fit"):
+        explained = fit_parts_explained(unit, part_faces, rng, int(fit_points))
+    parts = Parts(mesh, body, frame, size, unit, part_faces, areas,
+                  [sq for sq, _ in explained], [why for _, why in explained])
+    if not parts.usable and len(part_faces) > 1:
+        raise PlanError(f"no superquadric could be fitted to any of the {len(part_faces)} parts "
+                        f"(each fit failed or spanned more than {MAX_MODEL_SPAN} times its part's "
+                        f"points: flat or too few faces); part 0: {parts.fit_errors[0]}")
+    return parts

@@ -1,0 +1,99 @@
+"""One superquadric per part of a mesh: points sampled by area on each part's faces, then
+:func:`~handlegrasp.superquadric.fit.fit`, and a plausibility test on the result (paper III.C).
+
+The analysis (:func:`handlegrasp.analysis.find_handle`) and the network's training data
+(:mod:`handlegrasp.handle.data`) fit parts this one way.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from handlegrasp.errors import FitError
+from handlegrasp.sampling import sample_triangles, triangle_areas
+from handlegrasp.superquadric.fit import fit
+from handlegrasp.superquadric.model import Superquadric
+
+if TYPE_CHECKING:
+    import trimesh
+
+__all__ = ["FIT_POINTS", "MAX_MODEL_SPAN", "sample_part", "fit_parts", "fit_parts_explained"]
+
+FIT_POINTS = 1500  # points sampled on each part's surface for the superquadric fit
+# A fit whose surface spans more than this many times its points' bounding box is no model of
+# them (an open shell, one wall of a scan, fitted by a huge superquadric): it is dropped, so
+# its sizes neither enter the choice nor rescale every other part's code.
+MAX_MODEL_SPAN = 2.0
+_SPAN_SAMPLES = 256
+
+
+def sample_part(triangles: np.ndarray, n: int, rng: np.random.Generator) -> np.ndarray:
+    """(n, 3) points spread uniformly by area over a part's (m, 3, 3) triangles.
+
+    Raises
+    ------
+    FitError
+        The triangles have no area.
+    """
+    tri = np.asarray(triangles, dtype=float)
+    area = triangle_areas(tri)
+    if not area.sum() > 0:
+        raise FitError(f"the {len(tri)} faces of the part have no area to sample points on")
+    return sample_triangles(tri, n, rng, areas=area)[0]
+
+
+def fit_parts(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray], rng: np.random.Generator,
+              n_points: int = FIT_POINTS) -> list[Superquadric | None]:
+    """One superquadric per part, fitted to points sampled on its faces.
+
+    None where the fit failed or is implausible: its surface spans more than
+    :data:`MAX_MODEL_SPAN` times the bounding-box diagonal of the part's points.
+
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh
+    part_faces : sequence of (m_i,) int
+        Face indices of each part.
+    rng : np.random.Generator
+        Draws the samples and the fit's subsamples, in part order.
+    n_points : int
+    """
+    return [sq for sq, _ in fit_parts_explained(mesh, part_faces, rng, n_points)]
+
+
+def fit_parts_explained(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
+                        rng: np.random.Generator,
+                        n_points: int = FIT_POINTS) -> list[tuple[Superquadric | None, str | None]]:
+    """:func:`fit_parts` with the reason for each missing superquadric.
+
+    Returns
+    -------
+    list of (Superquadric or None, str or None)
+        Per part, the model and None, or None and why there is no model (the fit's error, or
+        the span test that rejected it). Same draws from ``rng`` as :func:`fit_parts`.
+    """
+    triangles = np.asarray(mesh.triangles)
+    fitted: list[tuple[Superquadric | None, str | None]] = []
+    for faces in part_faces:
+        try:
+            points = sample_part(triangles[faces], n_points, rng)
+            sq = fit(points, rng=rng)
+        except FitError as exc:
+            fitted.append((None, f"the fit failed: {exc}"))
+            continue
+        model_span = _span(sq.sample_surface(_SPAN_SAMPLES, np.random.default_rng(0)))
+        if model_span <= MAX_MODEL_SPAN * _span(points):
+            fitted.append((sq, None))
+        else:
+            ratio = model_span / max(_span(points), np.finfo(float).tiny)
+            fitted.append((None, f"the fitted surface spans {ratio:.3g} times its part's points, "
+                                 f"more than {MAX_MODEL_SPAN:g}: no model of them (a flat or "
+                                 "open part)"))
+    return fitted
+
+
+def _span(points: np.ndarray) -> float:
+    return float(np.linalg.norm(np.ptp(points, axis=0)))
