@@ -128,17 +128,12 @@ def fairness(per_object: int = 10, handle_sets: int = 3) -> str:
     """Markdown table: how often random contact sets and good handle sets hold (see module)."""
     import envs
     from handlegrasp import forceclosure as fc
+    from handlegrasp.sampling import sample_triangles
     from handlegrasp.synth import N_TRAIN, TEMPLATES, make_object
 
     def draw(mesh, faces, rng):  # noqa: ANN001, ANN202
-        area = mesh.area_faces[faces]
-        f = rng.choice(faces, size=4, p=area / area.sum())
-        u, v = rng.random((2, 4))
-        flip = u + v > 1
-        u[flip], v[flip] = 1 - u[flip], 1 - v[flip]
-        tri = mesh.triangles[f]
-        p = tri[:, 0] + u[:, None] * (tri[:, 1] - tri[:, 0]) + v[:, None] * (tri[:, 2] - tri[:, 0])
-        return p, mesh.face_normals[f]
+        p, rows = sample_triangles(mesh.triangles[faces], 4, rng, areas=mesh.area_faces[faces])
+        return p, mesh.face_normals[faces[rows]]
 
     groups: dict[str, list[str]] = {"random, not FC": [], "random, FC eps <= 0.05": [],
                                     "random, FC eps > 0.05": [], "best of 100 on handle": []}

@@ -214,14 +214,12 @@ def prepare_object(obj: BenchObject, trial_config: Any = None) -> dict[str, Any]
 
 def fingertip_radius(mesh: trimesh.Trimesh, trial_config: Any = None) -> float:
     """The harness's fingertip radius for ``mesh``, in mesh units (as ``envs.build_scene``
-    computes it: :func:`handlegrasp.fingertip.fingertip_radius` with the config's rule)."""
+    computes it: :func:`handlegrasp.fingertip.hand_radius` with the config's rule)."""
     import envs
-    from handlegrasp.fingertip import fingertip_radius as rule_radius
+    from handlegrasp.fingertip import hand_radius
 
     config = trial_config if trial_config is not None else envs.TrialConfig()
-    return rule_radius(float(np.max(mesh.extents)), scale=config.scale,
-                       fraction=config.radius_fraction, radius_range=config.radius_range,
-                       fixed=config.fingertip_radius)
+    return hand_radius(float(np.max(mesh.extents)), config, scale=config.scale)
 
 
 def prepare_pair(pair: tuple[BenchObject, Any]) -> dict[str, Any]:

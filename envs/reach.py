@@ -14,18 +14,15 @@ from typing import Any
 import numpy as np
 
 from envs.config import TrialConfig
-from handlegrasp.fingertip import fallback_tries
-from handlegrasp.fingertip import fingertip_radius as rule_radius
+from handlegrasp.fingertip import hand_radius, start_tries
 
 __all__ = ["reachable", "fingertip_radius"]
 
 
 def fingertip_radius(extent: float, config: TrialConfig | None = None) -> float:
     """Nominal fingertip radius (m) for an object whose largest extent is ``extent`` metres:
-    :func:`handlegrasp.fingertip.fingertip_radius` with the config's rule."""
-    config = config or TrialConfig()
-    return rule_radius(extent, fraction=config.radius_fraction,
-                       radius_range=config.radius_range, fixed=config.fingertip_radius)
+    :func:`handlegrasp.fingertip.hand_radius` with the config's rule."""
+    return hand_radius(extent, config or TrialConfig())
 
 
 def reachable(
@@ -56,10 +53,7 @@ def reachable(
     s = config.scale
     c, ext = c * s, float(np.max(obj.extents)) * s
     radius = fingertip_radius(ext, config)
-    tries = [(radius, config.standoff)]
-    if config.adapt_radius:
-        tries += fallback_tries(radius, config.standoff, config.penetration_tolerance,
-                                config.radius_range[0])
+    tries = start_tries(radius, config)
     scaled = obj.copy()
     scaled.apply_scale(s)
     ok = np.zeros(len(c), dtype=bool)

@@ -25,7 +25,7 @@ from envs.decompose import Decomposition, decompose
 from envs.hand import FingertipHand, HandSpec, clearances, finger_drive
 from envs.reach import fingertip_radius
 from handlegrasp.errors import TrialError
-from handlegrasp.fingertip import fallback_tries
+from handlegrasp.fingertip import start_tries
 
 __all__ = ["Scene", "build_scene", "load_object", "check_grasp", "up_rotation"]
 
@@ -175,19 +175,18 @@ def build_scene(
     radius = fingertip_radius(extent, config)
 
     centre = c_w.mean(axis=0)
-    radii = np.full(len(c_w), radius)
-    gap, clear = clearances(hulls, c_w, n_w, radii, config.standoff)
-    if config.adapt_radius and not clear.all():
-        # a thinner finger, then a closer start, where the standard one cannot start clear (one
-        # finger slid through a mug's handle); never below radius_range[0] and 1 mm of standoff
-        tries = fallback_tries(radius, config.standoff, config.penetration_tolerance,
-                               config.radius_range[0])
-        for r, standoff in tries:
-            todo = np.flatnonzero(~clear)
-            g, k = clearances(hulls, c_w[todo], n_w[todo], np.full(len(todo), r), standoff)
-            gap[todo[k]], radii[todo[k]], clear[todo[k]] = g[k], r, True
-            if clear.all():
-                break
+    # the nominal start; then (config.adapt_radius) a thinner finger, then a closer start, where
+    # it cannot start clear (one finger slid through a mug's handle); never below
+    # radius_range[0] and 1 mm of standoff: the same starts envs.reach.reachable tries
+    (nominal, standoff), *fallback = start_tries(radius, config)
+    radii = np.full(len(c_w), nominal)
+    gap, clear = clearances(hulls, c_w, n_w, radii, standoff)
+    for r, standoff in fallback:
+        if clear.all():
+            break
+        todo = np.flatnonzero(~clear)
+        g, k = clearances(hulls, c_w[todo], n_w[todo], np.full(len(todo), r), standoff)
+        gap[todo[k]], radii[todo[k]], clear[todo[k]] = g[k], r, True
     starts = c_w + (radii + gap)[:, None] * n_w - centre
     force_limit = config.force_limit(mass)
     armature, kv = finger_drive(force_limit, config)

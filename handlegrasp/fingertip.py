@@ -14,18 +14,25 @@ that will execute it:
 
 The rule is stated in metres. :func:`fingertip_radius` takes the extent in the mesh's own units
 with ``scale`` (metres per mesh unit) and answers in the same units as the extent.
+
+The harness's settings (``envs.TrialConfig``) carry the rule's numbers; :class:`HandSettings`
+names the attributes read from them, so the radius the trial builds (:func:`hand_radius`), the
+radius the bench plans for, and the (radius, standoff) starts the scene and the reach check try
+(:func:`start_tries`) are one computation, not copies that agree.
 """
 
 from __future__ import annotations
 
 import math
+from typing import Protocol
 
 import numpy as np
 
 from handlegrasp.errors import InputError
 
 __all__ = ["RADIUS_FRACTION", "RADIUS_RANGE", "THINNER_STEPS", "MIN_TIGHT_STANDOFF",
-           "fingertip_radius", "thinner_radii", "tight_standoff", "fallback_tries"]
+           "fingertip_radius", "thinner_radii", "tight_standoff", "fallback_tries",
+           "HandSettings", "hand_radius", "start_tries"]
 
 RADIUS_FRACTION = 0.08  # nominal radius / the object's largest extent
 RADIUS_RANGE = (0.004, 0.012)  # m: the nominal radius is clipped to this
@@ -99,3 +106,45 @@ def fallback_tries(radius: float, standoff: float, penetration_tolerance: float,
     radii = thinner_radii(radius, smallest)
     tight = tight_standoff(standoff, penetration_tolerance)
     return [(r, standoff) for r in radii[1:]] + [(r, tight) for r in radii]
+
+
+class HandSettings(Protocol):
+    """The fingertip settings of a hand (``envs.TrialConfig`` has them all).
+
+    Attributes
+    ----------
+    fingertip_radius : float or None
+        A fixed radius in metres, or None for the rule.
+    radius_fraction : float
+    radius_range : (2,) float
+        The rule (metres).
+    adapt_radius : bool
+        Whether a finger that cannot start clear is made thinner (:func:`fallback_tries`).
+    standoff, penetration_tolerance : float
+        The start's gap and the initial penetration allowed (metres).
+    """
+
+    fingertip_radius: float | None
+    radius_fraction: float
+    radius_range: tuple[float, float]
+    adapt_radius: bool
+    standoff: float
+    penetration_tolerance: float
+
+
+def hand_radius(extent: float, settings: HandSettings, scale: float = 1.0) -> float:
+    """:func:`fingertip_radius` with a hand's settings: ``extent`` and the answer in mesh
+    units, ``scale`` metres per mesh unit."""
+    return fingertip_radius(extent, scale=scale, fraction=settings.radius_fraction,
+                            radius_range=settings.radius_range, fixed=settings.fingertip_radius)
+
+
+def start_tries(radius: float, settings: HandSettings) -> list[tuple[float, float]]:
+    """Every (radius, standoff) start a hand tries, in order (metres): the nominal
+    ``(radius, settings.standoff)`` first, then, when ``settings.adapt_radius``, the
+    thinner-finger fallback of :func:`fallback_tries` down to ``settings.radius_range[0]``."""
+    tries = [(radius, settings.standoff)]
+    if settings.adapt_radius:
+        tries += fallback_tries(radius, settings.standoff, settings.penetration_tolerance,
+                                settings.radius_range[0])
+    return tries

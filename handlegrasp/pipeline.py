@@ -21,6 +21,7 @@ import numpy as np
 
 from handlegrasp.analysis import FIT_SEED, find_handle
 from handlegrasp.errors import GraspError, InputError, PlanError
+from handlegrasp.gravity import unit_gravity
 from handlegrasp.mesh import MeshSource
 from handlegrasp.methods import DEFAULT_METHOD
 from handlegrasp.plan import GraspPlan, Part
@@ -54,12 +55,7 @@ def _check_args(fingers: int, mu: float, gravity: object, opts: dict) -> np.ndar
     if isinstance(mu, bool) or not isinstance(mu, (int, float, np.number)) or not mu > 0 \
             or not np.isfinite(mu):
         raise InputError(f"mu must be a finite number > 0, got {mu!r}")
-    if gravity is None:
-        return None
-    g = np.asarray(gravity, dtype=float)
-    if g.shape != (3,) or not np.isfinite(g).all() or not np.linalg.norm(g) > 0:
-        raise InputError(f"gravity must be a finite non-zero (3,) direction, got {gravity!r}")
-    return g / np.linalg.norm(g)
+    return None if gravity is None else unit_gravity(gravity)
 
 
 def plan_grasp(

@@ -147,7 +147,8 @@ class Planner(ABC):
 def sample_surface(
     mesh: trimesh.Trimesh, count: int, rng: np.random.Generator, faces: np.ndarray | None = None
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Area-weighted uniform samples on the surface of a mesh (or on some of its faces).
+    """Area-weighted uniform samples on the surface of a mesh (or on some of its faces), by
+    :func:`handlegrasp.sampling.sample_triangles`.
 
     Parameters
     ----------
@@ -165,19 +166,16 @@ def sample_surface(
     faces : (count,) int
         The face each point lies on.
     """
+    from handlegrasp.sampling import sample_triangles
+
     pool = np.arange(len(mesh.faces)) if faces is None else np.asarray(faces, dtype=np.int64)
     area = np.asarray(mesh.area_faces, dtype=float)[pool]
     total = float(area.sum())
     if not math.isfinite(total) or total <= 0:
         raise BenchError("cannot sample a surface of zero area")
-    picked = pool[rng.choice(len(pool), size=count, p=area / total)]
-    u, v = rng.random(count), rng.random(count)
-    flip = u + v > 1.0
-    u[flip], v[flip] = 1.0 - u[flip], 1.0 - v[flip]
-    tri = np.asarray(mesh.triangles)[picked]
-    points = tri[:, 0] + u[:, None] * (tri[:, 1] - tri[:, 0]) + v[:, None] * (tri[:, 2] - tri[:, 0])
-    normals = np.asarray(mesh.face_normals)[picked]
-    return points, normals, picked
+    points, rows = sample_triangles(np.asarray(mesh.triangles)[pool], count, rng, areas=area)
+    picked = pool[rows]
+    return points, np.asarray(mesh.face_normals)[picked], picked
 
 
 def sample_sets(
