@@ -18,6 +18,7 @@ _EXPORTS: dict[str, str] = {
     "find_handle": "handlegrasp.analysis",
     "Analysis": "handlegrasp.analysis",
     "GraspPlan": "handlegrasp.plan",
+    "PlanConfig": "handlegrasp.config",
     "Part": "handlegrasp.plan",
     "ObjectFrame": "handlegrasp.frame",
     "segment": "handlegrasp.segmentation",

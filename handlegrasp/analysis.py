@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 import trimesh
 
+from handlegrasp.config import FIT_SEED
 from handlegrasp.errors import InputError, choices
 from handlegrasp.frame import ObjectFrame
 from handlegrasp.mesh import MeshSource
@@ -26,9 +27,6 @@ from handlegrasp.timing import Clock
 
 __all__ = ["Analysis", "find_handle", "FIT_SEED"]
 
-# plan_grasp seeds the analysis with this, not with the plan's seed: which part is the handle
-# is a property of the object, and must not change with the seed of the contact search.
-FIT_SEED = 0
 
 
 @dataclass(frozen=True)

@@ -24,6 +24,7 @@ import numpy as np
 import trimesh
 
 from handlegrasp.errors import InputError
+from handlegrasp.tolerances import DIVISION_FLOOR, ROTATION_ATOL
 
 __all__ = ["ObjectFrame", "normalised", "EIGEN_TIE_RTOL", "SKEW_RTOL"]
 
@@ -64,7 +65,7 @@ class ObjectFrame:
             raise InputError(f"origin must be a finite (3,) array, got shape {origin.shape}")
         if rotation.shape != (3, 3) or not np.isfinite(rotation).all():
             raise InputError(f"rotation must be a finite (3, 3) array, got shape {rotation.shape}")
-        orthonormal = np.allclose(rotation.T @ rotation, np.eye(3), atol=1e-6)
+        orthonormal = np.allclose(rotation.T @ rotation, np.eye(3), atol=ROTATION_ATOL)
         if not orthonormal or np.linalg.det(rotation) < 0:
             raise InputError("rotation must be a proper rotation matrix (orthonormal, det +1)")
         object.__setattr__(self, "origin", origin)
@@ -137,7 +138,7 @@ class ObjectFrame:
         values, vectors = np.linalg.eigh(second)
         order = np.argsort(values)[::-1]
         values, vectors = values[order], vectors[:, order]
-        scale = max(values[0], 1e-300)
+        scale = max(values[0], DIVISION_FLOOR)
         groups = _tie_groups(values / scale)
         axes = vectors.copy()
         for group in groups:
@@ -219,7 +220,7 @@ def _points(points: np.ndarray) -> np.ndarray:
 def _tie_groups(values: np.ndarray) -> list[list[int]]:
     groups = [[0]]
     for i in range(1, 3):
-        if values[i - 1] - values[i] <= EIGEN_TIE_RTOL * max(values[0], 1e-300):
+        if values[i - 1] - values[i] <= EIGEN_TIE_RTOL * max(values[0], DIVISION_FLOOR):
             groups[-1].append(i)
         else:
             groups.append([i])

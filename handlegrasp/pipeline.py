@@ -19,20 +19,16 @@ from typing import Any
 
 import numpy as np
 
-from handlegrasp.analysis import FIT_SEED, find_handle
+from handlegrasp.analysis import find_handle
+from handlegrasp.config import OPTIONS, PlanConfig
 from handlegrasp.errors import GraspError, InputError, PlanError
 from handlegrasp.gravity import unit_gravity
 from handlegrasp.mesh import MeshSource
-from handlegrasp.methods import DEFAULT_METHOD
 from handlegrasp.plan import GraspPlan, Part
 from handlegrasp.region import interior_faces
-from handlegrasp.superquadric.parts import FIT_POINTS
 from handlegrasp.timing import Clock
 
 __all__ = ["plan_grasp", "OPTIONS"]
-
-OPTIONS = ("segment", "fit_points", "budget", "edges", "fingertip_radius", "weights", "load",
-           "handle_method")
 
 
 #: Largest extent (mesh units) above which the default fingertip rule, stated in metres, is
@@ -40,22 +36,22 @@ OPTIONS = ("segment", "fit_points", "budget", "edges", "fingertip_radius", "weig
 METRES_HINT_EXTENT = 3.0
 
 
-def _check_args(fingers: int, mu: float, gravity: object, opts: dict) -> np.ndarray | None:
-    unknown = sorted(set(opts) - set(OPTIONS))
-    if unknown:
-        raise InputError(f"unknown option(s) {unknown}; valid options are {list(OPTIONS)}")
-    radius = opts.get("fingertip_radius")
-    if radius is not None and (isinstance(radius, bool)
-                               or not isinstance(radius, (int, float, np.number))
-                               or not np.isfinite(radius) or radius < 0):
-        raise InputError(f"fingertip_radius must be a finite length >= 0 in mesh units (0: a "
-                         f"point fingertip) or None (the default rule), got {radius!r}")
+def _check_args(fingers: int, mu: float, gravity: object, config: PlanConfig | None,
+                opts: dict) -> tuple[PlanConfig, np.ndarray | None]:
+    if config is None:
+        config = PlanConfig.from_options(**opts)
+    elif not isinstance(config, PlanConfig):
+        raise InputError(f"config must be a handlegrasp.PlanConfig or None, got "
+                         f"{type(config).__name__}")
+    elif opts:
+        raise InputError(f"pass the options {sorted(opts)} in the config or as keywords, not "
+                         f"both; valid options are {list(OPTIONS)}")
     if isinstance(fingers, bool) or not isinstance(fingers, (int, np.integer)) or fingers < 4:
         raise InputError(f"fingers must be an integer >= 4, got {fingers!r}")
     if isinstance(mu, bool) or not isinstance(mu, (int, float, np.number)) or not mu > 0 \
             or not np.isfinite(mu):
         raise InputError(f"mu must be a finite number > 0, got {mu!r}")
-    return None if gravity is None else unit_gravity(gravity)
+    return config, None if gravity is None else unit_gravity(gravity)
 
 
 def plan_grasp(
@@ -64,6 +60,7 @@ def plan_grasp(
     mu: float = 0.5,
     seed: int = 0,
     gravity: np.ndarray | Sequence[float] | None = None,
+    config: PlanConfig | None = None,
     **opts: Any,
 ) -> GraspPlan:
     """Plan an n-finger force-closure grasp on the object's handle.
@@ -81,14 +78,19 @@ def plan_grasp(
     gravity
         Optional (3,) direction of gravity in the mesh's coordinates; the contacts then also
         resist the object's weight.
+    config
+        The plan's settings (:class:`handlegrasp.config.PlanConfig`); None: built from
+        ``opts``. ``GraspPlan.config`` records it either way.
     **opts
-        ``segment`` (dict of options for :func:`handlegrasp.segment`, e.g. ``method``),
+        The fields of :class:`~handlegrasp.config.PlanConfig` as keywords (instead of
+        ``config``): ``segment`` (dict of options for :func:`handlegrasp.segment`, e.g. ``method``),
         ``fit_points`` (int), ``budget`` (synthesis attempts), ``edges`` (friction-cone sides),
         ``fingertip_radius`` (in mesh units; contacts leave room for a fingertip sphere this
         big; 0 plans for a point fingertip; absent or None: the harness's rule,
         :func:`handlegrasp.fingertip.fingertip_radius`, on the object's largest extent with
         the mesh taken to be in metres), ``weights`` (path of HandleNet weights), ``load``
-        (dict of :func:`handlegrasp.mesh.load_mesh` limits: ``max_faces``, ``max_bytes``).
+        (dict of :func:`handlegrasp.mesh.load_mesh` limits: ``max_faces``, ``max_bytes``),
+        ``handle_method``, ``fit_seed``.
 
     Returns
     -------
@@ -102,7 +104,8 @@ def plan_grasp(
     Raises
     ------
     InputError
-        Bad arguments (fingers < 4, mu <= 0, a gravity that is not a finite non-zero 3-vector).
+        Bad arguments (fingers < 4, mu <= 0, a gravity that is not a finite non-zero 3-vector,
+        an unknown option: the message lists the valid ones).
     MeshError
         The mesh cannot be used.
     PlanError
@@ -110,15 +113,14 @@ def plan_grasp(
     """
     from handlegrasp import forceclosure as fc
 
-    g_world = _check_args(fingers, mu, gravity, opts)
-    edges = int(opts.get("edges", 8))
+    config, g_world = _check_args(fingers, mu, gravity, config, opts)
+    edges = config.edges
     rng = np.random.default_rng(seed)
     clock = Clock()
     total_start = time.perf_counter()
-    found = find_handle(mesh_or_path, FIT_SEED, segment=opts.get("segment"),
-                        fit_points=int(opts.get("fit_points", FIT_POINTS)),
-                        weights=opts.get("weights"), load=opts.get("load"), clock=clock,
-                        handle_method=opts.get("handle_method", DEFAULT_METHOD))
+    found = find_handle(mesh_or_path, config.fit_seed, segment=config.segment,
+                        fit_points=config.fit_points, weights=config.weights, load=config.load,
+                        clock=clock, handle_method=config.handle_method)
     frame, size, unit, part_faces = found.frame, found.size, found.unit, found.part_faces
     handle, scores = found.handle, found.scores
     face_index = np.asarray(found.mesh.metadata.get("face_index", np.arange(len(unit.faces))))
@@ -129,7 +131,7 @@ def plan_grasp(
         notes += [f"part {i} ({len(part_faces[i])} faces) has no superquadric, so it could not "
                   f"be chosen as the handle: {why}"
                   for i, why in enumerate(found.fit_errors or []) if why]
-    radius, radius_source = _fingertip(opts.get("fingertip_radius"), found.mesh, notes)
+    radius, radius_source = _fingertip(config.fingertip_radius, found.mesh, notes)
     order = found.part_order()
     # the handle's interior first (away from its seams with the rest), then the whole part
     inner = interior_faces(unit, part_faces[handle], radius / size)
@@ -145,7 +147,7 @@ def plan_grasp(
                     unit, faces, int(fingers), float(mu), rng, gravity=g_local,
                     center=np.zeros(3), edges=edges,
                     fingertip_radius=radius / size if radius > 0 else None,
-                    **({"budget": opts["budget"]} if "budget" in opts else {}),
+                    **({} if config.budget is None else {"budget": config.budget}),
                 )
                 grasp_part = part
                 break
@@ -187,7 +189,7 @@ def plan_grasp(
                      fingertip_radius_source=radius_source, body=found.body, gravity=g_world,
                      handle_found=found.no_handle is None, no_handle_reason=found.no_handle,
                      input_path=str(mesh_or_path) if isinstance(mesh_or_path, str | PathLike)
-                     else None, handle_method=found.method)
+                     else None, handle_method=found.method, config=config)
 
 
 def _fingertip(given: float | None, mesh: Any, notes: list[str]) -> tuple[float, str]:

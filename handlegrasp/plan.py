@@ -6,7 +6,9 @@ areas in those units squared, angles in radians, times in seconds. Its ``names``
 each of a part's 15 ``superquadric`` numbers and 8 ``code`` numbers is; each part also gives
 them keyed by name (``superquadric_by_name``, ``code_by_name``). ``handle_found`` says whether
 any part is a handle, ``no_handle_reason`` why not (None when one is); when none is, ``handle``
-keeps its meaning, the part chosen to grasp. Keys of earlier versions keep their meaning.
+keeps its meaning, the part chosen to grasp. ``config`` is the plan's
+:class:`~handlegrasp.config.PlanConfig` (every setting that made it; None when not recorded).
+Keys of earlier versions keep their meaning.
 """
 
 from __future__ import annotations
@@ -162,6 +164,9 @@ class GraspPlan:
         grasp is on, the body's best.
     no_handle_reason : str or None
         Why no part is a handle; None exactly when ``handle_found``.
+    config : PlanConfig or None
+        The settings the plan was made with (:class:`handlegrasp.config.PlanConfig`; None:
+        not recorded).
     """
 
     contacts: np.ndarray
@@ -184,6 +189,7 @@ class GraspPlan:
     handle_method: str | None = None
     handle_found: bool = True
     no_handle_reason: str | None = None
+    config: Any = None
 
     def __post_init__(self) -> None:
         contacts = _array(self.contacts, (None, 3), "contacts")
@@ -205,6 +211,12 @@ class GraspPlan:
             raise InputError("no_handle_reason must be a non-empty str exactly when handle_found "
                              f"is False, got handle_found={self.handle_found!r} and "
                              f"no_handle_reason={reason!r}")
+        if self.config is not None:
+            from handlegrasp.config import PlanConfig
+
+            if not isinstance(self.config, PlanConfig):
+                raise InputError(f"config must be a PlanConfig or None, got "
+                                 f"{type(self.config).__name__}")
 
     @property
     def handle_part(self) -> Part:
@@ -244,4 +256,5 @@ class GraspPlan:
             "fingertip_radius_source": self.fingertip_radius_source,
             "body": None if self.body is None else self.body.to_dict(),
             "handle_method": self.handle_method,
+            "config": None if self.config is None else self.config.to_dict(),
         }

@@ -34,6 +34,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from handlegrasp.tolerances import DIVISION_FLOOR
+
 if TYPE_CHECKING:
     import trimesh
 
@@ -107,7 +109,7 @@ class PartShapes:
 
 
 def _is_body(bulk: float, spread: np.ndarray) -> bool:
-    return bool(bulk >= BODY_BULK and spread[2] >= BODY_ROUNDNESS * max(spread[0], 1e-300))
+    return bool(bulk >= BODY_BULK and spread[2] >= BODY_ROUNDNESS * max(spread[0], DIVISION_FLOOR))
 
 
 def _hull(points: np.ndarray) -> object | None:

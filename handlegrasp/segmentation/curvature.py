@@ -24,6 +24,7 @@ from numpy.typing import NDArray
 
 from handlegrasp.errors import InputError
 from handlegrasp.segmentation.adjacency import MeshGraph
+from handlegrasp.tolerances import DIVISION_FLOOR
 
 __all__ = ["HeatSmoother", "Curvature", "angle_deficit", "curvature"]
 
@@ -128,7 +129,7 @@ class Curvature:
 
 def curvature(graph: MeshGraph, smoother: HeatSmoother) -> Curvature:
     """Gaussian and mean curvature of every vertex at the smoother's scale."""
-    density = angle_deficit(graph) / np.maximum(graph.vertex_areas, 1e-300)
+    density = angle_deficit(graph) / np.maximum(graph.vertex_areas, DIVISION_FLOOR)
     fields = np.column_stack([graph.vertices, graph.vertex_normals, density])
     smooth = smoother(fields)
     offset = smooth[:, :3] - graph.vertices

@@ -23,6 +23,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from handlegrasp.errors import InputError
+from handlegrasp.tolerances import DIVISION_FLOOR
 
 __all__ = ["RegionGraph", "merge_regions"]
 
@@ -89,10 +90,10 @@ class RegionGraph:
 
     def mean_strength(self, a: int, b: int) -> float:
         """Mean boundary strength between regions ``a`` and ``b`` above the regions' level."""
-        s = self.strength[a][b] / max(self.length[a][b], 1e-300)
+        s = self.strength[a][b] / max(self.length[a][b], DIVISION_FLOOR)
         if self.contrast:
-            la = self.level[a] / max(self.area[a], 1e-300)
-            lb = self.level[b] / max(self.area[b], 1e-300)
+            la = self.level[a] / max(self.area[a], DIVISION_FLOOR)
+            lb = self.level[b] / max(self.area[b], DIVISION_FLOOR)
             s -= self.contrast * max(la, lb)
         return s
 

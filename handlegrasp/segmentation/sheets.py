@@ -35,6 +35,7 @@ from scipy.sparse import csgraph
 
 from handlegrasp.errors import InputError
 from handlegrasp.segmentation.adjacency import MeshGraph
+from handlegrasp.tolerances import DIVISION_FLOOR
 
 __all__ = ["Sheets", "manifold_sheets", "FOLD"]
 
@@ -71,7 +72,7 @@ class Sheets:
         if x.shape != self.vertex.shape:
             raise InputError(f"values must be ({len(self.vertex)},), got shape {x.shape}")
         w = self.graph.vertex_areas
-        w = np.where(w > 0, w, 1e-300)
+        w = np.where(w > 0, w, DIVISION_FLOOR)
         total = np.bincount(self.vertex, weights=w * x, minlength=n)
         weight = np.bincount(self.vertex, weights=w, minlength=n)
         return np.divide(total, weight, out=np.zeros(n), where=weight > 0)

@@ -18,6 +18,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from handlegrasp.tolerances import DIVISION_FLOOR
+
 __all__ = ["arc_start", "ARC_BINS", "MIN_BIN_POINTS"]
 
 ARC_BINS = 16  # angular bins along the arc: ~12 degrees each for a 200-degree handle
@@ -39,7 +41,7 @@ def _circle(u: np.ndarray, v: np.ndarray) -> tuple[float, float, float] | None:
 def _angles(u: np.ndarray, v: np.ndarray, cx: float, cy: float) -> tuple[np.ndarray, float]:
     """Angles (m,) of the points about (cx, cy) relative to their mean direction, and it."""
     rel = np.stack([u - cx, v - cy], axis=1)
-    unit = rel / np.maximum(np.linalg.norm(rel, axis=1), 1e-300)[:, None]
+    unit = rel / np.maximum(np.linalg.norm(rel, axis=1), DIVISION_FLOOR)[:, None]
     mean_dir = unit.mean(axis=0)
     mid = float(np.arctan2(mean_dir[1], mean_dir[0]))
     return np.angle(np.exp(1j * (np.arctan2(rel[:, 1], rel[:, 0]) - mid))), mid

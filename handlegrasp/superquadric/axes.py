@@ -8,6 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from handlegrasp.errors import FitError
+from handlegrasp.tolerances import DIVISION_FLOOR
 
 __all__ = ["principal_axes", "normal_axes", "smallest_eigenvectors", "NORMAL_POINTS", "NORMAL_K"]
 
@@ -48,7 +49,7 @@ def smallest_eigenvectors(c: np.ndarray) -> np.ndarray:
     """
     q = np.trace(c, axis1=1, axis2=2) / 3.0
     b = c - q[:, None, None] * np.eye(3)
-    p = np.sqrt(np.maximum(np.einsum("mij,mij->m", b, b) / 6.0, 1e-300))
+    p = np.sqrt(np.maximum(np.einsum("mij,mij->m", b, b) / 6.0, DIVISION_FLOOR))
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         r = np.nan_to_num(np.linalg.det(b) / (2.0 * p**3))  # isotropic (p ~ 0): any vector
     lam = q + 2.0 * p * np.cos(np.arccos(np.clip(r, -1.0, 1.0)) / 3.0 + 2.0 * np.pi / 3.0)
@@ -60,7 +61,8 @@ def smallest_eigenvectors(c: np.ndarray) -> np.ndarray:
     best = np.argmax(norms, axis=1)
     rows = np.arange(len(c))
     top = norms[rows, best]
-    ok = top > 1e-12 * np.maximum(np.einsum("mij,mij->m", c, c), 1e-300)  # else isotropic: 0
+    # else isotropic: 0
+    ok = top > 1e-12 * np.maximum(np.einsum("mij,mij->m", c, c), DIVISION_FLOOR)
     return np.nan_to_num(cand[rows, best] / np.where(ok, top, 1.0)[:, None]) * ok[:, None]
 
 

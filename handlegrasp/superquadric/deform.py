@@ -25,10 +25,12 @@ from __future__ import annotations
 
 import numpy as np
 
+from handlegrasp.tolerances import DIVISION_FLOOR, STRAIGHT_CURVATURE
+
 __all__ = ["taper", "untaper", "bend", "unbend", "TAPER_FLOOR"]
 
 TAPER_FLOOR = 1e-9  # smallest taper factor (kx*z/a3 + 1) divided by, at a cone's apex
-_K_EPS = 1e-12  # curvature below this is straight in the inverse's atan2(k Z, w)/k
+_K_EPS = STRAIGHT_CURVATURE  # curvature below this is straight in the inverse's atan2(k Z, w)/k
 
 
 def _c2(t: np.ndarray) -> np.ndarray:
@@ -128,5 +130,5 @@ def unbend(points: np.ndarray, k: float, alpha: float) -> np.ndarray:
         z = np.arctan2(kk * big_z, w) / kk
     else:
         z = big_z / w
-    e = big_z**2 / np.maximum(h + w, 1e-300)
+    e = big_z**2 / np.maximum(h + w, DIVISION_FLOOR)
     return np.stack([big_x - u * e, big_y - v * e, z], axis=1)

@@ -17,6 +17,7 @@ import numpy as np
 from handlegrasp.superquadric.model import E_MAX, E_MIN, MAX_BEND_ANGLE, TAPER_MAX
 from handlegrasp.superquadric.residual import residuals
 from handlegrasp.superquadric.rotation import rotvec_to_matrix
+from handlegrasp.tolerances import DIVISION_FLOOR
 
 __all__ = ["Candidates", "levenberg_marquardt", "project"]
 
@@ -58,7 +59,8 @@ def project(shape: np.ndarray, size_bounds: tuple[float, float]) -> np.ndarray:
     safe = np.where(k > 0, k, 1.0)
     # r_max * k = |a1'*u| + |a2'*v|, the widest tapered section in the bending plane
     reach = np.abs(a1 * (1 + np.abs(kx)) * u) + np.abs(a2 * (1 + np.abs(ky)) * v)
-    limit = BEND_MARGIN * np.minimum(1.0 / np.maximum(reach / safe, 1e-300), MAX_BEND_ANGLE / a3)
+    limit = BEND_MARGIN * np.minimum(1.0 / np.maximum(reach / safe, DIVISION_FLOOR),
+                                     MAX_BEND_ANGLE / a3)
     factor = np.where(k > limit, limit / safe, 1.0)
     shape[:, 7] *= factor
     shape[:, 8] *= factor
@@ -140,7 +142,7 @@ def levenberg_marquardt(
         iters[idx] += 1
         acc = idx[ok]
         if acc.size:
-            gain = (cur_cost[acc] - cost_t[ok]) / np.maximum(cur_cost[acc], 1e-300)
+            gain = (cur_cost[acc] - cost_t[ok]) / np.maximum(cur_cost[acc], DIVISION_FLOOR)
             if acc.size == n_cand:
                 cands, r, jac, sw, cur_cost = trial, r_t, jac_t, sw_t, cost_t
             else:

@@ -19,6 +19,7 @@ import numpy as np
 from handlegrasp.errors import InputError
 from handlegrasp.superquadric.deform import bend, taper, unbend, untaper
 from handlegrasp.superquadric.rotation import euler_zyz_to_matrix, matrix_to_euler_zyz
+from handlegrasp.tolerances import ROTATION_ATOL
 
 if TYPE_CHECKING:
     import trimesh
@@ -127,7 +128,8 @@ class Superquadric:
         """
         rot = np.asarray(rotation, dtype=float)
         if rot.shape == (3, 3):
-            if not np.allclose(rot.T @ rot, np.eye(3), atol=1e-6) or np.linalg.det(rot) < 0:
+            if (not np.allclose(rot.T @ rot, np.eye(3), atol=ROTATION_ATOL)
+                    or np.linalg.det(rot) < 0):
                 raise InputError("rotation matrix must be orthonormal with determinant +1")
             rot = np.array(matrix_to_euler_zyz(rot))
         params = np.concatenate(
@@ -272,7 +274,7 @@ class Superquadric:
         if m.shape != (4, 4):
             raise InputError(f"transform must be (4, 4), got {m.shape}")
         rot = m[:3, :3]
-        if not np.allclose(rot.T @ rot, np.eye(3), atol=1e-6) or np.linalg.det(rot) < 0:
+        if not np.allclose(rot.T @ rot, np.eye(3), atol=ROTATION_ATOL) or np.linalg.det(rot) < 0:
             raise InputError("transform must be rigid: orthonormal rotation with det +1")
         return self.replace(
             rotation=rot @ self.rotation_matrix, position=rot @ self.position + m[:3, 3]

@@ -21,12 +21,14 @@ from __future__ import annotations
 
 import numpy as np
 
+from handlegrasp.tolerances import DIVISION_FLOOR, STRAIGHT_CURVATURE
+
 __all__ = ["COSTS", "N_JAC", "residuals"]
 
 COSTS = ("radial", "solina")
 N_JAC = 15
 _TINY = 1e-12  # relative floor on |x|/a, |y|/a, |z|/a before taking logs
-_K_EPS = 1e-12  # |k| below this is straight in atan2(k Z, w)/k
+_K_EPS = STRAIGHT_CURVATURE  # |k| below this is straight in atan2(k Z, w)/k
 _SERIES_T2 = 1e-3  # below this (k Z/w)**2 the d z/d(u, v) term uses its Taylor series
 
 
@@ -87,7 +89,7 @@ def residuals(
     else:
         straight = kk < _K_EPS
         zt = np.where(straight, big_z / w, np.arctan2(kk * big_z, w) / np.where(straight, 1.0, kk))
-    hw = np.maximum(h + w, 1e-300)
+    hw = np.maximum(h + w, DIVISION_FLOOR)
     e_lift = z2 / hw
 
     # ---- untaper; p3 = canonical (x, y, z)
@@ -133,7 +135,7 @@ def residuals(
     jac = np.empty((s_count, N_JAC, n))
     if cost == "radial":
         c = rho * g
-        grad = p3 * ((1.0 - g) / np.maximum(rho, 1e-300))[:, None] + c[:, None] * hxyz
+        grad = p3 * ((1.0 - g) / np.maximum(rho, DIVISION_FLOOR))[:, None] + c[:, None] * hxyz
         np.multiply(c[:, None], ha, out=jac[:, 0:3])
         jac[:, 3] = (0.5 * c) * (lf + e1 * dl_e1)
         jac[:, 4] = (0.5 * e1) * c * dl_e2
@@ -153,15 +155,15 @@ def residuals(
     jac[:, 2] += kt * zt / a3
 
     # ---- back through the unbend
-    h2 = np.maximum(h * h, 1e-300)
-    h_safe = np.maximum(h, 1e-300)
+    h2 = np.maximum(h * h, DIVISION_FLOOR)
+    h_safe = np.maximum(h, DIVISION_FLOOR)
     ge = -np.einsum("skn,skn->sn", uv, g_xyt)
     elh = e_lift / h_safe
     de_dz = 2.0 * big_z / hw - elh * k2 * big_z / hw
     de_common = -elh * z2 / hw
     zh2 = big_z / h2
     # d zt / d(u, v) = (u, v) * dd + Z * (X, Y) / h**2, dd = (w Z / h**2 - zt) / k**2
-    t2 = k2 * z2 / np.maximum(w * w, 1e-300)
+    t2 = k2 * z2 / np.maximum(w * w, DIVISION_FLOOR)
     series = (t2 < _SERIES_T2) & (w > 0)
     n_series = np.count_nonzero(series)
     if n_series:

@@ -20,6 +20,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from handlegrasp.tolerances import DIVISION_FLOOR
+
 __all__ = ["GRID", "surface_cells", "two_way"]
 
 GRID = (12, 24)  # (pole-to-pole, around) cells: a thin tube's section is a 24-gon (sagitta <1%)
@@ -96,7 +98,7 @@ def surface_cells(shape: np.ndarray, rot: np.ndarray, trans: np.ndarray,
     cross = np.cross(d1, d2).reshape(len(shape), -1, 3)
     area2 = np.linalg.norm(cross, axis=-1)
     centres = 0.25 * (g[:, 1:, 1:] + g[:, :-1, :-1] + g[:, 1:, :-1] + g[:, :-1, 1:])
-    normals = cross / np.maximum(area2, 1e-300)[..., None]
+    normals = cross / np.maximum(area2, DIVISION_FLOOR)[..., None]
     return centres.reshape(len(shape), -1, 3), normals, 0.5 * area2
 
 

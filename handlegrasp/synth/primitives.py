@@ -14,6 +14,7 @@ import numpy as np
 
 from handlegrasp.errors import InputError
 from handlegrasp.superquadric.rotation import euler_zyz_to_matrix, matrix_to_euler_zyz
+from handlegrasp.tolerances import STRAIGHT_CURVATURE
 
 __all__ = [
     "N_PARAMS",
@@ -145,7 +146,7 @@ def axis_point(p: np.ndarray, t: float) -> np.ndarray:
     p = np.asarray(p, dtype=float)
     a3, k, alpha = p[2], p[7], p[8]
     z = t * a3
-    if abs(k) < 1e-12:
+    if abs(k) < STRAIGHT_CURVATURE:
         local = np.array([0.0, 0.0, z])
     else:
         g = z * k
