@@ -59,3 +59,18 @@ def test_the_harness_and_the_bench_ask_the_rule() -> None:
     mm = config.replace(scale=0.001)
     assert bench_radius(mug_mm, mm) == pytest.approx(0.08 * 120.0, rel=RULE_RTOL)
     assert bench_radius(mug_mm, mm.replace(fingertip_radius=0.005)) == pytest.approx(5.0)
+
+
+def test_the_starts_a_hand_tries_come_from_its_settings() -> None:
+    config = envs.TrialConfig()
+    radius = envs.fingertip_radius(0.1125, config)
+    tries = fingertip.start_tries(radius, config)
+    assert tries[0] == (radius, config.standoff)  # the nominal start first
+    assert tries[1:] == fingertip.fallback_tries(radius, config.standoff,
+                                                 config.penetration_tolerance,
+                                                 config.radius_range[0])
+    assert fingertip.start_tries(radius, config.replace(adapt_radius=False)) == tries[:1]
+    # the radius in mesh units: the same rule through the hand's settings and scale
+    mm = config.replace(scale=0.001)
+    assert fingertip.hand_radius(120.0, mm, scale=mm.scale) == bench_radius(
+        trimesh.creation.box((120.0, 80.0, 100.0)), mm)

@@ -77,3 +77,12 @@ def test_the_plan_json_writes_the_config() -> None:
     assert data["config"] == {"segment": None, "fit_points": 1500, "fit_seed": 0,
                               "handle_method": "geometric", "weights": None, "load": None,
                               "budget": 50, "edges": 8, "fingertip_radius": None}
+
+
+def test_gravity_has_one_check() -> None:
+    from handlegrasp.gravity import unit_gravity
+
+    np.testing.assert_array_equal(unit_gravity([0, 0, -9.81]), [0.0, 0.0, -1.0])
+    for bad in ([0, 0, 0], [0, 1], [np.nan, 0, 1]):
+        with pytest.raises(InputError, match="gravity must be a finite non-zero"):
+            unit_gravity(bad)
