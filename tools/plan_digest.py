@@ -3,9 +3,14 @@ no plan (issue 16: "plans are bit-identical before and after").
 
     python tools/plan_digest.py --out before.json           # on the old commit
     python tools/plan_digest.py --check before.json         # on the new one: exits 1 on a change
+    PYTHONPATH=. python tools/plan_digest.py --check ...     # from a git worktree (see below)
 
 One line per (corpus, object, planner, seed): a SHA-256 of the contacts' and normals' bytes and
 of the plan's JSON-ready info (timings left out, since they are not part of a plan).
+
+Run as a script, Python puts ``tools/`` on ``sys.path``, not the checkout, so the editable
+install of the shared venv imports the checkout it was installed from (``/work/main``) even
+from another worktree; the first line printed says which code is digested.
 """
 
 from __future__ import annotations
@@ -15,6 +20,7 @@ import hashlib
 import json
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -66,7 +72,15 @@ def main(argv: list[str] | None = None) -> int:
     g.add_argument("--out")
     g.add_argument("--check")
     a = p.parse_args(argv)
+    import benchmarks
+    import handlegrasp
     from benchmarks.planners import planner_names
+
+    # run as a script, tools/ (not the checkout) is on sys.path, and the editable install's
+    # finder serves the checkout it was installed from: say which code is being digested
+    print(f"digesting the code of {Path(handlegrasp.__file__).parent.parent} (benchmarks: "
+          f"{Path(benchmarks.__file__).parent.parent}); another checkout: PYTHONPATH=CHECKOUT",
+          flush=True)
 
     got = digests(a.corpus or ["synthetic", "ycb"], a.limit, a.planner or planner_names(),
                   a.seed or [0])
