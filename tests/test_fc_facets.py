@@ -1,4 +1,4 @@
-"""The n-th finger search's facet screen (forceclosure/facets.py) and batched helpers.
+"""The n-th finger search's facet screen (forceclosure/_search/facets.py) and batched helpers.
 
 A screened-out candidate must be one no trial wrench could ever certify (checked with NNLS on
 the given wrenches), facets must be proven Farkas directions, and the scores must be the plain
@@ -11,14 +11,14 @@ import numpy as np
 import pytest
 from scipy.optimize import nnls
 
-from handlegrasp.forceclosure.batched import max_mid, min_mid, small_matmul, wide_matmul
-from handlegrasp.forceclosure.facets import (
+from handlegrasp.forceclosure._search.facets import (
     MAX_FACETS,
     SCORE_TOL,
     UNSCORED,
     FacetPool,
     _far,
 )
+from handlegrasp.forceclosure.batched import max_mid, min_mid, small_matmul, wide_matmul
 from handlegrasp.forceclosure.sufficient import FARKAS_TOL, gamma_weights, target_basis
 from handlegrasp.forceclosure.wrenches import (
     contact_maps,

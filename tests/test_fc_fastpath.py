@@ -1,4 +1,4 @@
-"""The n-th finger search's batched fast path (forceclosure/fastpath.py) on seeded grasps.
+"""The n-th finger search's batched fast path (forceclosure/_search/fastpath.py) on seeded grasps.
 
 Every True of :func:`fast_certify` must be a Proposition 3 certificate that an independent
 check (a fresh LAPACK inverse through ``certify``, and the strict LP on the whole grasp) accepts;
@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 from benchmarks.forceclosure import ellipsoid_contacts
+from handlegrasp.forceclosure._search.fastpath import BasisPool, FastBases, fast_certify, seed_bases
 from handlegrasp.forceclosure.exact import lp_test
-from handlegrasp.forceclosure.fastpath import BasisPool, FastBases, fast_certify, seed_bases
 from handlegrasp.forceclosure.sufficient import FARKAS_TOL, certify, gamma_weights, target_basis
 from handlegrasp.forceclosure.wrenches import (
     contact_maps,

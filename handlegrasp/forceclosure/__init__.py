@@ -26,7 +26,7 @@ import numpy as np
 
 from handlegrasp.errors import InputError, choices
 
-from .candidates import closing_candidates
+from ._search import closing_candidates
 from .cones import check_contacts, check_edges, check_mu, friction_cone
 from .exact import HULL_TOL, SolverError, hull_epsilon, hull_test, lp_test
 from .sufficient import is_force_closure_sufficient

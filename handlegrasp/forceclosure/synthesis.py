@@ -38,7 +38,7 @@ import numpy as np
 
 from handlegrasp.errors import GraspError
 
-from .candidates import closing_candidates
+from ._search import closing_candidates
 from .cones import check_edges, check_mu
 from .exact import HULL_TOL, hull_epsilon, hull_equations
 from .robust import BALANCE_MAX, SCORE_EDGES, SHAKE, balance, pinch_grasp, task_directions

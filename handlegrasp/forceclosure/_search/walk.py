@@ -14,9 +14,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .batched import small_matmul
+from ..batched import small_matmul
+from ..sufficient import FARKAS_TOL
 from .facets import SCORE_TOL
-from .sufficient import FARKAS_TOL
 
 __all__ = ["REACH_TOL", "walk"]
 

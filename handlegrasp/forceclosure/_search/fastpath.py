@@ -24,8 +24,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .batched import max_mid, small_matmul
-from .sufficient import FARKAS_TOL, certify_bounded, inverse_bounds, target_basis
+from ..batched import max_mid, small_matmul
+from ..sufficient import FARKAS_TOL, certify_bounded, inverse_bounds, target_basis
 
 __all__ = ["FAST_BASES", "FastBases", "BasisPool", "fast_certify", "seed_bases",
            "small_matmul"]

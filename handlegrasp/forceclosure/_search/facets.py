@@ -27,8 +27,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .batched import SERIAL_FLOPS, small_matmul, wide_matmul
-from .sufficient import FARKAS_TOL
+from ..batched import SERIAL_FLOPS, small_matmul, wide_matmul
+from ..sufficient import FARKAS_TOL
 
 __all__ = ["MAX_FACETS", "STAGE", "SCORE_TOL", "FacetPool"]
 

@@ -36,13 +36,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from .batched import small_matmul
-from .cones import check_contacts, check_edges, check_mu
+from ..batched import small_matmul
+from ..cones import check_contacts, check_edges, check_mu
+from ..sufficient import certify, gamma_weights
+from ..wrenches import contact_maps, edge_coefficients, edge_wrench_columns, reference
 from .facets import FacetPool
 from .fastpath import BasisPool, fast_certify, seed_bases
-from .sufficient import certify, gamma_weights
 from .walk import walk
-from .wrenches import contact_maps, edge_coefficients, edge_wrench_columns, reference
 
 __all__ = ["closing_candidates", "MAX_PIVOTS", "SEEDS", "CHUNK", "FIRST_CHUNK", "WALK_BATCH"]
 
