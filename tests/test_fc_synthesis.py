@@ -8,10 +8,11 @@ import trimesh
 
 from handlegrasp import forceclosure as fc
 from handlegrasp.errors import GraspError, InputError
-from handlegrasp.forceclosure.pinch import END_MARGIN
-from handlegrasp.forceclosure.surface import ReachFilter
-from handlegrasp.forceclosure.synthesis import task_directions
+from handlegrasp.forceclosure.quality import task_directions
 from handlegrasp.forceclosure.wrenches import edge_wrenches
+from handlegrasp.synthesis import ReachFilter, SynthesisConfig
+
+END_MARGIN = SynthesisConfig().end_margin
 
 #: a contact lies on its face's plane to this distance (mesh units, parts ~0.1 long).
 PLANE_TOL = 1e-9
@@ -188,8 +189,10 @@ FLAT_PLATE = 0.99
 
 
 def test_flatness_ignores_the_far_side_of_a_thin_part_and_pinches_form_across_it() -> None:
-    from handlegrasp.forceclosure.pinch import FLAT_MIN, flat_threshold, flatness, pinch_pairs
-    from handlegrasp.forceclosure.surface import sample_contacts
+    from handlegrasp.synthesis.pinch import flat_threshold, flatness, pinch_pairs
+    from handlegrasp.synthesis.sampling import sample_contacts
+
+    FLAT_MIN = SynthesisConfig().flat_min
 
     plate = trimesh.creation.box(PLATE)
     tri, fn = np.asarray(plate.triangles), np.asarray(plate.face_normals)
@@ -230,15 +233,15 @@ def test_reach_needs_a_clear_way_in_along_the_normal() -> None:
 
 
 @pytest.mark.parametrize("seed", range(4))
-def test_random_search_keeps_a_balanced_grasp_when_it_finds_one(monkeypatch, seed: int) -> None:
+def test_random_search_keeps_a_balanced_grasp_when_it_finds_one(seed: int) -> None:
     # the structured pinch search switched off, so the random search answers alone
-    import handlegrasp.forceclosure.synthesis as synthesis
-    from handlegrasp.forceclosure.robust import BALANCE_MAX, balance
+    from handlegrasp.forceclosure.quality import balance
 
-    monkeypatch.setattr(synthesis, "pinch_grasp", lambda *args, **kwargs: None)
+    BALANCE_MAX = SynthesisConfig().balance_max
     mesh = HANDLES["box"]()
     grasp = fc.synthesize(mesh, _all(mesh), 4, MU, np.random.default_rng(seed),
-                          gravity=np.array([0.0, 0.0, -1.0]), center=np.zeros(3))
+                          gravity=np.array([0.0, 0.0, -1.0]), center=np.zeros(3),
+                          config=SynthesisConfig(searches=("random",)))
     assert grasp.tries > 0
     p, n = grasp.contacts, grasp.normals
     off = balance(p[:-1], n[:-1], p[-1:], n[-1:], grasp.center, grasp.scale)

@@ -4,8 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from handlegrasp.forceclosure.robust import task_directions
-from handlegrasp.forceclosure.task import finger_limited_reach
+from handlegrasp.forceclosure.quality import finger_limited_reach, task_directions
 
 MU = 0.5
 EDGES = 8

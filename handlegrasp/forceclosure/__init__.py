@@ -22,18 +22,18 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
-import numpy as np
-
 from handlegrasp.errors import InputError, choices
 
 from ._search import closing_candidates
 from .cones import check_contacts, check_edges, check_mu, friction_cone
-from .exact import HULL_TOL, SolverError, hull_epsilon, hull_test, lp_test
+from .exact import SolverError, hull_test, lp_test
+from .quality import epsilon_quality, task_quality
 from .sufficient import is_force_closure_sufficient
 from .wrenches import contact_wrenches, edge_wrenches, reference
 
 if TYPE_CHECKING:
-    from .synthesis import Grasp, synthesize
+    from handlegrasp.synthesis import SynthesizedGrasp as Grasp
+    from handlegrasp.synthesis import synthesize
 
 __all__ = ["METHODS", "is_force_closure", "closing_candidates", "epsilon_quality",
            "task_quality", "friction_cone", "contact_wrenches", "synthesize", "Grasp",
@@ -89,86 +89,16 @@ def is_force_closure(points: object, normals: object, mu: float, *, edges: int =
     return hull_test(w) if method == "hull" else lp_test(w)
 
 
-def epsilon_quality(points: object, normals: object, mu: float, *, edges: int = 8,
-                    center: object = None, scale: float | None = None) -> float:
-    """Ferrari-Canny L1 epsilon: distance from the origin to the nearest facet of the hull of
-    the unit primitive wrenches (qhull facet offsets); 0.0 when the grasp is not force-closure.
-
-    Parameters
-    ----------
-    points, normals : (n, 3) float
-        Contacts and outward normals.
-    mu : float
-    edges : int
-    center, scale
-        Moment reference and characteristic length (module docstring); epsilon depends on them.
-
-    Returns
-    -------
-    float
-        ``>= 0``; at most 1 (the edge forces have unit length).
-    """
-    p, nrm = check_contacts(points, normals)
-    mu = check_mu(mu)
-    edges = check_edges(edges)
-    c, length = reference(p, center, scale)
-    return hull_epsilon(edge_wrenches(p, nrm, mu, edges, c, length))
-
-
-def task_quality(points: object, normals: object, mu: float, gravity: object, *,
-                 edges: int = 8, center: object = None, per_finger: bool = False) -> float:
-    """How much weight the grasp holds per unit of total contact force (0 if not closure);
-    with ``per_finger``, per unit of normal force at each finger (the score ``synthesize``
-    ranks grasps by under gravity: :func:`.task.finger_limited_reach`).
-
-    The weight acts at ``center`` (the object's centroid; default the mean of the contacts)
-    along ``gravity``; the score is the smallest reach of the primitive wrenches' hull along
-    the task wrenches of :func:`.synthesis.task_directions` (the weight, and the weight plus a
-    shake of ``SHAKE`` g along each axis). It does not depend on the length scale. A pinch with
-    a finger under the part scores far higher than one that holds it by friction alone.
-
-    Parameters
-    ----------
-    points, normals : (n, 3) float
-    mu : float
-    gravity : (3,) float
-        Direction of gravity (any non-zero length).
-    edges : int
-    center : (3,) float or None
-    per_finger : bool
-        Bound each finger's normal force by one instead of the total force.
-
-    Returns
-    -------
-    float
-        ``>= 0``.
-    """
-    from .exact import hull_equations, ray_exits
-    from .synthesis import task_directions
-
-    p, nrm = check_contacts(points, normals)
-    mu = check_mu(mu)
-    edges = check_edges(edges)
-    g = np.asarray(gravity, dtype=float)
-    if g.shape != (3,) or not np.all(np.isfinite(g)) or not np.linalg.norm(g) > 0:
-        raise InputError(f"gravity must be a finite non-zero (3,) direction, got {gravity!r}")
-    c, length = reference(p, center, None)
-    eq = hull_equations(edge_wrenches(p, nrm, mu, edges, c, length))
-    if eq is None or not -np.max(eq[:, 6]) > HULL_TOL:
-        return 0.0
-    dirs = task_directions(g / np.linalg.norm(g))
-    if per_finger:
-        from .task import finger_limited_reach
-
-        return finger_limited_reach(p, nrm, mu, edges, c, length, dirs)
-    return float(np.min(ray_exits(eq, dirs)))
-
-
 def __getattr__(name: str) -> Any:
-    if name in ("synthesize", "Grasp"):  # synthesis imports trimesh: load it on first use
-        from . import synthesis
+    # mesh-level synthesis lives in handlegrasp.synthesis (it uses trimesh): load it on first use
+    if name == "synthesize":
+        from handlegrasp.synthesis import synthesize
 
-        return getattr(synthesis, name)
+        return synthesize
+    if name == "Grasp":  # the synthesis result, by its old name here
+        from handlegrasp.synthesis import SynthesizedGrasp
+
+        return SynthesizedGrasp
     raise AttributeError(f"module 'handlegrasp.forceclosure' has no attribute {name!r}")
 
 

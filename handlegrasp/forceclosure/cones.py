@@ -15,6 +15,7 @@ import functools
 import numpy as np
 
 from handlegrasp.errors import InputError
+from handlegrasp.grasp import check_contacts as _check_contacts
 
 __all__ = ["MIN_EDGES", "check_contacts", "check_mu", "check_edges", "tangent_frames", "cross",
            "friction_cone"]
@@ -22,9 +23,6 @@ __all__ = ["MIN_EDGES", "check_contacts", "check_mu", "check_edges", "tangent_fr
 #: fewest pyramid sides accepted: three would be a very poor inscribed cone, and the sufficient
 #: test's search over the n-th cone assumes a closed fan of at least this many edges.
 MIN_EDGES = 3
-
-#: a normal shorter than this (before normalisation) is treated as zero.
-_NORMAL_EPS = 1e-12
 
 
 def check_mu(mu: float) -> float:
@@ -49,7 +47,7 @@ def check_edges(edges: int) -> int:
 
 def check_contacts(points: object, normals: object, *, name: str = "points",
                    min_count: int = 1) -> tuple[np.ndarray, np.ndarray]:
-    """Validate contact points and normals and return them as float arrays.
+    """Validate contact points and normals (:func:`handlegrasp.grasp.check_contacts`).
 
     Parameters
     ----------
@@ -72,24 +70,7 @@ def check_contacts(points: object, normals: object, *, name: str = "points",
     InputError
         Wrong shapes, mismatched counts, non-finite values, zero normals, too few contacts.
     """
-    p = np.asarray(points, dtype=float)
-    nrm = np.asarray(normals, dtype=float)
-    if p.ndim != 2 or p.shape[1] != 3:
-        raise InputError(f"{name} must have shape (n, 3), got {p.shape}")
-    if nrm.shape != p.shape:
-        raise InputError(f"normals for {name} must have the same shape {p.shape} as the points, "
-                         f"got {nrm.shape}")
-    if p.shape[0] < min_count:
-        raise InputError(f"{name} needs at least {min_count} contacts, got {p.shape[0]}")
-    if not np.all(np.isfinite(p)):
-        raise InputError(f"{name} contain non-finite values (NaN or inf)")
-    if not np.all(np.isfinite(nrm)):
-        raise InputError(f"normals for {name} contain non-finite values (NaN or inf)")
-    length = np.linalg.norm(nrm, axis=1)
-    bad = np.flatnonzero(length < _NORMAL_EPS)
-    if bad.size:
-        raise InputError(f"normals for {name} must be non-zero; zero at rows {bad[:10].tolist()}")
-    return p, nrm / length[:, None]
+    return _check_contacts(points, normals, name=name, min_count=min_count)
 
 
 def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:

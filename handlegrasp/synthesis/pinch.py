@@ -1,14 +1,16 @@
-"""Structured grasp candidates on a part: opposing pinch pairs spread along its long axis.
+"""Pinch geometry on a part: the long axis, edges to keep clear of, flat patches, opposing pairs.
 
-Helpers of :mod:`.synthesis`. A *pinch pair* is two contacts whose connecting line lies inside
-both friction cones (each force pushes toward the other contact), so the pair alone holds any
-squeeze and the fingers' normal forces balance. Two such pairs far apart along the part's
-principal (long) axis give the largest moment arm against the torques of an offset weight and
-of the shake, which is what fingertips packed on a thin handle lack.
+The pieces :mod:`.pinch_search` builds its candidate sets from. A *pinch pair* is two contacts
+whose connecting line lies inside both friction cones (each force pushes toward the other
+contact), so the pair alone holds any squeeze and the fingers' normal forces balance. Two such
+pairs far apart along the part's principal (long) axis give the largest moment arm against the
+torques of an offset weight and of the shake, which is what fingertips packed on a thin handle
+lack.
 
-Contacts are kept away from the part's ends (``END_MARGIN`` of its length along the long axis)
-and from its boundary and sharp edges (``EDGE_MARGIN`` fingertip radii), so that a fingertip
-placed a little off (the benchmark perturbs each contact by 2 mm) still touches the same face.
+Contacts are kept away from the part's ends (``end_margin`` of its length along the long axis)
+and from its boundary and sharp edges (``edge_margin`` of the contact spacing), so that a
+fingertip placed a little off (the benchmark perturbs each contact by 2 mm) still touches the
+same face. The numbers come from :class:`~handlegrasp.synthesis.SynthesisConfig`.
 """
 
 from __future__ import annotations
@@ -17,42 +19,17 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .cones import cross
+from handlegrasp.forceclosure.cones import cross
+
+from .config import SynthesisConfig
 
 if TYPE_CHECKING:
     import trimesh
 
-__all__ = ["PINCH_POOL", "END_MARGIN", "EDGE_MARGIN", "SHARP_ANGLE", "PAIRS", "DRAWS",
-           "TIP_MARGIN", "principal_axis", "edge_points", "keep_inside", "pinch_pairs",
-           "pair_sets", "grow", "balanced_sets", "flatness", "FLAT_RADIUS", "FLAT_MIN",
-           "MIN_INSIDE", "OTHER_SIDE", "SHEET_DEPTH", "flat_threshold"]
+__all__ = ["principal_axis", "edge_points", "keep_inside", "flatness", "flat_threshold",
+           "pinch_pairs", "pair_sets", "grow", "balanced_sets"]
 
-#: contact samples drawn for the pinch search.
-PINCH_POOL = 500
-#: contacts stay this fraction of the part's length away from both ends of its long axis.
-END_MARGIN = 0.08
-#: contacts stay this many fingertip radii (or ``MIN_SPACING`` diagonals) from the part's
-#: boundary and sharp edges.
-EDGE_MARGIN = 0.75
-#: dihedral angle (radians) above which an edge between two faces counts as sharp.
-SHARP_ANGLE = np.radians(60.0)
-#: when fewer than this fraction of the samples stay clear of the edges (a noisy scan has
-#: sharp edges everywhere), only the part's boundary edges count, then no edges.
-MIN_INSIDE = 0.2
-#: fingertip balls (centres ``p + r n``) stay ``2 r (1 + TIP_MARGIN)`` apart.
-TIP_MARGIN = 0.25
-#: best pinch pairs kept for combination.
-PAIRS = 48
-#: fingertip contacts need a patch of this radius (fingertip radii) ...
-FLAT_RADIUS = 0.5
-#: ... whose normals stay on average within acos(FLAT_MIN) of the contact's (30 degrees).
-FLAT_MIN = float(np.cos(np.radians(30.0)))
-#: a cloud sample facing away from a contact's normal by more than acos(OTHER_SIDE) ...
-OTHER_SIDE = -0.5
-#: ... and this many patch radii behind its tangent plane is on the far side of a thin part.
-SHEET_DEPTH = 0.15
-#: random endpoint sets drawn by :func:`balanced_sets`.
-DRAWS = 4000
+_DEFAULT = SynthesisConfig()
 
 
 def principal_axis(triangles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -69,11 +46,12 @@ def principal_axis(triangles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def edge_points(mesh: trimesh.Trimesh, faces: np.ndarray, step: float,
-                sharp: bool = True) -> np.ndarray:
+                sharp: bool = True, *, config: SynthesisConfig = _DEFAULT) -> np.ndarray:
     """(k, 3) points every ``step`` along the part's boundary edges and (``sharp``) sharp edges.
 
     A boundary edge is used by one face of the part only (where it meets the rest of the
-    object, or a hole); a sharp edge joins two faces of the part at more than ``SHARP_ANGLE``.
+    object, or a hole); a sharp edge joins two faces of the part at more than
+    ``config.sharp_angle``.
     """
     fset = np.zeros(len(mesh.faces), dtype=bool)
     fset[faces] = True
@@ -85,7 +63,7 @@ def edge_points(mesh: trimesh.Trimesh, faces: np.ndarray, step: float,
     adj = np.asarray(mesh.face_adjacency)
     if sharp and len(adj):
         both = fset[adj[:, 0]] & fset[adj[:, 1]]
-        sharp = both & (np.asarray(mesh.face_adjacency_angles) > SHARP_ANGLE)
+        sharp = both & (np.asarray(mesh.face_adjacency_angles) > config.sharp_angle)
         segs.append(np.sort(np.asarray(mesh.face_adjacency_edges)[sharp], axis=1))
     seg = np.unique(np.vstack(segs), axis=0) if sum(len(s) for s in segs) else np.zeros((0, 2), int)
     if len(seg) == 0:
@@ -99,13 +77,15 @@ def edge_points(mesh: trimesh.Trimesh, faces: np.ndarray, step: float,
 
 
 def keep_inside(points: np.ndarray, axis: np.ndarray, mean: np.ndarray, span: tuple[float, float],
-                edges: np.ndarray, margin: float) -> np.ndarray:
-    """(k,) bool: samples away from the long axis' ends and ``margin`` from ``edges``."""
+                edges: np.ndarray, margin: float, *,
+                config: SynthesisConfig = _DEFAULT) -> np.ndarray:
+    """(k,) bool: samples ``config.end_margin`` away from the long axis' ends (``span``, along
+    ``axis`` from ``mean``) and ``margin`` from the ``(e, 3)`` ``edges`` points."""
     from scipy.spatial import cKDTree
 
     t = (points - mean) @ axis
     lo, hi = span
-    pad = END_MARGIN * (hi - lo)
+    pad = config.end_margin * (hi - lo)
     ok = (t >= lo + pad) & (t <= hi - pad)
     if len(edges):
         dist, _ = cKDTree(edges).query(points, k=1)
@@ -114,15 +94,17 @@ def keep_inside(points: np.ndarray, axis: np.ndarray, mean: np.ndarray, span: tu
 
 
 def flatness(points: np.ndarray, normals: np.ndarray, cloud: np.ndarray,
-             cloud_normals: np.ndarray, radius: float) -> np.ndarray:
+             cloud_normals: np.ndarray, radius: float, *,
+             config: SynthesisConfig = _DEFAULT) -> np.ndarray:
     """(k,) float: mean ``n . n_c`` over the ``(c, 3)`` surface samples ``cloud`` (unit normals
     ``cloud_normals``, area-weighted) within ``radius`` of each of the ``(k, 3)`` points: 1 on
     a flat patch, lower where the surface curves or folds under a fingertip (it slides off
     there). The mean, not the least: a scanned mesh's face normals are noisy.
 
-    Only samples of the same sheet count: one that faces away (``n . n_c < OTHER_SIDE``) and
-    lies more than ``SHEET_DEPTH * radius`` behind the tangent plane is the far side of a thin
-    part (a spoon's handle, a wire), which a fingertip on this side never touches."""
+    Only samples of the same sheet count: one that faces away (``n . n_c <
+    config.other_side``) and lies more than ``config.sheet_depth * radius`` behind the tangent
+    plane is the far side of a thin part (a spoon's handle, a wire), which a fingertip on this
+    side never touches."""
     from scipy.spatial import cKDTree
 
     near = cKDTree(cloud).query_ball_point(points, radius)
@@ -131,32 +113,33 @@ def flatness(points: np.ndarray, normals: np.ndarray, cloud: np.ndarray,
         if idx:
             dots = cloud_normals[idx] @ normals[i]
             depth = (cloud[idx] - points[i]) @ normals[i]
-            same = (dots >= OTHER_SIDE) | (depth >= -SHEET_DEPTH * radius)
+            same = (dots >= config.other_side) | (depth >= -config.sheet_depth * radius)
             if same.any():
                 out[i] = min(1.0, float(np.mean(dots[same])))
     return out
 
 
-def flat_threshold(flat: np.ndarray) -> float:
-    """The least flatness a pinch contact needs: ``FLAT_MIN``, or lower on a part where fewer
-    than ``MIN_INSIDE`` of the samples reach it (a thin round part is curved everywhere under
-    a fingertip): then the flattest ``MIN_INSIDE`` of them qualify."""
-    if not len(flat) or np.mean(flat >= FLAT_MIN) >= MIN_INSIDE:
-        return FLAT_MIN
-    return float(min(FLAT_MIN, np.quantile(flat, 1.0 - MIN_INSIDE)))
+def flat_threshold(flat: np.ndarray, *, config: SynthesisConfig = _DEFAULT) -> float:
+    """The least flatness a pinch contact needs: ``config.flat_min``, or lower on a part where
+    fewer than ``config.min_inside`` of the ``(k,)`` samples ``flat`` reach it (a thin round
+    part is curved everywhere under a fingertip): then the flattest ``min_inside`` qualify."""
+    least, inside = config.flat_min, config.min_inside
+    if not len(flat) or np.mean(flat >= least) >= inside:
+        return least
+    return float(min(least, np.quantile(flat, 1.0 - inside)))
 
 
 def pinch_pairs(points: np.ndarray, normals: np.ndarray, tips: np.ndarray, mu: float,
-                spacing: float, count: int = PAIRS,
-                flat: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+                spacing: float, count: int | None = None, flat: np.ndarray | None = None, *,
+                config: SynthesisConfig = _DEFAULT) -> tuple[np.ndarray, np.ndarray]:
     """The best opposing pairs among ``(k, 3)`` samples with unit outward ``(k, 3)`` normals.
 
     A pair ``(i, j)`` is kept when the line between the points makes an angle with both inward
     normals inside the friction cone (score ``min(-u . n_i, u . n_j) > cos(atan(mu))``, ``u``
     from ``i`` to ``j``) and the fingertips' ``(k, 3)`` centres ``tips`` are ``spacing`` apart;
-    the ``count`` best scores win, each sample in one pair at most. With ``flat`` (``(k,)``,
-    :func:`flatness`), a pair ranks by the least of its score and its two flatnesses, and
-    samples at least :func:`flat_threshold` flat only are paired.
+    the ``count`` (default ``config.pairs``) best scores win, each sample in one pair at most.
+    With ``flat`` (``(k,)``, :func:`flatness`), a pair ranks by the least of its score and its
+    two flatnesses, and samples at least :func:`flat_threshold` flat only are paired.
 
     Returns
     -------
@@ -165,6 +148,7 @@ def pinch_pairs(points: np.ndarray, normals: np.ndarray, tips: np.ndarray, mu: f
     """
     from scipy.spatial.distance import cdist
 
+    count = config.pairs if count is None else count
     k = len(points)
     dist = np.maximum(cdist(points, points), 1e-300)
     a = points @ normals.T  # a[j, i] = p_j . n_i
@@ -176,7 +160,7 @@ def pinch_pairs(points: np.ndarray, normals: np.ndarray, tips: np.ndarray, mu: f
     cone = np.cos(np.arctan(mu))
     rank = s
     if flat is not None:
-        least = flat_threshold(flat)
+        least = flat_threshold(flat, config=config)
         s[(flat < least)[:, None] | (flat < least)[None, :]] = -np.inf
         rank = np.minimum(s, np.minimum(flat[:, None], flat[None, :]))
     ok = np.flatnonzero(s.ravel() > cone)
@@ -240,7 +224,7 @@ def grow(tips: np.ndarray, quad: np.ndarray, pairs: np.ndarray, fingers: int,
 
 def balanced_sets(points: np.ndarray, normals: np.ndarray, tips: np.ndarray, pairs: np.ndarray,
                   fingers: int, spacing: float, center: np.ndarray, scale: float, count: int,
-                  rng: np.random.Generator, draws: int = DRAWS) -> np.ndarray:
+                  rng: np.random.Generator, draws: int = _DEFAULT.draws) -> np.ndarray:
     """(s, fingers) int: sets of pinch-pair endpoints whose equal normal squeezes balance best.
 
     ``draws`` random sets of ``fingers`` endpoints (fingertip centres ``spacing`` apart) are

@@ -1,0 +1,28 @@
+"""Mesh-level grasp synthesis: n certified force-closure contacts on a part of a mesh.
+
+Built on :mod:`handlegrasp.forceclosure` (the maths on points and normals)::
+
+    synthesize(mesh, faces, fingers, mu, rng, *, gravity=None, center=None, edges=8,
+               fingertip_radius=None, budget=None, config=None) -> SynthesizedGrasp
+
+``problem`` validates the arguments into one :class:`Problem`; the candidate generators
+(``generators``: the pinch search of ``pinch_search`` over the geometry of ``pinch``, the
+random search of ``random_search``) propose certified grasps on it, and ``synthesiser`` ranks
+them. ``sampling`` and ``reach`` place contacts and test fingertip reach; every tuning number
+is a field of :class:`SynthesisConfig`.
+"""
+
+from __future__ import annotations
+
+from .config import SEARCHES, SynthesisConfig
+from .generators import Candidate, CandidateGenerator, Proposal
+from .pinch_search import PinchSearch
+from .problem import Problem, check_synthesis
+from .random_search import RandomSearch
+from .reach import ReachFilter
+from .sampling import sample_contacts, spread_seeds
+from .synthesiser import SynthesizedGrasp, score, synthesize
+
+__all__ = ["synthesize", "SynthesizedGrasp", "SynthesisConfig", "SEARCHES", "Problem",
+           "check_synthesis", "Candidate", "CandidateGenerator", "Proposal", "PinchSearch",
+           "RandomSearch", "ReachFilter", "sample_contacts", "spread_seeds", "score"]

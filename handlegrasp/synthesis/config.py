@@ -1,0 +1,189 @@
+"""The tuning of grasp synthesis as one frozen, validated value.
+
+Every number the searches use lives here, with the value it has always had; ``synthesize(...,
+config=SynthesisConfig(pool=600))`` changes one, and the config a grasp was made with can be
+recorded beside it. Lengths are fractions of something the part defines (its diagonal, its
+length, the contact spacing, the fingertip radius), so one config serves meshes in any units.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, fields
+from typing import Any
+
+from handlegrasp.errors import InputError
+from handlegrasp.forceclosure.quality import SHAKE
+
+__all__ = ["SynthesisConfig", "SEARCHES"]
+
+#: the candidate generators ``searches`` may name, in the order the synthesiser tries them.
+SEARCHES = ("pinch", "random")
+
+
+@dataclass(frozen=True)
+class SynthesisConfig:
+    """How :func:`handlegrasp.synthesis.synthesize` searches and ranks (defaults: the tuned values).
+
+    Attributes
+    ----------
+    searches : tuple of str
+        Candidate generators, tried in order until one proposes a grasp (:data:`SEARCHES`).
+    budget : int
+        Most tries (seed sets) of the random search, each with a fresh pool of samples.
+    pool : int
+        Contact samples per try of the random search.
+    enough, max_hits : int
+        The random search stops once ``enough`` tries found closing grasps and one of them is
+        balanced (``balance_max``), or once ``max_hits`` tries found some.
+    per_try, evaluate : int
+        Closing grasps kept per try for the exact score, and scored exactly in total.
+    min_spacing : float
+        Least distance between contacts without a fingertip radius, as a fraction of the
+        part's bounding-box diagonal (two fingers never share a spot).
+    under_angle : float
+        A finger counts as "under the part" when its force points within this angle (radians)
+        of up; odd tries of the random search start their antipodal pair there.
+    score_edges : int
+        Pyramid edges per contact in the ranking hull (a subset of the cone's edges).
+    shake : float
+        Acceleration (in g) added to the weight along each axis in the gravity score.
+    torque : float
+        Moment (per unit weight and part radius) the pinch search also asks for about each axis:
+        the shake's angular acceleration and a weight a little off the centroid.
+    pinch_sets, balanced_sets : int
+        Two-pair sets and balanced endpoint sets scored by one hull each in the pinch search.
+    balance_max : float
+        Candidate sets whose equal unit squeezes leave a net wrench above this are dropped when
+        others are below it (an unbalanced grasp pushes the part until the fingers give way).
+    pinch_certify : int
+        Pinch sets certified at most.
+    limited_sets : int
+        With gravity, the pinch sets with the best hull scores re-ranked by the finger-limited
+        task reach (one small linear program each).
+    score_slack : float
+        Pinch sets scoring within this fraction of the best count as equally good (the widest
+        along the long axis wins).
+    flat_cloud : int
+        Extra surface samples of the part for the flatness of the contacts' patches.
+    pinch_pool : int
+        Contact samples drawn for the pinch search.
+    end_margin : float
+        Pinch contacts stay this fraction of the part's length away from both ends of its axis.
+    edge_margin : float
+        Pinch contacts stay this fraction of the contact spacing (one fingertip radius) from the
+        part's boundary and sharp edges, sampled every ``edge_step`` spacings.
+    edge_step : float
+    sharp_angle : float
+        Dihedral angle (radians) above which an edge between two faces counts as sharp.
+    min_inside : float
+        When fewer than this fraction of the samples stay clear of the edges (a noisy scan has
+        sharp edges everywhere), only the part's boundary edges count, then no edges; also the
+        fraction of samples that must reach the flatness threshold.
+    tip_margin : float
+        Fingertip balls (centres ``p + r n``) stay ``2 r (1 + tip_margin)`` apart.
+    pairs : int
+        Best pinch pairs kept for combination.
+    flat_radius : float
+        Fingertip contacts need a patch of this radius (fingertip radii) ...
+    flat_min : float
+        ... whose normals stay on average within ``acos(flat_min)`` of the contact's.
+    other_side, sheet_depth : float
+        A cloud sample facing away from a contact's normal by more than ``acos(other_side)``
+        and ``sheet_depth`` patch radii behind its tangent plane is on the far side of a thin
+        part, and does not count against the patch's flatness.
+    draws : int
+        Random endpoint sets drawn for the balanced pinch sets.
+    reach_slack : float
+        A fingertip ball of radius r touching at p may come this fraction of r closer to the
+        rest of the surface than r before the contact counts as unreachable.
+    approach : tuple of float
+        The ball must also fit at these distances (fingertip radii) further out along the
+        normal, the way the fingertip comes in.
+    reach_density : int
+        Area-weighted samples of the whole mesh the reach filter tests against.
+    """
+
+    searches: tuple[str, ...] = SEARCHES
+    budget: int = 24
+    pool: int = 300
+    enough: int = 2
+    max_hits: int = 8
+    per_try: int = 3
+    evaluate: int = 4
+    min_spacing: float = 0.05
+    under_angle: float = math.pi / 4
+    score_edges: int = 4
+    shake: float = SHAKE
+    torque: float = 0.3
+    pinch_sets: int = 16
+    balanced_sets: int = 24
+    balance_max: float = 0.2
+    pinch_certify: int = 8
+    limited_sets: int = 24
+    score_slack: float = 0.15
+    flat_cloud: int = 1500
+    pinch_pool: int = 500
+    end_margin: float = 0.08
+    edge_margin: float = 0.5
+    edge_step: float = 0.25
+    sharp_angle: float = math.radians(60.0)
+    min_inside: float = 0.2
+    tip_margin: float = 0.25
+    pairs: int = 48
+    flat_radius: float = 0.5
+    flat_min: float = math.cos(math.radians(30.0))
+    other_side: float = -0.5
+    sheet_depth: float = 0.15
+    draws: int = 4000
+    reach_slack: float = 0.1
+    approach: tuple[float, ...] = (0.0, 0.5, 1.0)
+    reach_density: int = 3000
+
+    def __post_init__(self) -> None:
+        searches = tuple(self.searches)
+        if not searches or any(s not in SEARCHES for s in searches) or \
+                len(set(searches)) != len(searches):
+            raise InputError(f"SynthesisConfig.searches must name distinct searches among "
+                             f"{SEARCHES}, got {self.searches!r}")
+        object.__setattr__(self, "searches", searches)
+        approach = tuple(float(a) for a in self.approach)
+        if not approach or not all(math.isfinite(a) and a >= 0 for a in approach):
+            raise InputError(f"SynthesisConfig.approach must be distances >= 0 (fingertip "
+                             f"radii), got {self.approach!r}")
+        object.__setattr__(self, "approach", approach)
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if f.type == "int":
+                if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+                    raise InputError(f"SynthesisConfig.{f.name} must be an integer >= 1, got "
+                                     f"{value!r}")
+            elif f.type == "float":
+                if isinstance(value, bool) or not isinstance(value, int | float) or \
+                        not math.isfinite(value):
+                    raise InputError(f"SynthesisConfig.{f.name} must be a finite number, got "
+                                     f"{value!r}")
+                object.__setattr__(self, f.name, float(value))
+        for name, lo, hi in _RANGES:
+            value = getattr(self, name)
+            if not lo <= value <= hi:
+                raise InputError(f"SynthesisConfig.{name} must lie in [{lo:g}, {hi:g}], got "
+                                 f"{value!r}")
+        if self.score_edges < 3:
+            raise InputError(f"SynthesisConfig.score_edges must be >= 3 (a pyramid), got "
+                             f"{self.score_edges}")
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready: every field by name (tuples as lists)."""
+        return {k: list(v) if isinstance(v, tuple) else v for k, v in asdict(self).items()}
+
+
+#: (field, least, most) for the float fields; the rest must be finite.
+_RANGES = (
+    ("min_spacing", 0.0, 1.0), ("under_angle", 0.0, math.pi), ("shake", 0.0, math.inf),
+    ("torque", 0.0, math.inf), ("balance_max", 0.0, math.inf), ("score_slack", 0.0, 1.0),
+    ("end_margin", 0.0, 0.5), ("edge_margin", 0.0, math.inf), ("edge_step", 1e-6, math.inf),
+    ("sharp_angle", 0.0, math.pi), ("min_inside", 0.0, 1.0), ("tip_margin", 0.0, math.inf),
+    ("flat_radius", 0.0, math.inf), ("flat_min", -1.0, 1.0), ("other_side", -1.0, 1.0),
+    ("sheet_depth", 0.0, math.inf), ("reach_slack", 0.0, 1.0),
+)

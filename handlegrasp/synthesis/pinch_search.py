@@ -1,0 +1,155 @@
+"""The structured search: balanced sets of opposing pinch pairs, spread along the part.
+
+Four fingertips packed on a thin handle resist little torque, and a random force-closure set
+whose equal squeezes do not balance pushes the part away. So synthesis first tries sets built
+from opposing pinch pairs (:mod:`.pinch`): the widest two-pinch sets along the part's long axis
+and the best balanced sets of pinch endpoints. Each is scored by one hull against the task:
+the weight at the object's centroid, the weight plus a shake, and the weight plus a moment
+about each axis (the shake's rotation, a weight a little off the centroid). Only sets the
+sufficient test certifies are proposed.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from handlegrasp.forceclosure.quality import (
+    balance,
+    finger_limited_reach,
+    sub_hull_reaches,
+    task_directions,
+)
+from handlegrasp.forceclosure.sufficient import is_force_closure_sufficient
+
+from .generators import Candidate, Proposal
+from .pinch import (
+    balanced_sets,
+    edge_points,
+    flatness,
+    grow,
+    keep_inside,
+    pair_sets,
+    pinch_pairs,
+    principal_axis,
+)
+from .sampling import sample_contacts
+
+if TYPE_CHECKING:
+    from .problem import Problem
+
+__all__ = ["PinchSearch"]
+
+
+class PinchSearch:
+    """The pinch search as a candidate generator (:class:`.generators.CandidateGenerator`)."""
+
+    name = "pinch"
+
+    def propose(self, problem: Problem, rng: np.random.Generator) -> Proposal:
+        """At most one candidate: :func:`pinch_candidates`."""
+        found = pinch_candidates(problem, rng)
+        return Proposal(found, 0, len(found),
+                        "" if found else "no balanced pinch set was reached and certified")
+
+
+def pinch_candidates(problem: Problem, rng: np.random.Generator) -> tuple[Candidate, ...]:
+    """The best certified set of opposing pinch pairs spread along the part's long axis.
+
+    Candidates from :mod:`.pinch`: the ``pinch_sets`` widest two-pinch sets and the
+    ``balanced_sets`` best balanced endpoint sets. Each is scored by one hull: the reaches
+    along the gravity task directions plus moments of ``torque`` about each axis (or epsilon
+    without gravity), the score being the mean of their minimum and their average (the twist
+    about a straight handle limits every set alike; the average then rewards the moment arm).
+    Sets within ``score_slack`` of the best score go first, widest along the long axis first
+    (the moment arm against torques the task directions underestimate), then the rest by
+    score; the first whose contacts a fingertip reaches on the exact surface
+    (:meth:`.reach.ReachFilter.exact`) and that the sufficient test certifies (at most
+    ``pinch_certify`` tried) wins.
+
+    Returns
+    -------
+    tuple of Candidate
+        The one winner, or empty.
+    """
+    cfg = problem.config
+    mesh, face_ids = problem.mesh, problem.face_ids
+    tri, fn = problem.triangles, problem.face_normals
+    fingers, mu, edges, center, scale = (problem.fingers, problem.mu, problem.edges,
+                                         problem.center, problem.scale)
+    g_hat, spacing, radius, reach = problem.gravity, problem.spacing, problem.radius, problem.reach
+    pts, nrm, rows = sample_contacts(tri, fn, cfg.pinch_pool, rng)
+    if reach is not None:
+        ok = reach(pts, nrm)
+        pts, nrm, rows = pts[ok], nrm[ok], rows[ok]
+    mean, axis = principal_axis(tri)
+    t = (tri.reshape(-1, 3) - mean) @ axis
+    span = (float(t.min()), float(t.max()))
+    for edges_of in ((True,), (False,), ()):
+        near = (edge_points(mesh, face_ids, spacing * cfg.edge_step, *edges_of, config=cfg)
+                if edges_of else np.zeros((0, 3)))
+        inside = keep_inside(pts, axis, mean, span, near, spacing * cfg.edge_margin,
+                             config=cfg)
+        if np.count_nonzero(inside) >= cfg.min_inside * len(pts):
+            break
+    cloud, cloud_n, _ = sample_contacts(tri, fn, cfg.flat_cloud, rng)
+    pts, nrm, rows = pts[inside], nrm[inside], rows[inside]
+    if radius is None:
+        tips, gap = pts, spacing
+    else:
+        tips, gap = pts + radius * nrm, 2.0 * radius * (1.0 + cfg.tip_margin)
+    flat = flatness(pts, nrm, np.vstack([cloud, pts]), np.vstack([cloud_n, nrm]),
+                    cfg.flat_radius * spacing / 2, config=cfg)
+    # a pinch's two tips face each other across the part: they only must not overlap
+    pairs, _ = pinch_pairs(pts, nrm, tips, mu, gap / (1.0 + cfg.tip_margin), flat=flat,
+                           config=cfg)
+    dirs = None
+    if g_hat is not None:
+        moments = np.zeros((6, 6))
+        moments[:, :3] = -g_hat
+        moments[:, 3:] = cfg.torque * np.vstack([np.eye(3), -np.eye(3)])
+        dirs = np.vstack([task_directions(g_hat, cfg.shake), moments])
+    sets = [quad if fingers == 4 else grow(tips, quad, pairs, fingers, gap)
+            for quad in pair_sets(pts, tips, pairs, axis, gap, cfg.pinch_sets)]
+    sets += list(balanced_sets(pts, nrm, tips, pairs, fingers, gap, center, scale,
+                               cfg.balanced_sets, rng, cfg.draws))
+    sets = [idx for idx in sets if idx is not None]
+    if not sets:
+        return ()
+    off = np.array([np.linalg.norm(balance(pts[idx[:-1]], nrm[idx[:-1]], pts[idx[-1:]],
+                                            nrm[idx[-1:]], center, scale)) for idx in sets])
+    if np.any(off <= cfg.balance_max):  # equal squeezes that nearly balance, if there are any
+        sets = [idx for idx, o in zip(sets, off, strict=True) if o <= cfg.balance_max]
+    scored = []
+    for idx in sets:
+        reaches = sub_hull_reaches(pts[idx], nrm[idx], mu, edges, center, scale,
+                                   cfg.score_edges, dirs)
+        if reaches is not None:
+            score = 0.5 * (float(reaches.min()) + float(reaches.mean()))
+            scored.append((score, float(reaches[:7].min()) if dirs is not None
+                           else float(reaches.min()), idx))
+    if not scored:
+        return ()
+    if g_hat is not None:  # rank by the load held with a force limit per finger
+        scored.sort(key=lambda sc: -sc[0])
+        forces = task_directions(g_hat, cfg.shake)
+        scored = [(load, load, idx) for load, idx in
+                  ((finger_limited_reach(pts[idx], nrm[idx], mu, edges, center, scale, forces),
+                    idx) for _, _, idx in scored[:cfg.limited_sets])]
+    # scores within score_slack of the best are as good: the widest along the axis goes first
+    top = max(sc[0] for sc in scored)
+    scored.sort(key=lambda sc: (sc[0] < (1.0 - cfg.score_slack) * top,
+                                -float(np.ptp(pts[sc[2]] @ axis)), -sc[0]))
+    exact: dict[int, bool] = {}  # sample -> reached on the exact surface (a few per set)
+    for _, quality, idx in scored[:cfg.pinch_certify]:
+        if reach is not None:
+            todo = [int(i) for i in idx if int(i) not in exact]
+            if todo:
+                exact.update(zip(todo, reach.exact(pts[todo], nrm[todo]).tolist(), strict=True))
+            if not all(exact[int(i)] for i in idx):
+                continue
+        if is_force_closure_sufficient(pts[idx], nrm[idx], mu, edges=edges, center=center,
+                                       scale=scale):
+            return (Candidate(pts[idx], nrm[idx], rows[idx], quality),)
+    return ()

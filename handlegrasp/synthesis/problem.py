@@ -1,0 +1,138 @@
+"""One synthesis problem: a part of a mesh, the hand and the task, validated once.
+
+:func:`check_synthesis` checks :func:`~handlegrasp.synthesis.synthesize`'s arguments and
+derives what every candidate generator needs (the part's triangles, its radius about the
+centre, the contact spacing, the fingertip reach filter) into a frozen :class:`Problem`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from handlegrasp.errors import InputError
+from handlegrasp.forceclosure.cones import check_edges, check_mu
+
+from .config import SynthesisConfig
+from .reach import ReachFilter
+
+if TYPE_CHECKING:
+    import trimesh
+
+__all__ = ["Problem", "check_synthesis"]
+
+
+@dataclass(frozen=True, eq=False)
+class Problem:
+    """What the candidate generators search: a part of a mesh, the hand and the task.
+
+    Attributes
+    ----------
+    mesh : trimesh.Trimesh
+        The whole object (outward normals); other parts matter for fingertip reach.
+    face_ids : (m,) int
+        The part's faces.
+    triangles : (m, 3, 3) float
+        Their corners.
+    face_normals : (m, 3) float
+        Their unit outward normals.
+    fingers : int
+        Contacts per grasp, >= 4.
+    mu : float
+        Friction coefficient, > 0.
+    edges : int
+        Friction pyramid sides, >= 3.
+    center : (3,) float
+        Moment reference, where the weight acts.
+    scale : float
+        The part's radius about ``center`` (divides the moments).
+    gravity : (3,) float or None
+        Unit direction of gravity; None scores by epsilon.
+    radius : float or None
+        Fingertip radius (mesh units); None: point contacts ``spacing`` apart.
+    spacing : float
+        Least distance between contacts: ``2 radius``, else ``config.min_spacing`` diagonals.
+    reach : ReachFilter or None
+        Whether a fingertip reaches a contact (None without a radius).
+    config : SynthesisConfig
+    """
+
+    mesh: trimesh.Trimesh
+    face_ids: np.ndarray
+    triangles: np.ndarray
+    face_normals: np.ndarray
+    fingers: int
+    mu: float
+    edges: int
+    center: np.ndarray
+    scale: float
+    gravity: np.ndarray | None
+    radius: float | None
+    spacing: float
+    reach: ReachFilter | None
+    config: SynthesisConfig
+
+
+def check_synthesis(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: float,
+                    rng: np.random.Generator, *, gravity: object, center: object, edges: int,
+                    fingertip_radius: float | None, config: SynthesisConfig) -> Problem:
+    """Validate :func:`~handlegrasp.synthesis.synthesize`'s arguments into a :class:`Problem`.
+
+    The reach filter draws its surface samples from ``rng`` (first, before any search).
+
+    Raises
+    ------
+    InputError
+        Bad arguments; the message says which and what is valid.
+    """
+    import trimesh
+
+    if not isinstance(mesh, trimesh.Trimesh):
+        raise InputError(f"mesh must be a trimesh.Trimesh, got {type(mesh).__name__}")
+    if isinstance(fingers, bool) or int(fingers) != fingers or fingers < 4:
+        raise InputError(f"fingers must be an integer >= 4 (Proposition 3 needs three "
+                         f"contacts besides the n-th), got {fingers!r}")
+    check_mu(mu)
+    if not isinstance(rng, np.random.Generator):
+        raise InputError(f"rng must be a numpy.random.Generator, got {type(rng).__name__}")
+    if not isinstance(config, SynthesisConfig):
+        raise InputError(f"config must be a SynthesisConfig or None, got {type(config).__name__}")
+    face_ids = np.asarray(faces)
+    if face_ids.ndim != 1 or face_ids.size == 0 or not np.issubdtype(face_ids.dtype, np.integer):
+        raise InputError(f"faces must be a non-empty (m,) integer array, got shape "
+                         f"{face_ids.shape} of {face_ids.dtype}")
+    if face_ids.min() < 0 or face_ids.max() >= len(mesh.faces):
+        raise InputError(f"faces must index the mesh's {len(mesh.faces)} faces, got values in "
+                         f"[{face_ids.min()}, {face_ids.max()}]")
+    tri = np.asarray(mesh.triangles, dtype=float)[face_ids]
+    fn = np.asarray(mesh.face_normals, dtype=float)[face_ids]
+    if not np.asarray(mesh.area_faces, dtype=float)[face_ids].sum() > 0:
+        raise InputError(f"the {face_ids.size} faces have no area to place contacts on")
+    g_hat = None
+    if gravity is not None:
+        g = np.asarray(gravity, dtype=float)
+        if g.shape != (3,) or not np.all(np.isfinite(g)) or not np.linalg.norm(g) > 0:
+            raise InputError(f"gravity must be a finite non-zero (3,) direction, got {gravity!r}")
+        g_hat = g / np.linalg.norm(g)
+    if center is None:
+        c = np.asarray(mesh.centroid, dtype=float)
+    else:
+        c = np.asarray(center, dtype=float)
+        if c.shape != (3,) or not np.all(np.isfinite(c)):
+            raise InputError(f"center must be a finite (3,) point, got {center!r}")
+    radius = None
+    if fingertip_radius is not None:
+        radius = float(fingertip_radius)
+        if not np.isfinite(radius) or radius <= 0:
+            raise InputError(f"fingertip_radius must be a length > 0 or None, got "
+                             f"{fingertip_radius!r}")
+    mu, edges = check_mu(mu), check_edges(edges)
+    part_vertices = tri.reshape(-1, 3)
+    scale = float(np.max(np.linalg.norm(part_vertices - c, axis=1))) or 1.0
+    diagonal = float(np.linalg.norm(np.ptp(part_vertices, axis=0)))
+    spacing = 2.0 * radius if radius is not None else config.min_spacing * diagonal
+    reach = ReachFilter(mesh, radius, rng, config=config) if radius is not None else None
+    return Problem(mesh, face_ids, tri, fn, int(fingers), mu, edges, c, scale, g_hat, radius,
+                   spacing, reach, config)

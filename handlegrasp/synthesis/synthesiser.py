@@ -1,0 +1,166 @@
+"""n-finger force-closure grasp synthesis on a part of a mesh (paper section V.B).
+
+:func:`synthesize` validates the problem (:func:`.problem.check_synthesis`), asks the
+candidate generators of ``config.searches`` in turn (:mod:`.generators`: first the structured
+pinch search, :mod:`.pinch_search`; only when it certifies nothing the random n-th-finger
+search, :mod:`.random_search`) and returns the best candidate of the first that proposes any.
+
+The rule that scores a grasp (:func:`score`; documented, deterministic for a given ``rng``):
+
+* without gravity: the largest Ferrari-Canny L1 epsilon, its lower bound from the hull of
+  ``score_edges`` edges per pyramid (:func:`~handlegrasp.forceclosure.quality.sub_hull_reaches`;
+  moments about ``center``, divided by the part's radius about ``center``);
+* with ``gravity``: every force-closure grasp resists the weight *if squeezed hard enough*, so
+  what matters physically is how hard: the score is the largest weight (plus a shake of
+  ``shake`` g along each axis) held when no finger pushes with a normal force above one, the
+  weight acting at ``center`` (the object's centroid):
+  :func:`~handlegrasp.forceclosure.quality.finger_limited_reach` along the task wrenches
+  ``(-g_hat + shake u, 0)``, which does not depend on the length scale.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from functools import cached_property
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from handlegrasp.errors import GraspError, InputError
+from handlegrasp.forceclosure.exact import hull_epsilon
+from handlegrasp.forceclosure.quality import (
+    finger_limited_reach,
+    sub_hull_reaches,
+    task_directions,
+)
+from handlegrasp.forceclosure.wrenches import edge_wrenches
+from handlegrasp.grasp import Grasp
+
+from .config import SynthesisConfig
+from .generators import best, generator
+from .problem import Problem, check_synthesis
+
+if TYPE_CHECKING:
+    import trimesh
+
+__all__ = ["SynthesizedGrasp", "synthesize", "score"]
+
+
+@dataclass(frozen=True, eq=False)
+class SynthesizedGrasp(Grasp):
+    """A certified force-closure grasp (a :class:`~handlegrasp.grasp.Grasp`) and how it was made.
+
+    Attributes
+    ----------
+    contacts : (n, 3) float
+        Contact points, in the mesh's coordinates.
+    normals : (n, 3) float
+        Outward unit normals there (the faces' normals).
+    faces : (n,) int
+        Mesh face of each contact.
+    quality : float
+        The score the grasp was chosen by (:func:`score`).
+    gravity : bool
+        Whether ``quality`` is the gravity score.
+    tries : int
+        Tries (seed sets) of the random search used; 0 when the pinch search found the grasp.
+    closing : int
+        Closing n-th contacts found over all tries (1 for a pinch grasp).
+    mu, edges, center, scale
+        The friction model and the moment reference and length the qualities use.
+    config : SynthesisConfig
+        The tuning it was made with.
+    """
+
+    faces: np.ndarray
+    quality: float
+    gravity: bool
+    tries: int
+    closing: int
+    mu: float
+    edges: int
+    center: np.ndarray
+    scale: float
+    config: SynthesisConfig
+
+    @cached_property
+    def epsilon(self) -> float:
+        """Ferrari-Canny L1 epsilon with the full pyramids (one convex hull, on first use)."""
+        return hull_epsilon(edge_wrenches(self.contacts, self.normals, self.mu, self.edges,
+                                          self.center, self.scale))
+
+
+def score(points: np.ndarray, normals: np.ndarray, problem: Problem) -> float:
+    """The score :func:`synthesize` ranks ``(n, 3)`` contacts and unit normals by (module
+    docstring): the sub-hull epsilon bound, or with gravity the finger-limited task reach; 0
+    when even the sub-hull does not hold the origin."""
+    mu, edges, c, scale = problem.mu, problem.edges, problem.center, problem.scale
+    bound = sub_hull_reaches(points, normals, mu, edges, c, scale, problem.config.score_edges)
+    if bound is None:
+        return 0.0
+    if problem.gravity is None:
+        return float(bound[0])
+    return finger_limited_reach(points, normals, mu, edges, c, scale,
+                                task_directions(problem.gravity, problem.config.shake))
+
+
+def synthesize(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: float,
+               rng: np.random.Generator, *, gravity: object = None, center: object = None,
+               edges: int = 8, fingertip_radius: float | None = None,
+               budget: int | None = None,
+               config: SynthesisConfig | None = None) -> SynthesizedGrasp:
+    """A force-closure grasp of ``fingers`` contacts on the given faces of ``mesh``.
+
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh
+        The whole object (outward normals); other parts matter for fingertip reach.
+    faces : (m,) int
+        The part's faces.
+    fingers : int, >= 4
+    mu : float, > 0
+    rng : np.random.Generator
+        All randomness; the same state gives the same grasp.
+    gravity : (3,) float or None
+        Direction of gravity in the mesh's coordinates; switches to the gravity score.
+    center : (3,) float or None
+        The object's centroid (moment reference; where the weight acts); None: ``mesh.centroid``.
+    edges : int
+        Friction pyramid sides.
+    fingertip_radius : float or None
+        Fingertips are kept ``2 r`` apart and only touch where a ball of radius ``r`` fits.
+    budget : int or None
+        Most tries of the random search; None: ``config.budget``.
+    config : SynthesisConfig or None
+        The tuning; None: the defaults.
+
+    Returns
+    -------
+    SynthesizedGrasp
+
+    Raises
+    ------
+    InputError
+        Bad arguments (fingers < 4, mu <= 0, faces out of range, zero gravity...).
+    GraspError
+        Nothing closed within the budget; the message says what was tried.
+    """
+    config = SynthesisConfig() if config is None else config
+    if budget is not None:
+        if isinstance(budget, bool) or int(budget) != budget or budget < 1:
+            raise InputError(f"budget must be an integer >= 1 (tries), got {budget!r}")
+        if isinstance(config, SynthesisConfig):
+            config = replace(config, budget=int(budget))
+    problem = check_synthesis(mesh, faces, fingers, mu, rng, gravity=gravity, center=center,
+                              edges=edges, fingertip_radius=fingertip_radius, config=config)
+    why = ""
+    for name in config.searches:
+        proposal = generator(name).propose(problem, rng)
+        if proposal.candidates:
+            top = best(proposal.candidates)
+            return SynthesizedGrasp(top.contacts, top.normals, problem.face_ids[top.rows],
+                                    float(top.quality), problem.gravity is not None,
+                                    proposal.tries, proposal.closing, problem.mu, problem.edges,
+                                    problem.center, problem.scale, config)
+        why = proposal.why
+    raise GraspError(why)
