@@ -15,14 +15,14 @@ is a field of :class:`SynthesisConfig`.
 from __future__ import annotations
 
 from .config import SEARCHES, SynthesisConfig
-from .generators import Candidate, CandidateGenerator, Proposal
+from .generators import Candidate, CandidateGenerator, Proposal, score
 from .pinch_search import PinchSearch
 from .problem import Problem, check_synthesis
 from .random_search import RandomSearch
 from .reach import ReachFilter
 from .sampling import sample_contacts, spread_seeds
-from .synthesiser import SynthesizedGrasp, score, synthesize
+from .synthesiser import GENERATORS, SynthesizedGrasp, synthesize
 
 __all__ = ["synthesize", "SynthesizedGrasp", "SynthesisConfig", "SEARCHES", "Problem",
            "check_synthesis", "Candidate", "CandidateGenerator", "Proposal", "PinchSearch",
-           "RandomSearch", "ReachFilter", "sample_contacts", "spread_seeds", "score"]
+           "RandomSearch", "ReachFilter", "sample_contacts", "spread_seeds", "score", "GENERATORS"]

@@ -1,7 +1,7 @@
 """The candidate-generator interface: a search proposes scored grasps, the synthesiser ranks.
 
 A generator looks at a :class:`~.problem.Problem` and proposes :class:`Candidate` grasps, each
-already certified force-closure and scored by the rule of :mod:`.synthesiser`; it says in its
+already certified force-closure and scored (:func:`score`, or its own refinement); it says in its
 :class:`Proposal` what it tried, for the error when nothing closes. The synthesiser asks the
 generators of ``SynthesisConfig.searches`` in turn and keeps the best candidate of the first
 that proposes any: the structured pinch search (:mod:`.pinch_search`), then the random
@@ -15,10 +15,16 @@ from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
+from handlegrasp.forceclosure.quality import (
+    finger_limited_reach,
+    sub_hull_reaches,
+    task_directions,
+)
+
 if TYPE_CHECKING:
     from .problem import Problem
 
-__all__ = ["Candidate", "Proposal", "CandidateGenerator", "generator", "best"]
+__all__ = ["Candidate", "Proposal", "CandidateGenerator", "best", "score"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -81,9 +87,27 @@ def best(candidates: tuple[Candidate, ...]) -> Candidate:
     return top
 
 
-def generator(name: str) -> CandidateGenerator:
-    """The generator a ``SynthesisConfig.searches`` entry names."""
-    from .pinch_search import PinchSearch
-    from .random_search import RandomSearch
+def score(points: np.ndarray, normals: np.ndarray, problem: Problem) -> float:
+    """The score candidates rank by, for ``(n, 3)`` contacts and unit normals.
 
-    return {"pinch": PinchSearch, "random": RandomSearch}[name]()
+    * without gravity: the largest Ferrari-Canny L1 epsilon, its lower bound from the hull of
+      ``config.score_edges`` edges per pyramid
+      (:func:`~handlegrasp.forceclosure.quality.sub_hull_reaches`; moments about ``center``,
+      divided by the part's radius about ``center``);
+    * with gravity: every force-closure grasp resists the weight *if squeezed hard enough*, so
+      what matters physically is how hard: the largest weight (plus a shake of ``shake`` g
+      along each axis) held when no finger pushes with a normal force above one, the weight
+      acting at ``center`` (:func:`~handlegrasp.forceclosure.quality.finger_limited_reach`
+      along the task wrenches ``(-g_hat + shake u, 0)``; it does not depend on the length
+      scale).
+
+    0 when even the sub-hull does not hold the origin.
+    """
+    mu, edges, c, scale = problem.mu, problem.edges, problem.center, problem.scale
+    bound = sub_hull_reaches(points, normals, mu, edges, c, scale, problem.config.score_edges)
+    if bound is None:
+        return 0.0
+    if problem.gravity is None:
+        return float(bound[0])
+    return finger_limited_reach(points, normals, mu, edges, c, scale,
+                                task_directions(problem.gravity, problem.config.shake))

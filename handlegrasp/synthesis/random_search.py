@@ -8,7 +8,7 @@ as the n-th finger: one batched call per try, every True carrying a Proposition 
 The closing grasps are ranked by a cheap balance proxy
 (:func:`handlegrasp.forceclosure.quality.balance`), the few best kept only when a fingertip
 reaches each of their contacts on the exact surface (:meth:`.reach.ReachFilter.exact`), and
-the best ``evaluate`` are proposed, scored by :func:`.synthesiser.score`. With gravity, odd
+the best ``evaluate`` are proposed, scored by :func:`.generators.score`. With gravity, odd
 tries start their antipodal pair at a contact whose force pushes up (a finger under the part),
 so pinches across gravity are among the candidates.
 """
@@ -22,7 +22,7 @@ import numpy as np
 from handlegrasp.forceclosure import closing_candidates
 from handlegrasp.forceclosure.quality import balance
 
-from .generators import Candidate, Proposal
+from .generators import Candidate, Proposal, score
 from .sampling import sample_contacts, spread_seeds
 
 if TYPE_CHECKING:
@@ -38,8 +38,6 @@ class RandomSearch:
 
     def propose(self, problem: Problem, rng: np.random.Generator) -> Proposal:
         """The ``evaluate`` most balanced reached closing grasps of up to ``budget`` tries."""
-        from .synthesiser import score
-
         cfg, fingers, mu, edges = problem.config, problem.fingers, problem.mu, problem.edges
         c, scale, g_hat, reach = problem.center, problem.scale, problem.gravity, problem.reach
         spacing, tri, fn = problem.spacing, problem.triangles, problem.face_normals

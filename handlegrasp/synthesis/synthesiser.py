@@ -5,17 +5,9 @@ candidate generators of ``config.searches`` in turn (:mod:`.generators`: first t
 pinch search, :mod:`.pinch_search`; only when it certifies nothing the random n-th-finger
 search, :mod:`.random_search`) and returns the best candidate of the first that proposes any.
 
-The rule that scores a grasp (:func:`score`; documented, deterministic for a given ``rng``):
-
-* without gravity: the largest Ferrari-Canny L1 epsilon, its lower bound from the hull of
-  ``score_edges`` edges per pyramid (:func:`~handlegrasp.forceclosure.quality.sub_hull_reaches`;
-  moments about ``center``, divided by the part's radius about ``center``);
-* with ``gravity``: every force-closure grasp resists the weight *if squeezed hard enough*, so
-  what matters physically is how hard: the score is the largest weight (plus a shake of
-  ``shake`` g along each axis) held when no finger pushes with a normal force above one, the
-  weight acting at ``center`` (the object's centroid):
-  :func:`~handlegrasp.forceclosure.quality.finger_limited_reach` along the task wrenches
-  ``(-g_hat + shake u, 0)``, which does not depend on the length scale.
+Candidates are scored by :func:`.generators.score`: without gravity a lower bound of the
+Ferrari-Canny epsilon, with gravity the weight plus a shake held with a normal force of at most
+one per finger. The choice is deterministic for a given ``rng`` state.
 """
 
 from __future__ import annotations
@@ -28,22 +20,22 @@ import numpy as np
 
 from handlegrasp.errors import GraspError, InputError
 from handlegrasp.forceclosure.exact import hull_epsilon
-from handlegrasp.forceclosure.quality import (
-    finger_limited_reach,
-    sub_hull_reaches,
-    task_directions,
-)
 from handlegrasp.forceclosure.wrenches import edge_wrenches
 from handlegrasp.grasp import Grasp
 
 from .config import SynthesisConfig
-from .generators import best, generator
-from .problem import Problem, check_synthesis
+from .generators import CandidateGenerator, best
+from .pinch_search import PinchSearch
+from .problem import check_synthesis
+from .random_search import RandomSearch
 
 if TYPE_CHECKING:
     import trimesh
 
-__all__ = ["SynthesizedGrasp", "synthesize", "score"]
+__all__ = ["SynthesizedGrasp", "synthesize", "GENERATORS"]
+
+#: the candidate generator each ``SynthesisConfig.searches`` name stands for.
+GENERATORS: dict[str, type[CandidateGenerator]] = {"pinch": PinchSearch, "random": RandomSearch}
 
 
 @dataclass(frozen=True, eq=False)
@@ -59,7 +51,7 @@ class SynthesizedGrasp(Grasp):
     faces : (n,) int
         Mesh face of each contact.
     quality : float
-        The score the grasp was chosen by (:func:`score`).
+        The score the grasp was chosen by (:func:`.generators.score`).
     gravity : bool
         Whether ``quality`` is the gravity score.
     tries : int
@@ -88,20 +80,6 @@ class SynthesizedGrasp(Grasp):
         """Ferrari-Canny L1 epsilon with the full pyramids (one convex hull, on first use)."""
         return hull_epsilon(edge_wrenches(self.contacts, self.normals, self.mu, self.edges,
                                           self.center, self.scale))
-
-
-def score(points: np.ndarray, normals: np.ndarray, problem: Problem) -> float:
-    """The score :func:`synthesize` ranks ``(n, 3)`` contacts and unit normals by (module
-    docstring): the sub-hull epsilon bound, or with gravity the finger-limited task reach; 0
-    when even the sub-hull does not hold the origin."""
-    mu, edges, c, scale = problem.mu, problem.edges, problem.center, problem.scale
-    bound = sub_hull_reaches(points, normals, mu, edges, c, scale, problem.config.score_edges)
-    if bound is None:
-        return 0.0
-    if problem.gravity is None:
-        return float(bound[0])
-    return finger_limited_reach(points, normals, mu, edges, c, scale,
-                                task_directions(problem.gravity, problem.config.shake))
 
 
 def synthesize(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: float,
@@ -155,7 +133,7 @@ def synthesize(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: float,
                               edges=edges, fingertip_radius=fingertip_radius, config=config)
     why = ""
     for name in config.searches:
-        proposal = generator(name).propose(problem, rng)
+        proposal = GENERATORS[name]().propose(problem, rng)
         if proposal.candidates:
             top = best(proposal.candidates)
             return SynthesizedGrasp(top.contacts, top.normals, problem.face_ids[top.rows],
