@@ -9,7 +9,6 @@ comparable whatever a planner reports about itself.
 
 from __future__ import annotations
 
-import math
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
@@ -17,10 +16,11 @@ from typing import Any, ClassVar
 import numpy as np
 import trimesh
 
-from handlegrasp.errors import BenchError, HandleGraspError
+from handlegrasp.errors import BenchError
+from handlegrasp.grasp import Grasp
+from handlegrasp.synthesis.sampled import sample_sets, sample_surface
 
-__all__ = ["Budget", "PlannedGrasp", "Planner", "sample_surface", "sample_sets",
-           "first_hull_closure"]
+__all__ = ["Budget", "PlannedGrasp", "Planner", "sample_surface", "sample_sets"]
 
 
 @dataclass(frozen=True)
@@ -52,40 +52,38 @@ class Budget:
 
 @dataclass(frozen=True)
 class PlannedGrasp:
-    """A planner's answer.
+    """A planner's answer: a :class:`handlegrasp.grasp.Grasp` and what the planner reports.
 
     Attributes
     ----------
     contacts : (n, 3) float
         Contact points in the mesh's coordinates.
     normals : (n, 3) float
-        Outward unit normals at the contacts.
+        Outward normals at the contacts (any non-zero length given; unit once made).
     timings : dict[str, float]
         Seconds per stage, as the planner reports them.
     info : dict[str, Any]
         JSON-ready facts (sets drawn, epsilon, handle part...), recorded in the trial's line.
+    grasp : Grasp
+        The validated contacts and unit normals (``contacts`` and ``normals`` are its arrays).
+
+    Raises
+    ------
+    BenchError
+        Bad shapes, NaN or inf, zero normals (:func:`handlegrasp.grasp.check_contacts`).
     """
 
     contacts: np.ndarray
     normals: np.ndarray
     timings: dict[str, float] = field(default_factory=dict)
     info: dict[str, Any] = field(default_factory=dict)
+    grasp: Grasp = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        c = np.asarray(self.contacts, dtype=float)
-        n = np.asarray(self.normals, dtype=float)
-        if c.ndim != 2 or c.shape[1] != 3 or c.shape[0] < 1 or n.shape != c.shape:
-            raise BenchError(
-                f"a planned grasp needs contacts and normals of the same shape (n, 3), got "
-                f"{c.shape} and {n.shape}"
-            )
-        if not (np.isfinite(c).all() and np.isfinite(n).all()):
-            raise BenchError("a planned grasp has non-finite contacts or normals")
-        length = np.linalg.norm(n, axis=1, keepdims=True)
-        if np.any(length < 1e-12):
-            raise BenchError("a planned grasp has a zero normal")
-        object.__setattr__(self, "contacts", c)
-        object.__setattr__(self, "normals", n / length)
+        grasp = Grasp.normalised(self.contacts, self.normals, error=BenchError)
+        object.__setattr__(self, "grasp", grasp)
+        object.__setattr__(self, "contacts", grasp.contacts)
+        object.__setattr__(self, "normals", grasp.normals)
 
 
 class Planner(ABC):
@@ -142,67 +140,3 @@ class Planner(ABC):
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}(budget={self.budget})"
-
-
-def sample_surface(
-    mesh: trimesh.Trimesh, count: int, rng: np.random.Generator, faces: np.ndarray | None = None
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Area-weighted uniform samples on the surface of a mesh (or on some of its faces).
-
-    Parameters
-    ----------
-    mesh : trimesh.Trimesh
-    count : int
-    rng : numpy.random.Generator
-    faces : (m,) int or None
-        Sample only these faces (a part); None: the whole surface.
-
-    Returns
-    -------
-    points : (count, 3) float
-    normals : (count, 3) float
-        The outward face normal at each point.
-    faces : (count,) int
-        The face each point lies on.
-    """
-    pool = np.arange(len(mesh.faces)) if faces is None else np.asarray(faces, dtype=np.int64)
-    area = np.asarray(mesh.area_faces, dtype=float)[pool]
-    total = float(area.sum())
-    if not math.isfinite(total) or total <= 0:
-        raise BenchError("cannot sample a surface of zero area")
-    picked = pool[rng.choice(len(pool), size=count, p=area / total)]
-    u, v = rng.random(count), rng.random(count)
-    flip = u + v > 1.0
-    u[flip], v[flip] = 1.0 - u[flip], 1.0 - v[flip]
-    tri = np.asarray(mesh.triangles)[picked]
-    points = tri[:, 0] + u[:, None] * (tri[:, 1] - tri[:, 0]) + v[:, None] * (tri[:, 2] - tri[:, 0])
-    normals = np.asarray(mesh.face_normals)[picked]
-    return points, normals, picked
-
-
-def sample_sets(
-    mesh: trimesh.Trimesh, sets: int, fingers: int, rng: np.random.Generator,
-    faces: np.ndarray | None = None,
-) -> tuple[np.ndarray, np.ndarray]:
-    """``sets`` independent sets of ``fingers`` surface samples (on ``faces`` when given).
-
-    Returns (sets, fingers, 3) points and (sets, fingers, 3) outward normals.
-    """
-    points, normals, _ = sample_surface(mesh, sets * fingers, rng, faces)
-    return points.reshape(sets, fingers, 3), normals.reshape(sets, fingers, 3)
-
-
-def first_hull_closure(points: np.ndarray, normals: np.ndarray, mu: float,
-                       edges: int) -> tuple[int | None, int]:
-    """Index of the first of (sets, n, 3) contact sets that is force-closure by the exact
-    convex-hull (qhull) test, or None; and how many sets the solver could not decide."""
-    from handlegrasp import forceclosure as fc
-
-    solver_errors = 0
-    for k in range(len(points)):  # early exit: each test is one qhull call
-        try:
-            if fc.is_force_closure(points[k], normals[k], mu, edges=edges, method="hull"):
-                return k, solver_errors
-        except HandleGraspError:
-            solver_errors += 1
-    return None, solver_errors

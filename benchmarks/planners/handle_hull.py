@@ -9,8 +9,9 @@ import numpy as np
 import trimesh
 
 from handlegrasp.errors import GraspError
+from handlegrasp.synthesis.sampled import SampledSets
 
-from .base import PlannedGrasp, Planner, first_hull_closure, sample_sets
+from .base import PlannedGrasp, Planner
 
 __all__ = ["HandleHullPlanner"]
 
@@ -36,18 +37,19 @@ class HandleHullPlanner(Planner):
         order = [found.handle] + [int(i) for i in np.argsort(-scores)
                                   if int(i) != found.handle and int(i) in found.candidates]
         timings = dict(clock.timings)
+        search = SampledSets(self.budget.sets, "first-closure", self.budget.edges)
         for part in order:
             t0 = time.perf_counter()
-            points, normals = sample_sets(found.mesh, self.budget.sets, fingers, rng,
-                                          faces=found.part_faces[part])
+            points, normals = search.draw(found.mesh, fingers, rng, faces=found.part_faces[part])
             t1 = time.perf_counter()
-            k, solver_errors = first_hull_closure(points, normals, mu, self.budget.edges)
+            tested = search.rank(points, normals, mu)
             timings["sample"] = timings.get("sample", 0.0) + t1 - t0
             timings["hull_test"] = timings.get("hull_test", 0.0) + time.perf_counter() - t1
-            if k is not None:
-                return PlannedGrasp(points[k], normals[k], timings, {
+            if tested.candidates:
+                grasp = tested.candidates[0]
+                return PlannedGrasp(grasp.contacts, grasp.normals, timings, {
                     "handle": int(found.handle), "grasp_part": part, "parts": len(order),
-                    "sets_tried": k + 1, "solver_errors": solver_errors})
+                    "sets_tried": tested.tries, "solver_errors": tested.undecided})
         raise GraspError(f"handle-hull: no force-closure set among {self.budget.sets} random "
                          f"sets on each of {len(order)} candidate parts (mu={mu}, {fingers} "
                          "fingers)")

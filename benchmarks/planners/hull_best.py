@@ -7,9 +7,10 @@ import time
 import numpy as np
 import trimesh
 
-from handlegrasp.errors import GraspError, HandleGraspError
+from handlegrasp.errors import GraspError
+from handlegrasp.synthesis.sampled import SampledSets
 
-from .base import PlannedGrasp, Planner, sample_sets
+from .base import PlannedGrasp, Planner
 
 __all__ = ["HullBestPlanner"]
 
@@ -26,28 +27,20 @@ class HullBestPlanner(Planner):
     def plan(self, mesh: trimesh.Trimesh, *, fingers: int, mu: float, gravity: np.ndarray,
              rng: np.random.Generator, seed: int,
              fingertip_radius: float | None = None) -> PlannedGrasp:
-        from handlegrasp import forceclosure as fc
-
+        search = SampledSets(self.budget.sets, "best-epsilon", self.budget.edges)
         t0 = time.perf_counter()
-        points, normals = sample_sets(mesh, self.budget.sets, fingers, rng)
+        points, normals = search.draw(mesh, fingers, rng)
         t1 = time.perf_counter()
-        eps = np.zeros(self.budget.sets)
-        solver_errors = 0
-        for k in range(self.budget.sets):  # one qhull call per set
-            try:
-                eps[k] = fc.epsilon_quality(points[k], normals[k], mu, edges=self.budget.edges)
-            except HandleGraspError:
-                solver_errors += 1
+        found = search.rank(points, normals, mu)
         t2 = time.perf_counter()
-        best = int(np.argmax(eps))
-        if not eps[best] > 0.0:
+        if not found.candidates:
             raise GraspError(
                 f"hull-best: none of {self.budget.sets} random contact sets is force-closure "
                 f"(mu={mu}, {fingers} fingers)"
             )
+        best = found.candidates[0]
         return PlannedGrasp(
-            points[best], normals[best], {"sample": t1 - t0, "epsilon": t2 - t1},
-            {"sets_tried": self.budget.sets, "epsilon": float(eps[best]),
-             "force_closure_sets": int(np.count_nonzero(eps > 0)),
-             "solver_errors": solver_errors},
+            best.contacts, best.normals, {"sample": t1 - t0, "epsilon": t2 - t1},
+            {"sets_tried": found.tries, "epsilon": best.quality,
+             "force_closure_sets": found.closing, "solver_errors": found.undecided},
         )

@@ -8,8 +8,9 @@ import numpy as np
 import trimesh
 
 from handlegrasp.errors import GraspError
+from handlegrasp.synthesis.sampled import SampledSets
 
-from .base import PlannedGrasp, Planner, first_hull_closure, sample_sets
+from .base import PlannedGrasp, Planner
 
 __all__ = ["HullRandomPlanner"]
 
@@ -29,15 +30,18 @@ class HullRandomPlanner(Planner):
     def plan(self, mesh: trimesh.Trimesh, *, fingers: int, mu: float, gravity: np.ndarray,
              rng: np.random.Generator, seed: int,
              fingertip_radius: float | None = None) -> PlannedGrasp:
+        search = SampledSets(self.budget.sets, "first-closure", self.budget.edges)
         t0 = time.perf_counter()
-        points, normals = sample_sets(mesh, self.budget.sets, fingers, rng)
+        points, normals = search.draw(mesh, fingers, rng)
         t1 = time.perf_counter()
-        k, solver_errors = first_hull_closure(points, normals, mu, self.budget.edges)
+        found = search.rank(points, normals, mu)
         t2 = time.perf_counter()
-        if k is None:
+        if not found.candidates:
             raise GraspError(
                 f"hull-random: none of {self.budget.sets} random contact sets is force-closure "
-                f"(mu={mu}, {fingers} fingers; {solver_errors} undecided by qhull)"
+                f"(mu={mu}, {fingers} fingers; {found.undecided} undecided by qhull)"
             )
-        return PlannedGrasp(points[k], normals[k], {"sample": t1 - t0, "hull_test": t2 - t1},
-                            {"sets_tried": k + 1, "solver_errors": solver_errors})
+        grasp = found.candidates[0]
+        return PlannedGrasp(grasp.contacts, grasp.normals,
+                            {"sample": t1 - t0, "hull_test": t2 - t1},
+                            {"sets_tried": found.tries, "solver_errors": found.undecided})

@@ -7,7 +7,9 @@ import time
 import numpy as np
 import trimesh
 
-from .base import PlannedGrasp, Planner, sample_sets
+from handlegrasp.synthesis.sampled import SampledSets
+
+from .base import PlannedGrasp, Planner
 
 __all__ = ["RandomPlanner"]
 
@@ -22,7 +24,8 @@ class RandomPlanner(Planner):
     def plan(self, mesh: trimesh.Trimesh, *, fingers: int, mu: float, gravity: np.ndarray,
              rng: np.random.Generator, seed: int,
              fingertip_radius: float | None = None) -> PlannedGrasp:
+        search = SampledSets(1, "unchecked")
         t0 = time.perf_counter()
-        points, normals = sample_sets(mesh, 1, fingers, rng)
-        return PlannedGrasp(points[0], normals[0], {"sample": time.perf_counter() - t0},
+        grasp = search.rank(*search.draw(mesh, fingers, rng), mu).candidates[0]
+        return PlannedGrasp(grasp.contacts, grasp.normals, {"sample": time.perf_counter() - t0},
                             {"sets_tried": 1})

@@ -9,7 +9,8 @@ Built on :mod:`handlegrasp.forceclosure` (the maths on points and normals)::
 (``generators``: the pinch search of ``pinch_search`` over the geometry of ``pinch``, the
 random search of ``random_search``) propose certified grasps on it, and ``synthesiser`` ranks
 them. ``sampling`` and ``reach`` place contacts and test fingertip reach; every tuning number
-is a field of :class:`SynthesisConfig`.
+is a field of :class:`SynthesisConfig`. ``sampled`` is the classic sampling planners' search
+(random sets ranked by the hull test or epsilon) as a generator, for the benchmark's baselines.
 """
 
 from __future__ import annotations
@@ -20,9 +21,11 @@ from .pinch_search import PinchSearch
 from .problem import Problem, check_synthesis
 from .random_search import RandomSearch
 from .reach import ReachFilter
+from .sampled import RULES, SampledSets, sample_sets, sample_surface
 from .sampling import sample_contacts, spread_seeds
 from .synthesiser import GENERATORS, SynthesizedGrasp, synthesize
 
 __all__ = ["synthesize", "SynthesizedGrasp", "SynthesisConfig", "SEARCHES", "Problem",
            "check_synthesis", "Candidate", "CandidateGenerator", "Proposal", "PinchSearch",
-           "RandomSearch", "ReachFilter", "sample_contacts", "spread_seeds", "score", "GENERATORS"]
+           "RandomSearch", "ReachFilter", "sample_contacts", "spread_seeds", "score", "GENERATORS",
+           "SampledSets", "RULES", "sample_surface", "sample_sets"]

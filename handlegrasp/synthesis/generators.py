@@ -62,12 +62,15 @@ class Proposal:
         Closing contacts or sets found.
     why : str
         What was tried, when there are no candidates (the synthesiser's error message).
+    undecided : int
+        Sets the exact solver could not decide (counted as not closing).
     """
 
     candidates: tuple[Candidate, ...]
     tries: int = 0
     closing: int = 0
     why: str = ""
+    undecided: int = 0
 
 
 class CandidateGenerator(Protocol):
