@@ -26,6 +26,7 @@ from envs.hand import FingertipHand, HandSpec, clearances, finger_drive
 from envs.reach import fingertip_radius
 from handlegrasp.errors import TrialError
 from handlegrasp.fingertip import fallback_tries
+from handlegrasp.grasp import check_contacts
 
 __all__ = ["Scene", "build_scene", "load_object", "check_grasp", "up_rotation"]
 
@@ -66,27 +67,11 @@ def check_grasp(
     Raises
     ------
     TrialError
-        Wrong shapes, NaN/inf, zero normals, or a contact off the surface (the message says which).
+        Wrong shapes, NaN/inf, zero normals (:func:`handlegrasp.grasp.check_contacts`, the
+        validator of every grasp boundary), or a contact off the surface (the message says
+        which).
     """
-    try:
-        c = np.asarray(contacts, dtype=float)
-        n = np.asarray(normals, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise TrialError(f"contacts and normals must be numeric arrays: {exc}") from exc
-    if c.ndim != 2 or c.shape[1] != 3 or len(c) == 0:
-        raise TrialError(f"contacts must be an (n, 3) array with n >= 1, got shape {c.shape}")
-    if n.shape != c.shape:
-        raise TrialError(
-            f"normals must have the contacts' shape {c.shape}, got {n.shape} (one outward normal "
-            "per contact)"
-        )
-    if not (np.isfinite(c).all() and np.isfinite(n).all()):
-        bad = np.flatnonzero(~(np.isfinite(c).all(axis=1) & np.isfinite(n).all(axis=1)))
-        raise TrialError(f"contacts/normals contain NaN or inf at rows {bad.tolist()}")
-    length = np.linalg.norm(n, axis=1)
-    if (length < 1e-9).any():
-        raise TrialError(f"normals must be non-zero, rows {np.flatnonzero(length < 1e-9).tolist()}")
-    n = n / length[:, None]
+    c, n = check_contacts(contacts, normals, error=TrialError)
     if mesh is not None:
         from handlegrasp.geometry import closest_point
 

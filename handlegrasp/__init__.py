@@ -16,6 +16,8 @@ _EXPORTS: dict[str, str] = {
     "load_mesh": "handlegrasp.mesh",
     "plan_grasp": "handlegrasp.pipeline",
     "GraspPlan": "handlegrasp.plan",
+    "Grasp": "handlegrasp.grasp",
+    "SynthesisConfig": "handlegrasp.synthesis",
     "Part": "handlegrasp.plan",
     "ObjectFrame": "handlegrasp.frame",
     "segment": "handlegrasp.segmentation",

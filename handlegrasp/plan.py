@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from handlegrasp.errors import InputError
+from handlegrasp.grasp import Grasp
 
 __all__ = ["Part", "GraspPlan", "PLAN_SCHEMA", "UNITS"]
 
@@ -186,10 +187,9 @@ class GraspPlan:
     no_handle_reason: str | None = None
 
     def __post_init__(self) -> None:
-        contacts = _array(self.contacts, (None, 3), "contacts")
-        normals = _array(self.normals, (len(contacts), 3), "normals")
-        object.__setattr__(self, "contacts", contacts)
-        object.__setattr__(self, "normals", normals)
+        grasp = Grasp(self.contacts, self.normals)  # the one grasp validator; unit normals
+        object.__setattr__(self, "contacts", grasp.contacts)
+        object.__setattr__(self, "normals", grasp.normals)
         if not 0 <= self.handle < len(self.parts):
             raise InputError(f"handle {self.handle} is not an index into {len(self.parts)} parts")
         if self.grasp_part < 0:
