@@ -189,8 +189,8 @@ FLAT_PLATE = 0.99
 
 
 def test_flatness_ignores_the_far_side_of_a_thin_part_and_pinches_form_across_it() -> None:
+    from handlegrasp.synthesis.contacts import sample_contacts
     from handlegrasp.synthesis.pinch import flat_threshold, flatness, pinch_pairs
-    from handlegrasp.synthesis.sampling import sample_contacts
 
     FLAT_MIN = SynthesisConfig().flat_min
 

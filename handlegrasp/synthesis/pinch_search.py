@@ -23,6 +23,7 @@ from handlegrasp.forceclosure.quality import (
 )
 from handlegrasp.forceclosure.sufficient import is_force_closure_sufficient
 
+from .contacts import sample_contacts
 from .generators import Candidate, Proposal
 from .pinch import (
     balanced_sets,
@@ -34,7 +35,6 @@ from .pinch import (
     pinch_pairs,
     principal_axis,
 )
-from .sampling import sample_contacts
 
 if TYPE_CHECKING:
     from .problem import Problem
@@ -65,7 +65,7 @@ def pinch_candidates(problem: Problem, rng: np.random.Generator) -> tuple[Candid
     Sets within ``score_slack`` of the best score go first, widest along the long axis first
     (the moment arm against torques the task directions underestimate), then the rest by
     score; the first whose contacts a fingertip reaches on the exact surface
-    (:meth:`.reach.ReachFilter.exact`) and that the sufficient test certifies (at most
+    (:meth:`.contacts.ReachFilter.exact`) and that the sufficient test certifies (at most
     ``pinch_certify`` tried) wins.
 
     Returns

@@ -16,7 +16,7 @@ from handlegrasp.errors import InputError
 from handlegrasp.forceclosure.cones import check_edges, check_mu
 
 from .config import SynthesisConfig
-from .reach import ReachFilter
+from .contacts import ReachFilter
 
 if TYPE_CHECKING:
     import trimesh

@@ -2,12 +2,12 @@
 
 Each try samples ``pool`` contacts on the part (area-weighted, outward face normals), drops
 those a fingertip cannot reach, picks ``n - 1`` well-spread seeds (an antipodal pair, then
-farthest points: :func:`.sampling.spread_seeds`) and asks
+farthest points: :func:`.contacts.spread_seeds`) and asks
 :func:`handlegrasp.forceclosure.closing_candidates` which of the other samples close the grasp
 as the n-th finger: one batched call per try, every True carrying a Proposition 3 certificate.
 The closing grasps are ranked by a cheap balance proxy
 (:func:`handlegrasp.forceclosure.quality.balance`), the few best kept only when a fingertip
-reaches each of their contacts on the exact surface (:meth:`.reach.ReachFilter.exact`), and
+reaches each of their contacts on the exact surface (:meth:`.contacts.ReachFilter.exact`), and
 the best ``evaluate`` are proposed, scored by :func:`.generators.score`. With gravity, odd
 tries start their antipodal pair at a contact whose force pushes up (a finger under the part),
 so pinches across gravity are among the candidates.
@@ -22,8 +22,8 @@ import numpy as np
 from handlegrasp.forceclosure import closing_candidates
 from handlegrasp.forceclosure.quality import balance
 
+from .contacts import sample_contacts, spread_seeds
 from .generators import Candidate, Proposal, score
-from .sampling import sample_contacts, spread_seeds
 
 if TYPE_CHECKING:
     from .problem import Problem
