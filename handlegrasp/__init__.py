@@ -19,6 +19,8 @@ _EXPORTS: dict[str, str] = {
     "Analysis": "handlegrasp.analysis",
     "GraspPlan": "handlegrasp.plan",
     "PlanConfig": "handlegrasp.config",
+    "Grasp": "handlegrasp.grasp",
+    "SynthesisConfig": "handlegrasp.synthesis",
     "Part": "handlegrasp.plan",
     "ObjectFrame": "handlegrasp.frame",
     "segment": "handlegrasp.segmentation",
