@@ -15,7 +15,8 @@ from abc import ABC, abstractmethod
 from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 
-from handlegrasp.errors import BenchError, MissingExtraError, choices
+from benchmarks.errors import BenchError
+from handlegrasp.errors import MissingExtraError, choices
 
 __all__ = ["Executor", "SerialExecutor", "LocalExecutor", "RayExecutor", "WorkerCrash",
            "make_executor", "EXECUTORS"]

@@ -17,7 +17,7 @@ import os
 from pathlib import Path
 from typing import Any
 
-from handlegrasp.errors import BenchError
+from benchmarks.errors import BenchError
 
 __all__ = ["GATES_FILE", "METRICS", "load_gates", "check_gates", "fallback_corpora"]
 

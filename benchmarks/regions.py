@@ -12,8 +12,8 @@ from pathlib import Path
 
 import numpy as np
 
+from benchmarks.errors import BenchError
 from benchmarks.gates import _toml
-from handlegrasp.errors import BenchError
 
 __all__ = ["REGIONS_FILE", "Condition", "Region", "load_regions"]
 

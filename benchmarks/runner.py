@@ -28,7 +28,7 @@ from fnmatch import fnmatch
 from pathlib import Path
 from typing import Any
 
-from handlegrasp.errors import BenchError
+from benchmarks.errors import BenchError
 
 from .corpora import BenchObject, get_corpus
 from .executors import WorkerCrash, make_executor

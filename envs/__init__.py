@@ -24,10 +24,12 @@ if TYPE_CHECKING:  # pragma: no cover
     from envs.config import Phases, TrialConfig
     from envs.decompose import Decomposition, DecompositionFallbackWarning, cache_dir
     from envs.env import GraspEnv
+    from envs.errors import TrialError
     from envs.reach import fingertip_radius, reachable
     from envs.replay import open_replay, snapshot
     from envs.scene import Scene, build_scene, check_grasp
     from envs.trial import REASONS, ScriptedPolicy, TrialResult, run_trial
+    from handlegrasp.decomposition import DecompositionError
     from handlegrasp.geometry import closest_point, signed_distance, surface_normals, winding_number
 
 _WHERE = {
@@ -43,6 +45,8 @@ _WHERE = {
     "build_scene": "envs.scene",
     "check_grasp": "envs.scene",
     "Decomposition": "envs.decompose",
+    "DecompositionError": "handlegrasp.decomposition",
+    "TrialError": "envs.errors",
     "cache_dir": "envs.decompose",
     "open_replay": "envs.replay",
     "snapshot": "envs.replay",
@@ -67,6 +71,8 @@ __all__ = [
     "build_scene",
     "check_grasp",
     "Decomposition",
+    "DecompositionError",
+    "TrialError",
     "cache_dir",
     "open_replay",
     "snapshot",
@@ -79,8 +85,8 @@ __all__ = [
 ]
 
 
-_SUBMODULES = ("config", "decompose", "env", "examples", "hand", "reach", "replay", "scene",
-               "trial")
+_SUBMODULES = ("config", "decompose", "env", "errors", "examples", "hand", "reach", "replay",
+               "scene", "trial")
 
 
 def __getattr__(name: str) -> Any:

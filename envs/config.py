@@ -20,7 +20,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
-from handlegrasp.errors import TrialError
+from envs.errors import TrialError
 from handlegrasp.fingertip import RADIUS_FRACTION, RADIUS_RANGE
 
 __all__ = ["TrialConfig", "Phases", "GRAVITY"]

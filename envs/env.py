@@ -41,8 +41,9 @@ from dm_env import specs
 
 from envs.config import GRAVITY, TrialConfig
 from envs.decompose import Decomposition, DecompositionFallbackWarning, fallback_message
+from envs.errors import TrialError
 from envs.scene import Scene, build_scene, check_grasp, load_object
-from handlegrasp.errors import DecompositionError, TrialError
+from handlegrasp.decomposition import DecompositionError
 
 __all__ = ["GraspEnv", "UNSTABLE_WARNINGS", "HAND_REACH"]
 

@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from handlegrasp.errors import TrialError
+from envs.errors import TrialError
 
 if TYPE_CHECKING:
     from envs.config import TrialConfig

@@ -22,9 +22,9 @@ import trimesh
 
 from envs.config import TrialConfig
 from envs.decompose import Decomposition, decompose
+from envs.errors import TrialError
 from envs.hand import FingertipHand, HandSpec, clearances, finger_drive
 from envs.reach import fingertip_radius
-from handlegrasp.errors import TrialError
 from handlegrasp.fingertip import fallback_tries
 
 __all__ = ["Scene", "build_scene", "load_object", "check_grasp", "up_rotation"]

@@ -18,8 +18,8 @@ import numpy as np
 
 from envs.config import TrialConfig
 from envs.env import GraspEnv
+from envs.errors import TrialError
 from envs.scene import check_grasp
-from handlegrasp.errors import TrialError
 
 __all__ = ["run_trial", "TrialResult", "ScriptedPolicy", "REASONS"]
 

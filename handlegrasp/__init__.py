@@ -28,9 +28,7 @@ _EXPORTS: dict[str, str] = {
     "GraspError": "handlegrasp.errors",
     "PlanError": "handlegrasp.errors",
     "WeightsError": "handlegrasp.errors",
-    "TrialError": "handlegrasp.errors",
-    "DecompositionError": "handlegrasp.errors",
-    "BenchError": "handlegrasp.errors",
+    "DecompositionError": "handlegrasp.decomposition",
     "MissingExtraError": "handlegrasp.errors",
 }
 

@@ -1,7 +1,10 @@
 """The handlegrasp error family.
 
 Every error the library raises on purpose derives from :class:`HandleGraspError`, so a caller
-can catch the whole family with one ``except``. Errors about bad *input* also derive from
+can catch the whole family with one ``except``. A stage with a home of its own keeps its error
+there: ``DecompositionError`` in :mod:`handlegrasp.decomposition`, ``TrialError`` in
+``envs.errors``, ``BenchError`` in ``benchmarks.errors``, all of them ``HandleGraspError``
+subclasses. Errors about bad *input* also derive from
 ``ValueError`` so that generic code that expects ``ValueError`` for bad arguments keeps working.
 Messages say what is wrong and, where it helps, what would have been valid.
 
@@ -23,9 +26,6 @@ __all__ = [
     "GraspError",
     "PlanError",
     "WeightsError",
-    "TrialError",
-    "DecompositionError",
-    "BenchError",
     "MissingExtraError",
     "HandleGraspWarning",
 ]
@@ -61,18 +61,6 @@ class PlanError(HandleGraspError):
 
 class WeightsError(HandleGraspError):
     """The handle network's weights are missing or do not match the network."""
-
-
-class TrialError(InputError):
-    """A physics trial was given contacts or a configuration it cannot run."""
-
-
-class DecompositionError(HandleGraspError):
-    """The convex decomposition of a mesh failed and no fallback was allowed."""
-
-
-class BenchError(InputError):
-    """A benchmark run was asked for an unknown corpus, planner or bad option."""
 
 
 class MissingExtraError(HandleGraspError, ImportError):

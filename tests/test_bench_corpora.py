@@ -18,7 +18,7 @@ from benchmarks.corpora import (
     read_cla,
     realistic_size,
 )
-from handlegrasp.errors import BenchError
+from benchmarks.errors import BenchError
 
 SIZE_TOL = 1e-9  # relative: scaling is exact up to rounding
 UNITS = 37.0  # a Princeton model's arbitrary units: 37 "units" long before scaling

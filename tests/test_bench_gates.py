@@ -8,9 +8,9 @@ from pathlib import Path
 import pytest
 
 from benchmarks.corpora import get_corpus
+from benchmarks.errors import BenchError
 from benchmarks.gates import GATES_FILE, check_gates, load_gates
 from benchmarks.runner import BenchConfig, run_bench
-from handlegrasp.errors import BenchError
 
 GATED = {"handle", "hull-random"}  # the issue: the CI bench gates ours and the hull baseline
 

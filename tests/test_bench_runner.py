@@ -11,10 +11,10 @@ from pathlib import Path
 
 import pytest
 
+from benchmarks.errors import BenchError
 from benchmarks.report import list_replays
 from benchmarks.runner import TRIALS_FILE, BenchConfig, read_records, run_bench
 from handlegrasp.cli import main
-from handlegrasp.errors import BenchError
 
 OBJECTS = 2  # synthetic objects per run: enough for two categories, cheap (CoACD is cached)
 TRIALS = 1

@@ -16,7 +16,7 @@ from scipy.spatial import ConvexHull
 
 import envs
 from envs.decompose import decompose, tool_versions
-from handlegrasp.errors import DecompositionError
+from handlegrasp.decomposition import DecompositionError
 
 pytestmark = pytest.mark.slow
 
@@ -109,13 +109,13 @@ def test_a_fallback_is_never_cached(tmp_path, monkeypatch) -> None:
     assert again is not dec and again.fallback and again.attempts == 1 and not again.cached
 
 
-def test_the_cache_key_changes_with_the_tools_versions(monkeypatch) -> None:
-    from envs import decompose as module
+def test_the_cache_key_changes_with_the_tools_versions() -> None:
+    from handlegrasp.decomposition import TOOLS, cache_key
 
     box = trimesh.creation.box()
     params = envs.TrialConfig().decomposition_params()
-    before = module._key(box.vertices, box.faces, params)
+    before = cache_key(box.vertices, box.faces, params)
     versions = tool_versions()
-    assert set(versions) == set(module.TOOLS) and "missing" not in versions.values()
-    monkeypatch.setattr(module, "tool_versions", lambda: {**versions, "manifold3d": "3.5.4"})
-    assert module._key(box.vertices, box.faces, params) != before
+    assert set(versions) == set(TOOLS) and "missing" not in versions.values()
+    other = {**versions, "manifold3d": "3.5.4"}
+    assert cache_key(box.vertices, box.faces, params, versions=other) != before

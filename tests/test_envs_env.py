@@ -12,7 +12,7 @@ from dm_env import test_utils
 
 import envs
 from envs import examples
-from handlegrasp.errors import TrialError
+from envs.errors import TrialError
 
 # Steps of a short episode: enough to close the fingers and switch gravity on.
 SHORT_STEPS = 80

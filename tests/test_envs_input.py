@@ -10,7 +10,9 @@ import pytest
 import envs
 from envs import examples
 from envs.decompose import decompose, simplify
-from handlegrasp.errors import DecompositionError, InputError, TrialError
+from envs.errors import TrialError
+from handlegrasp.decomposition import DecompositionError
+from handlegrasp.errors import InputError
 
 # Contacts farther than this from the surface are refused (issue 7: "more than 1 cm off").
 SURFACE_TOLERANCE = 0.01  # m
@@ -220,7 +222,7 @@ def _winding(vertices: np.ndarray, faces: np.ndarray, point: np.ndarray) -> floa
 def test_an_open_mesh_is_remeshed_watertight_with_its_handle_loop_open() -> None:
     # CoACD remeshes a mesh that is not watertight into ~100k faces and then takes minutes (the
     # YCB mug timed out and fell back to one hull): the harness closes it itself, faithfully.
-    from envs._coacd_worker import prepare
+    from handlegrasp.decomposition.prepare import prepare
 
     mug = examples.mug()
     open_mug = _punctured(mug)
@@ -262,6 +264,7 @@ def test_an_open_mesh_decomposes_without_coacd_remeshing_and_says_how(tmp_path) 
 
 
 def decompose_key(mesh, config) -> str:
-    from envs.decompose import _key
+    from handlegrasp.decomposition import cache_key
 
-    return _key(np.asarray(mesh.vertices), np.asarray(mesh.faces), config.decomposition_params())
+    return cache_key(np.asarray(mesh.vertices), np.asarray(mesh.faces),
+                     config.decomposition_params())

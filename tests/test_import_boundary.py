@@ -68,5 +68,5 @@ def test_the_graph_tool_sees_known_edges() -> None:
     # guards the test above against a tool that finds nothing
     graph = _graph_tool().graph(depth=1)
     assert "envs.scene" in graph[("envs", "mujoco")]
-    assert "benchmarks.runner" in graph[("benchmarks", "handlegrasp")]
+    assert "benchmarks.harness" in graph[("benchmarks", "handlegrasp")]
     assert graph[("handlegrasp", "envs")] == {"handlegrasp.cli": True}

@@ -54,3 +54,20 @@ def test_envs_public_names_resolve() -> None:
 
     missing = [name for name in envs.__all__ if not hasattr(envs, name)]
     assert not missing
+
+
+def test_errors_that_live_with_their_owners_are_in_the_family() -> None:
+    # the CLI's handler catches HandleGraspError: the harness's and the bench's errors, and the
+    # decomposition's, must stay in the family (bad input also a ValueError)
+    import envs
+    import handlegrasp
+    from benchmarks.errors import BenchError
+    from envs.errors import TrialError
+    from handlegrasp.decomposition import DecompositionError
+    from handlegrasp.errors import HandleGraspError, InputError
+
+    for cls in (TrialError, BenchError):
+        assert issubclass(cls, InputError) and issubclass(cls, ValueError), cls
+    assert issubclass(DecompositionError, HandleGraspError)
+    assert envs.TrialError is TrialError and envs.DecompositionError is DecompositionError
+    assert handlegrasp.DecompositionError is DecompositionError

@@ -16,8 +16,9 @@ import pytest
 import trimesh
 
 from benchmarks.corpora import CORPORA, BenchObject, Corpus, get_corpus
+from benchmarks.errors import BenchError
 from benchmarks.planners import PLANNERS, Budget, PlannedGrasp, Planner, get_planner
-from handlegrasp.errors import BenchError, HandleGraspError, InputError
+from handlegrasp.errors import HandleGraspError, InputError
 from handlegrasp.geometry import closest_point
 from handlegrasp.segmentation import SEGMENTERS, Segmenter, segment, segmenter
 from handlegrasp.segmentation.api import _load_builtin

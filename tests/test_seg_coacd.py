@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 import trimesh
 
-from handlegrasp.errors import DecompositionError, InputError
+from handlegrasp.decomposition import DecompositionError
+from handlegrasp.errors import InputError
 from handlegrasp.segmentation import handle_iou, segment
 from handlegrasp.segmentation.coacd_parts import assign_to_hulls, cluster_simplify, simplify
 from handlegrasp.synth import make_object

@@ -9,7 +9,8 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from handlegrasp.errors import BenchError, choices
+from benchmarks.errors import BenchError
+from handlegrasp.errors import choices
 
 from .base import (
     CATEGORY_SIZES,

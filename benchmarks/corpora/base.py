@@ -15,7 +15,7 @@ from typing import Any, ClassVar
 import numpy as np
 import trimesh
 
-from handlegrasp.errors import BenchError
+from benchmarks.errors import BenchError
 
 __all__ = ["BenchObject", "Corpus", "DEFAULT_SIZE", "CATEGORY_SIZES", "MAX_FACES",
            "realistic_size", "rescale", "simplify"]

@@ -13,7 +13,7 @@ import os
 import re
 from pathlib import Path
 
-from handlegrasp.errors import BenchError
+from benchmarks.errors import BenchError
 
 from .base import MAX_FACES, BenchObject, Corpus, realistic_size, rescale, simplify
 

@@ -6,7 +6,8 @@ A new planner is one class (a :class:`Planner` subclass with a ``name``) and one
 
 from __future__ import annotations
 
-from handlegrasp.errors import BenchError, choices
+from benchmarks.errors import BenchError
+from handlegrasp.errors import choices
 
 from .base import Budget, PlannedGrasp, Planner, sample_sets, sample_surface
 from .handle import HandlePlanner

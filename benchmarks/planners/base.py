@@ -17,7 +17,8 @@ from typing import Any, ClassVar
 import numpy as np
 import trimesh
 
-from handlegrasp.errors import BenchError, HandleGraspError
+from benchmarks.errors import BenchError
+from handlegrasp.errors import HandleGraspError
 
 __all__ = ["Budget", "PlannedGrasp", "Planner", "sample_surface", "sample_sets",
            "first_hull_closure"]

@@ -5,92 +5,31 @@ becomes a few pieces, the body one or more. Each input face takes the piece whos
 deepest inside; neighbouring pieces are then merged on the same cut-cost and size criteria as
 the watershed (:mod:`handlegrasp.segmentation.merge`), or down to ``max_parts``.
 
-CoACD can abort the whole process with a C++ assertion on some meshes and its time grows
-steeply with face count, so it runs in a child process (``python -m
-handlegrasp.segmentation._coacd_child``) with a time limit, on a copy simplified to about
-``max_faces`` faces (by manifold3d for a closed manifold, else by vertex clustering).
+CoACD runs through :mod:`handlegrasp.decomposition` (a child process with a time limit), on a
+copy simplified to about ``max_faces`` faces by :func:`handlegrasp.decomposition.simplify`
+(manifold3d for a closed manifold, else vertex clustering).
 """
 
 from __future__ import annotations
 
-import importlib.util
-import subprocess
-import sys
-import tempfile
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
 
-from handlegrasp.errors import DecompositionError, InputError, MissingExtraError
-from handlegrasp.manifold import mesh_solid
+from handlegrasp.decomposition import (
+    ChildFailed,
+    ChildTimeout,
+    DecompositionError,
+    cluster_simplify,
+    run_child,
+    simplify,
+)
+from handlegrasp.errors import InputError
 from handlegrasp.segmentation.adjacency import MeshGraph
 from handlegrasp.segmentation.api import MergingSegmenter, register
 
 __all__ = ["CoacdSegmenter", "simplify", "cluster_simplify", "run_coacd", "assign_to_hulls"]
-
-
-def simplify(
-    vertices: NDArray[np.float64], faces: NDArray[np.int64], max_faces: int
-) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
-    """A copy with about ``max_faces`` faces (at most twice) that stays watertight where it was.
-
-    A closed manifold is simplified by manifold3d with a growing tolerance (the result stays a
-    closed manifold, which CoACD takes without its slow remeshing step); anything else, or a
-    mesh manifold3d cannot bring down far enough, by :func:`cluster_simplify`.
-    Returns ``(vertices (n', 3), faces (m', 3))``; the input itself when already small enough.
-    """
-    if len(faces) <= max_faces:
-        return vertices, faces
-    solid, _ = mesh_solid(vertices, faces)
-    if solid is not None:
-        # One large tolerance is not the way down (manifold3d then refuses many collapses and
-        # keeps more triangles); repeated passes at a moderate, slowly growing one are.
-        tolerance = 0.003 * float(np.linalg.norm(np.ptp(vertices, axis=0)))
-        for _ in range(12):
-            before = solid.num_tri()
-            solid = solid.simplify(tolerance)
-            if solid.num_tri() <= max_faces:
-                break
-            if solid.num_tri() > 0.98 * before:
-                tolerance *= 1.3
-        if 4 <= solid.num_tri() <= 2 * max_faces:
-            small = solid.to_mesh()
-            v = np.asarray(small.vert_properties[:, :3], dtype=np.float64)
-            return v, np.asarray(small.tri_verts, dtype=np.int64)
-    return cluster_simplify(vertices, faces, max_faces)
-
-
-def cluster_simplify(
-    vertices: NDArray[np.float64], faces: NDArray[np.int64], max_faces: int
-) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
-    """Vertex-clustering simplification to roughly ``max_faces`` faces.
-
-    Vertices in one cell of a uniform grid become their mean; faces that collapse are dropped.
-    Returns ``(vertices (n', 3), faces (m', 3))``; the input itself when already small enough.
-    """
-    if len(faces) <= max_faces:
-        return vertices, faces
-    tri = vertices[faces]
-    area = 0.5 * np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1)
-    cell = float(np.sqrt(2.5 * area.sum() / max_faces))
-    out_v, out_f = vertices, faces
-    for _ in range(6):
-        key = np.floor((vertices - vertices.min(axis=0)) / cell).astype(np.int64)
-        _, inv = np.unique(key, axis=0, return_inverse=True)
-        inv = inv.ravel()
-        cnt = np.bincount(inv)
-        v = np.stack([np.bincount(inv, weights=vertices[:, d]) for d in range(3)], axis=1)
-        v /= cnt[:, None]
-        f = inv[faces]
-        ok = (f[:, 0] != f[:, 1]) & (f[:, 1] != f[:, 2]) & (f[:, 2] != f[:, 0])
-        f = np.unique(f[ok], axis=0)
-        out_v, out_f = v, f
-        if len(f) <= max_faces:
-            break
-        cell *= 1.3
-    return out_v, out_f
 
 
 def run_coacd(
@@ -128,40 +67,27 @@ def run_coacd(
     MissingExtraError
         coacd is not installed.
     """
-    if importlib.util.find_spec("coacd") is None:
-        raise MissingExtraError("method='coacd' needs the coacd package: pip install coacd")
-    with tempfile.TemporaryDirectory(prefix="handlegrasp-coacd-") as tmp:
-        src, dst = Path(tmp) / "in.npz", Path(tmp) / "out.npz"
-        np.savez(
-            src,
-            vertices=np.asarray(vertices, dtype=np.float64),
-            faces=np.asarray(faces, dtype=np.int32),
-            threshold=threshold,
-            max_hulls=max_hulls,
-            mcts_iterations=mcts_iterations,
-            resolution=resolution,
-        )
-        cmd = [sys.executable, "-m", "handlegrasp.segmentation._coacd_child", str(src), str(dst)]
-        for attempt in range(retries + 1):
-            try:
-                done = subprocess.run(
-                    [*cmd, str(seed + attempt)], capture_output=True, text=True, timeout=timeout
-                )
-            except subprocess.TimeoutExpired:
-                raise DecompositionError(
-                    f"CoACD took longer than {timeout:g} s on {len(faces)} faces; "
-                    "allow more time (timeout=...) or simplify further (max_faces=...)"
-                ) from None
-            if done.returncode == 0 and dst.exists():
-                break
-        else:
-            tail = (done.stderr or "").strip().splitlines()[-1:] or ["no message"]
+    options = {"threshold": threshold, "max_convex_hull": max_hulls,
+               "mcts_iterations": mcts_iterations, "resolution": resolution}
+    for attempt in range(retries + 1):
+        try:
+            hulls, _ = run_child(vertices, faces, {**options, "seed": seed + attempt},
+                                 timeout=timeout)
+        except ChildTimeout:
             raise DecompositionError(
-                f"CoACD's process failed {retries + 1} time(s) (last exit code "
-                f"{done.returncode}) on {len(faces)} faces: {tail[0]}"
-            )
-        with np.load(dst) as out:
-            hulls = [(out[f"v{i}"], out[f"f{i}"]) for i in range(len(out.files) // 2)]
+                f"CoACD took longer than {timeout:g} s on {len(faces)} faces; "
+                "allow more time (timeout=...) or simplify further (max_faces=...)"
+            ) from None
+        except ChildFailed as exc:
+            failed = exc
+            continue
+        break
+    else:
+        tail = failed.stderr.strip().splitlines()[-1:] or ["no message"]
+        raise DecompositionError(
+            f"CoACD's process failed {retries + 1} time(s) (last exit code "
+            f"{failed.returncode}) on {len(faces)} faces: {tail[0]}"
+        )
     if not hulls:
         raise DecompositionError("CoACD returned no convex parts")
     return hulls

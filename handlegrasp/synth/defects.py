@@ -2,9 +2,10 @@
 
 - ``"single-surface"``: the body modelled as one surface with no thickness (outer wall and
   base; no inner wall, no rim), so the mesh is open (not watertight), as many CAD cups are.
-- ``"low-poly"``: about :data:`LOW_FACES` faces by vertex clustering on a grid (the route of
-  the bench's ``simplify``, ``envs.decompose.simplify``, which the library cannot import), as
-  a decimated scan or a coarse export; thin walls may collapse into one sheet, as they do there.
+- ``"low-poly"``: about :data:`LOW_FACES` faces by vertex clustering on a grid
+  (:func:`handlegrasp.decomposition.simplify.cluster_vertices`, the route of the bench's
+  ``envs.decompose.simplify``), as a decimated scan or a coarse export; thin walls may collapse
+  into one sheet, as they do there.
 - ``"noisy"``: Gaussian vertex noise of :data:`NOISE` of the bounding diagonal (a scan).
 
 Each keeps, for every face left, the index of the input solid it lies on.
@@ -64,7 +65,7 @@ def cluster(mesh: trimesh.Trimesh, max_faces: int = LOW_FACES
     kept : (m,) int
         For each face of the result, the face of ``mesh`` it came from.
     """
-    from handlegrasp.clustering import cluster_vertices
+    from handlegrasp.decomposition.simplify import cluster_vertices
 
     if len(mesh.faces) <= max_faces:
         return mesh.copy(), np.arange(len(mesh.faces))

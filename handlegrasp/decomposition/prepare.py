@@ -1,35 +1,35 @@
-"""Prepare a mesh and run CoACD on it, in a child process (``python _coacd_worker.py IN OUT``).
+"""The mesh CoACD gets from the harness: small and, where it can be made so, watertight.
 
-Run by file path, not as ``envs._coacd_worker``, so the child imports only numpy, coacd and (for
-the preparation) manifold3d, trimesh, scipy and the library's small ``handlegrasp.manifold``
-(never the harness, MuJoCo or torch): CoACD can abort the whole
-process with a C++ assertion, and the parent (envs.decompose) survives that, reads the exit
-status, and retries or falls back. The preparation runs here too, so the parent's time limit
-covers it.
-
-Preparation (what CoACD's time depends on). CoACD on a mesh that is not a closed manifold first
-remeshes it itself (``preprocess_mode="auto"``) into ~100k triangles, after which its search takes
-minutes (CHANGELOG.md). So the mesh is brought to about ``max_faces`` faces *and kept
+CoACD on a mesh that is not a closed manifold first remeshes it itself
+(``preprocess_mode="auto"``) into ~100k triangles, after which its search takes minutes
+(CHANGELOG.md). So :func:`prepare` brings the mesh to about ``max_faces`` faces *and keeps it
 watertight*, and CoACD runs with ``preprocess_mode="off"``:
 
 - ``"manifold3d"``: a closed manifold is simplified by manifold3d (it stays one);
 - ``"voxel_remesh"``: anything else is voxelised (``voxels`` cells along its longest extent),
-  its enclosed cavities filled, the occupancy blurred a little and its 0.5 level set meshed by
+  its enclosed cavities filled, the occupancy blurred a little and its ``LEVEL`` set meshed by
   manifold3d (a closed manifold, faithful to a cell: holes wider than a cell, like a handle's
   loop, stay open), then simplified as above;
 - ``"cluster"``: when both fail, vertex clustering, and CoACD's own remeshing (``"auto"``).
+
+It runs in the decomposition's child process (:mod:`handlegrasp.decomposition._child`), so the
+parent's time limit covers it; manifold3d, trimesh and scipy are imported when it is called.
 """
 
 from __future__ import annotations
 
-import json
-import sys
 import time
 from typing import Any
 
-from handlegrasp.manifold import build_solid, mesh_solid
+import numpy as np
+
+from handlegrasp.decomposition.simplify import cluster_vertices, shrink
+
+__all__ = ["prepare", "CLUSTER_ROUNDS"]
 
 CLUSTER_ROUNDS = 8  # grid growths tried before the clustered mesh is taken as it is
+SHRINK_PASSES = 24  # manifold3d passes at most
+SHRINK_STALL = 0.9  # a pass that keeps more than this share of the triangles grows the tolerance
 
 BLUR_SIGMA = 0.5  # cells; smooths the voxel staircase, keeps a one-cell-thick shell (peak ~0.8)
 # Occupancy level meshed: 0.5 puts the surface half a cell outside the cells the surface touches
@@ -38,26 +38,14 @@ LEVEL = 0.6
 PAD = 2  # empty cells around the occupancy grid, so the level set closes
 
 
-def _shrink(solid: Any, max_faces: int, diagonal: float) -> Any:
-    """manifold3d simplification in passes of a growing tolerance, down to ``max_faces``."""
-    tolerance = 0.003 * diagonal
-    for _ in range(24):
-        before = solid.num_tri()
-        if before <= max_faces:
-            break
-        solid = solid.simplify(tolerance)
-        if solid.num_tri() > 0.9 * before:
-            tolerance *= 1.3
-    return solid
-
-
 def _voxel_remesh(vertices: Any, faces: Any, voxels: int) -> tuple[Any, str, float]:
     """A closed manifold around the mesh's solid: (manifold3d.Manifold or None, why not, cell
     size)."""
     import manifold3d
-    import numpy as np
     import trimesh
     from scipy.ndimage import gaussian_filter
+
+    from handlegrasp.manifold import build_solid
 
     mesh = trimesh.Trimesh(vertices, faces, process=True)
     pitch = float(np.max(mesh.extents)) / voxels
@@ -69,7 +57,7 @@ def _voxel_remesh(vertices: Any, faces: Any, voxels: int) -> tuple[Any, str, flo
     nx, ny, nz = occ.shape
     inv = 1.0 / pitch
 
-    def level(x: float, y: float, z: float) -> float:  # trilinear occupancy - 0.5
+    def level(x: float, y: float, z: float) -> float:  # trilinear occupancy - LEVEL
         fx, fy, fz = (x - ox) * inv, (y - oy) * inv, (z - oz) * inv
         i, j, k = int(fx), int(fy), int(fz)
         if min(fx, fy, fz) < 0 or i >= nx - 1 or j >= ny - 1 or k >= nz - 1:
@@ -88,9 +76,28 @@ def _voxel_remesh(vertices: Any, faces: Any, voxels: int) -> tuple[Any, str, flo
     return solid, why, pitch
 
 
-def prepare(vertices: Any, faces: Any, max_faces: int, voxels: int) -> tuple[Any, Any, dict]:
-    """The mesh CoACD gets: ``(vertices (n', 3), faces (m', 3), info)``, see the module doc."""
-    import numpy as np
+def prepare(vertices: Any, faces: Any, max_faces: int,
+            voxels: int) -> tuple[np.ndarray, np.ndarray, dict[str, Any]]:
+    """The mesh CoACD gets, see the module docstring.
+
+    Parameters
+    ----------
+    vertices : (n, 3) float
+    faces : (m, 3) int
+    max_faces : int
+        About this many faces (at most twice) on the manifold routes.
+    voxels : int
+        Cells along the longest extent when the mesh is voxel-remeshed.
+
+    Returns
+    -------
+    vertices : (n', 3) float
+    faces : (m', 3) int
+    info : dict
+        ``method``, ``faces_in``, ``faces``, ``watertight``, ``preprocess_mode`` (CoACD's),
+        ``seconds``; ``not_manifold``, ``voxel_size``, ``remesh_error`` where they apply.
+    """
+    from handlegrasp.manifold import mesh_solid
 
     start = time.perf_counter()
     info: dict[str, Any] = {"faces_in": int(len(faces))}
@@ -107,7 +114,7 @@ def prepare(vertices: Any, faces: Any, max_faces: int, voxels: int) -> tuple[Any
         except (ValueError, IndexError, MemoryError) as exc:
             solid, info["remesh_error"] = None, f"{type(exc).__name__}: {exc}"
     if solid is not None:
-        solid = _shrink(solid, max_faces, diagonal)
+        solid = shrink(solid, max_faces, diagonal, passes=SHRINK_PASSES, stall=SHRINK_STALL)
     if solid is not None and 4 <= solid.num_tri() <= 2 * max_faces:
         small = solid.to_mesh()
         v = np.asarray(small.vert_properties[:, :3], dtype=np.float64)
@@ -115,50 +122,8 @@ def prepare(vertices: Any, faces: Any, max_faces: int, voxels: int) -> tuple[Any
         info.update(watertight=True, preprocess_mode="off")
     else:
         method = "cluster"
-        v, f = _cluster(np.asarray(vertices, np.float64), np.asarray(faces, np.int64), max_faces)
+        v, f, _ = cluster_vertices(np.asarray(vertices, np.float64), np.asarray(faces, np.int64),
+                                   max_faces, rounds=CLUSTER_ROUNDS)
         info.update(watertight=False, preprocess_mode="auto")
     info.update(method=method, faces=int(len(f)), seconds=round(time.perf_counter() - start, 3))
     return v, f, info
-
-
-def _cluster(vertices: Any, faces: Any, max_faces: int) -> tuple[Any, Any]:
-    """Vertex clustering on a grid to about ``max_faces`` faces (not watertight in general)."""
-    from handlegrasp.clustering import cluster_vertices
-
-    v, f, _ = cluster_vertices(vertices, faces, max_faces, rounds=CLUSTER_ROUNDS)
-    return v, f
-
-
-def main(argv: list[str]) -> int:
-    import coacd
-    import numpy as np
-
-    src, dst = argv[1], argv[2]
-    with np.load(src) as data:
-        vertices = np.ascontiguousarray(data["vertices"], dtype=np.float64)
-        faces = np.ascontiguousarray(data["faces"], dtype=np.int64)
-        params = json.loads(str(data["params"]))
-    prep = params.pop("prepare")
-    vertices, faces, info = prepare(vertices, faces, int(prep["max_faces"]), int(prep["voxels"]))
-    coacd.set_log_level("error")
-    start = time.perf_counter()
-    parts = coacd.run_coacd(
-        coacd.Mesh(np.ascontiguousarray(vertices), np.ascontiguousarray(faces, dtype=np.int32)),
-        preprocess_mode=info["preprocess_mode"], **params,
-    )
-    info["coacd_seconds"] = round(time.perf_counter() - start, 3)
-    v = [np.asarray(p[0], dtype=np.float64).reshape(-1, 3) for p in parts]
-    f = [np.asarray(p[1], dtype=np.int64).reshape(-1, 3) for p in parts]
-    np.savez(
-        dst,
-        vertices=np.concatenate(v) if v else np.zeros((0, 3)),
-        faces=np.concatenate(f) if f else np.zeros((0, 3), dtype=np.int64),
-        vertex_counts=np.array([len(x) for x in v], dtype=np.int64),
-        face_counts=np.array([len(x) for x in f], dtype=np.int64),
-        prepared=np.array(json.dumps(info)),
-    )
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main(sys.argv))
