@@ -85,8 +85,8 @@ __all__ = [
 ]
 
 
-_SUBMODULES = ("config", "decompose", "env", "errors", "examples", "hand", "reach", "replay",
-               "scene", "trial")
+_SUBMODULES = ("config", "decompose", "env", "errors", "examples", "hand", "lookup", "objects",
+               "reach", "replay", "scene", "trial")
 
 
 def __getattr__(name: str) -> Any:

@@ -11,7 +11,7 @@ slip; docs/ARCHITECTURE.md, "Trial protocol").
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -20,7 +20,7 @@ from envs.errors import TrialError
 if TYPE_CHECKING:
     from envs.config import TrialConfig
 
-__all__ = ["FingertipHand", "HandSpec", "clearances", "finger_drive"]
+__all__ = ["FingertipHand", "HandIds", "HandSpec", "clearances", "finger_drive"]
 
 # Collision bits: fingertips collide with the object (bit 0) and never with each other.
 TIP_CONTYPE = 2
@@ -150,6 +150,34 @@ class FingertipHand:
     @property
     def mjcf_model(self):  # noqa: ANN201 (dm_control's RootElement)
         return self._model
+
+    def ids(self, model: Any) -> HandIds:
+        """The hand's elements in the compiled scene ``model`` (a ``mujoco.MjModel``)."""
+        import mujoco
+
+        from envs.lookup import element_id
+
+        name = self._model.model
+        n = self.spec.n_fingers
+        tips = np.array([element_id(model, mujoco.mjtObj.mjOBJ_GEOM, f"{name}/tip_{i}")
+                         for i in range(n)])
+        joints = [element_id(model, mujoco.mjtObj.mjOBJ_JOINT, f"{name}/slide_{i}")
+                  for i in range(n)]
+        return HandIds(
+            body=element_id(model, mujoco.mjtObj.mjOBJ_BODY, f"{name}/"), tips=tips,
+            joint_qpos=np.array([model.jnt_qposadr[j] for j in joints]),
+            joint_dof=np.array([model.jnt_dofadr[j] for j in joints]),
+        )
+
+
+@dataclass(frozen=True)
+class HandIds:
+    """Indices of the hand's elements in a compiled scene."""
+
+    body: int  # the attachment frame's body (the free base)
+    tips: np.ndarray  # (n,) int, fingertip geoms
+    joint_qpos: np.ndarray  # (n,) int, qpos address of each finger's slide
+    joint_dof: np.ndarray  # (n,) int
 
 
 def finger_drive(force_limit: float, config: TrialConfig) -> tuple[float, float]:

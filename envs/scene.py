@@ -1,14 +1,17 @@
-"""The trial scene: an object made of convex hulls, the fingertip hand, and the hand's target.
+"""The trial scene: the assembly of an object entity, a hand entity and the hand's target.
 
 :func:`build_scene` turns a mesh, a grasp (contacts and outward normals, in the mesh's own
-coordinates) and a :class:`~envs.config.TrialConfig` into a compiled :class:`Scene`:
+coordinates) and a :class:`~envs.config.TrialConfig` into a compiled :class:`Scene`, composed as
+dm_control composes a task from entities (each owns its PyMJCF model and its element names; the
+arena attaches them):
 
-- the mesh is scaled by ``config.scale`` and rotated so that ``config.up`` is world +z;
-- the object is one free body whose geoms are the CoACD hulls (``envs.decompose``), with the
-  mass and inertia of the mesh at ``config.density`` (at least ``config.min_mass``; or
-  ``config.mass``);
-- the hand's base sits at the contacts' centroid, welded softly to a mocap target there; each
-  fingertip starts on the line of its contact normal, ``config.standoff`` clear of every hull.
+- the object (:class:`envs.objects.ObjectEntity`) is one free body whose geoms are the CoACD
+  hulls (``envs.decompose``), scaled by ``config.scale`` and turned so that ``config.up`` is
+  world +z, with the mass of :func:`envs.objects.mass_properties`;
+- the hand (:class:`envs.hand.FingertipHand`): its base sits at the contacts' centroid, welded
+  softly to a mocap target there; each fingertip starts on the line of its contact normal,
+  ``config.standoff`` clear of every hull;
+- the arena (:func:`_arena`): the options, the light and the target, the two welds.
 """
 
 from __future__ import annotations
@@ -24,35 +27,18 @@ from envs.config import TrialConfig
 from envs.decompose import Decomposition, decompose
 from envs.errors import TrialError
 from envs.hand import FingertipHand, HandSpec, clearances, finger_drive
+from envs.lookup import element_id
+from envs.objects import ObjectEntity, up_rotation
 from envs.reach import fingertip_radius
 from handlegrasp.fingertip import fallback_tries
 
 __all__ = ["Scene", "build_scene", "load_object", "check_grasp", "up_rotation"]
-
-OBJECT_CONTYPE = 1
-OBJECT_CONAFFINITY = 3
-
 
 def load_object(mesh_or_path: Any) -> trimesh.Trimesh:
     """Load a mesh through ``handlegrasp.load_mesh`` (validated and repaired)."""
     from handlegrasp.mesh import load_mesh
 
     return load_mesh(mesh_or_path)
-
-
-def up_rotation(up: np.ndarray) -> np.ndarray:
-    """(3, 3) rotation taking the unit vector ``up`` to +z (identity when already +z)."""
-    u = np.asarray(up, dtype=float)
-    u = u / np.linalg.norm(u)
-    z = np.array([0.0, 0.0, 1.0])
-    c = float(u @ z)
-    if c > 1 - 1e-12:
-        return np.eye(3)
-    if c < -1 + 1e-12:
-        return np.diag([1.0, -1.0, -1.0])
-    v = np.cross(u, z)
-    k = np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
-    return np.eye(3) + k + k @ k / (1 + c)
 
 
 def check_grasp(
@@ -156,22 +142,14 @@ def build_scene(
     mu : float
         Sliding friction of object and fingertips.
     """
-    from dm_control import mjcf
-
     if not (np.isfinite(mu) and mu > 0):
         raise TrialError(f"mu must be a finite number > 0, got {mu!r}")
     contacts, normals = check_grasp(contacts, normals)
     dec = decomposition if decomposition is not None else decompose(mesh, config)
-    rot = up_rotation(np.asarray(config.up))
-    s = config.scale
-    to_world = lambda p: (np.asarray(p, float) * s) @ rot.T  # noqa: E731
-    hulls = tuple(to_world(v) for v in dec.vertices)
-    c_w = to_world(contacts)
-    n_w = normals @ rot.T
-    world = mesh.copy()
-    world.apply_transform(_homogeneous(rot * s))
-    mass, com, inertia = _mass_properties(world, hulls, config)
-    extent = float(np.max(world.extents))
+    obj = ObjectEntity(mesh, dec, config, mu)
+    hulls, mass, extent = obj.hulls, obj.mass, obj.extent
+    c_w = obj.to_world(contacts)
+    n_w = obj.turn(normals)
     radius = fingertip_radius(extent, config)
 
     centre = c_w.mean(axis=0)
@@ -200,24 +178,46 @@ def build_scene(
         solref=tuple(config.contact_solref),
     )
 
-    root = mjcf.RootElement(model="handlegrasp_trial")
-    root.compiler.inertiafromgeom = "false"
-    opt = root.option
-    opt.timestep = config.timestep
-    opt.cone = "elliptic"
-    opt.integrator = "implicitfast"  # the fingers' and the weld's damping, integrated implicitly
-    opt.impratio = config.impratio
-    opt.iterations = config.iterations
-    opt.gravity = [0.0, 0.0, 0.0]  # the trial switches it on after closing
-    root.visual.headlight.ambient = [0.4, 0.4, 0.4]
-    root.worldbody.add("light", pos=[0, 0, 2], dir=[0, 0, -1], directional=True)
-    target = root.worldbody.add("body", name="target", mocap=True, pos=centre)
-    target.add("site", name="target", size=[radius * 0.3], rgba=[0.2, 0.8, 0.2, 0.5])
-
-    obj = _object_model(hulls, dec.faces, mass, com, inertia, mu, config)
-    obj_frame = root.attach(obj)
-    obj_frame.add("freejoint", name="object_free")
     hand = FingertipHand(spec)
+    model = _assemble(obj, hand, centre, radius, config)
+    object_ids, hand_ids = obj.ids(model), hand.ids(model)
+    target_body = element_id(model, mujoco.mjtObj.mjOBJ_BODY, "target")
+    return Scene(
+        model=model,
+        hand=spec,
+        decomposition=dec,
+        hull_vertices=hulls,
+        hull_faces=dec.faces,
+        contacts=c_w,
+        normals=n_w,
+        mass=mass,
+        mu=float(mu),
+        extent=extent,
+        object_body=object_ids.body,
+        hand_body=hand_ids.body,
+        mocap=int(model.body_mocapid[target_body]),
+        tip_geoms=hand_ids.tips,
+        object_geoms=object_ids.geoms,
+        joint_qpos=hand_ids.joint_qpos,
+        joint_dof=hand_ids.joint_dof,
+        object_qpos=object_ids.qpos,
+        hold=int(mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_EQUALITY, "object_hold")),
+        hand_start=centre,
+        finger_targets=gap + config.squeeze_depth,
+        meta={"coacd_threshold": config.coacd_threshold, "radius": radius, "radii": radii,
+              "force_limit": spec.force_limit, "gap": gap,
+              "clear": clear},
+    )
+
+
+def _assemble(obj: ObjectEntity, hand: FingertipHand, centre: np.ndarray, radius: float,
+              config: TrialConfig) -> mujoco.MjModel:
+    """The compiled scene: the arena with the object (free) and the hand (free, welded to the
+    target at ``centre``, (3,) world) attached."""
+    root = _arena(centre, radius, config)
+    target = root.find("body", "target")
+    obj_frame = root.attach(obj.mjcf_model)
+    obj_frame.add("freejoint", name="object_free")
     hand_frame = root.attach(hand.mjcf_model)
     hand_frame.pos = centre
     hand_frame.add("freejoint", name="hand_free")
@@ -231,137 +231,26 @@ def build_scene(
         )
     xml = root.to_xml_string()
     try:
-        model = mujoco.MjModel.from_xml_string(xml, root.get_assets())
+        return mujoco.MjModel.from_xml_string(xml, root.get_assets())
     except ValueError as exc:
         raise TrialError(f"MuJoCo could not compile the trial scene: {exc}") from exc
 
-    def name(kind: mujoco.mjtObj, n: str) -> int:
-        i = mujoco.mj_name2id(model, kind, n)
-        if i < 0:
-            raise TrialError(f"internal: the compiled scene has no {kind.name} named {n!r}")
-        return int(i)
 
-    geom, body = mujoco.mjtObj.mjOBJ_GEOM, mujoco.mjtObj.mjOBJ_BODY
-    obj_geoms = np.array([name(geom, f"object/hull_{i}") for i in range(len(hulls))])
-    tips = np.array([name(geom, f"hand/tip_{i}") for i in range(spec.n_fingers)])
-    joints = [name(mujoco.mjtObj.mjOBJ_JOINT, f"hand/slide_{i}") for i in range(spec.n_fingers)]
-    obj_body = name(body, "object/")
-    hand_body = name(body, "hand/")
-    target_body = name(body, "target")
-    return Scene(
-        model=model,
-        hand=spec,
-        decomposition=dec,
-        hull_vertices=hulls,
-        hull_faces=dec.faces,
-        contacts=c_w,
-        normals=n_w,
-        mass=mass,
-        mu=float(mu),
-        extent=extent,
-        object_body=obj_body,
-        hand_body=hand_body,
-        mocap=int(model.body_mocapid[target_body]),
-        tip_geoms=tips,
-        object_geoms=obj_geoms,
-        joint_qpos=np.array([model.jnt_qposadr[j] for j in joints]),
-        joint_dof=np.array([model.jnt_dofadr[j] for j in joints]),
-        object_qpos=int(model.jnt_qposadr[model.body_jntadr[obj_body]]),
-        hold=int(mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_EQUALITY, "object_hold")),
-        hand_start=centre,
-        finger_targets=gap + config.squeeze_depth,
-        meta={"coacd_threshold": config.coacd_threshold, "radius": radius, "radii": radii,
-              "force_limit": spec.force_limit, "gap": gap,
-              "clear": clear},
-    )
-
-
-def _homogeneous(linear: np.ndarray) -> np.ndarray:
-    t = np.eye(4)
-    t[:3, :3] = linear
-    return t
-
-
-def _stl(vertices: np.ndarray, faces: np.ndarray) -> bytes:
-    """Binary STL of one hull (its faces, or its convex hull's when it has none)."""
-    if len(faces) == 0:
-        from scipy.spatial import ConvexHull
-
-        faces = ConvexHull(vertices).simplices
-    rec = np.zeros(len(faces), dtype=[("n", "<f4", 3), ("v", "<f4", (3, 3)), ("a", "<u2")])
-    rec["v"] = vertices[np.asarray(faces)]
-    return bytes(80) + np.uint32(len(faces)).tobytes() + rec.tobytes()
-
-
-def _object_model(hulls, faces, mass, com, inertia, mu, config):  # noqa: ANN001, ANN202
+def _arena(centre: np.ndarray, radius: float, config: TrialConfig):  # noqa: ANN202
+    """The scene's root: solver options, a light, the hand's mocap target at ``centre``."""
     from dm_control import mjcf
 
-    obj = mjcf.RootElement(model="object")
-    body = obj.worldbody.add("body", name="body")
-    body.add(
-        "inertial", pos=com, mass=mass,
-        fullinertia=[inertia[0, 0], inertia[1, 1], inertia[2, 2],
-                     inertia[0, 1], inertia[0, 2], inertia[1, 2]],
-    )
-    condim = 4 if config.rolling_friction == 0 else 6
-    for i, (v, f) in enumerate(zip(hulls, faces, strict=True)):
-        # binary STL: MuJoCo reads it directly (PyMJCF would print every vertex as text)
-        obj.asset.add(
-            "mesh", name=f"hull_{i}", file=mjcf.Asset(_stl(v, f), ".stl"),
-            maxhullvert=config.max_hull_vertices,
-        )
-        body.add(
-            "geom", name=f"hull_{i}", type="mesh", mesh=f"hull_{i}",
-            friction=[mu, config.torsional_friction, config.rolling_friction], condim=condim,
-            solref=list(config.contact_solref), contype=OBJECT_CONTYPE,
-            conaffinity=OBJECT_CONAFFINITY, rgba=[0.55, 0.65, 0.85, 1.0],
-        )
-    return obj
-
-
-def _mass_properties(
-    world: trimesh.Trimesh, hulls: tuple[np.ndarray, ...], config: TrialConfig
-) -> tuple[float, np.ndarray, np.ndarray]:
-    """Mass (kg), centre of mass (3,) and inertia about it (3, 3) of the object: of the mesh
-    when it is watertight, else of its hulls (overlaps counted twice)."""
-    if world.is_watertight and abs(world.volume) > 1e-12:
-        sign = 1.0 if world.volume > 0 else -1.0  # trimesh's integrals follow the winding
-        volume = abs(float(world.volume))
-        com = np.asarray(world.center_mass, float)
-        unit = sign * np.asarray(world.moment_inertia, float)  # density 1, about the COM
-    else:
-        volume, com, unit = _hull_integrals(hulls)
-    if volume <= 1e-15:
-        raise TrialError("the object has no volume; cannot give it a mass")
-    if config.mass is not None:
-        density = config.mass / volume
-    else:
-        density = max(config.density, config.min_mass / volume)
-    mass = density * volume
-    inertia = unit * density
-    # keep it a valid inertia for MuJoCo (tiny isotropic floor)
-    inertia = inertia + np.eye(3) * 1e-9 * mass
-    return mass, com, inertia
-
-
-def _hull_integrals(hulls: tuple[np.ndarray, ...]) -> tuple[float, np.ndarray, np.ndarray]:
-    """Volume, centroid (3,) and inertia about it at density 1 (3, 3) of a union of convex hulls,
-    from the tetrahedra joining each hull's facets to its centroid (no orientation needed)."""
-    from scipy.spatial import ConvexHull
-
-    tets = []
-    for v in hulls:
-        tri = v[ConvexHull(v).simplices]  # (m, 3, 3)
-        apex = np.broadcast_to(v.mean(axis=0), (len(tri), 1, 3))
-        tets.append(np.concatenate([tri, apex], axis=1))  # (m, 4, 3)
-    t = np.concatenate(tets)
-    vol = np.abs(np.linalg.det(t[:, 1:] - t[:, :1])) / 6.0  # (T,)
-    volume = float(vol.sum())
-    com = (vol[:, None] * t.mean(axis=1)).sum(axis=0) / volume
-    t = t - com
-    s = t.sum(axis=1)  # (T, 3)
-    second = (vol[:, None, None] / 20.0) * (
-        np.einsum("tki,tkj->tij", t, t) + np.einsum("ti,tj->tij", s, s)
-    )
-    moment = second.sum(axis=0)  # integral of x x^T about the centroid
-    return volume, com, np.trace(moment) * np.eye(3) - moment
+    root = mjcf.RootElement(model="handlegrasp_trial")
+    root.compiler.inertiafromgeom = "false"
+    opt = root.option
+    opt.timestep = config.timestep
+    opt.cone = "elliptic"
+    opt.integrator = "implicitfast"  # the fingers' and the weld's damping, integrated implicitly
+    opt.impratio = config.impratio
+    opt.iterations = config.iterations
+    opt.gravity = [0.0, 0.0, 0.0]  # the trial switches it on after closing
+    root.visual.headlight.ambient = [0.4, 0.4, 0.4]
+    root.worldbody.add("light", pos=[0, 0, 2], dir=[0, 0, -1], directional=True)
+    target = root.worldbody.add("body", name="target", mocap=True, pos=centre)
+    target.add("site", name="target", size=[radius * 0.3], rgba=[0.2, 0.8, 0.2, 0.5])
+    return root

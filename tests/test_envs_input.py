@@ -168,7 +168,7 @@ def test_hulls_that_fill_a_gap_of_the_mesh_are_refined(tmp_path) -> None:
 def test_hull_mass_properties_match_the_mesh() -> None:
     import trimesh
 
-    from envs.scene import _hull_integrals
+    from envs.objects import _hull_integrals
 
     box = trimesh.creation.box(extents=(0.06, 0.06, 0.12))
     box.apply_translation([0.1, 0.0, 0.0])
@@ -181,17 +181,17 @@ def test_hull_mass_properties_match_the_mesh() -> None:
 def test_light_objects_get_the_least_mass_and_heavy_ones_their_density() -> None:
     import trimesh
 
-    from envs.scene import _mass_properties
+    from envs.objects import mass_properties
 
     config = envs.TrialConfig()
     pencil = trimesh.creation.box(extents=(0.004, 0.004, 0.18))  # 1.4 g at 500 kg/m^3
     brick = trimesh.creation.box(extents=(0.06, 0.06, 0.12))
-    mass, _, inertia = _mass_properties(pencil, (), config)
+    mass, _, inertia = mass_properties(pencil, (), config)
     assert mass == pytest.approx(config.min_mass, rel=1e-9)
     # the box's own inertia at the least mass, plus the scene's tiny isotropic floor (1e-9 m)
     expected = config.min_mass * (2 * 0.004**2 / 12 + 1e-9)
     assert inertia[2, 2] == pytest.approx(expected, rel=1e-9)
-    mass, _, _ = _mass_properties(brick, (), config)
+    mass, _, _ = mass_properties(brick, (), config)
     assert mass == pytest.approx(brick.volume * config.density, rel=1e-9)
     with pytest.raises(TrialError, match="min_mass"):
         envs.TrialConfig(min_mass=-1.0)
@@ -268,3 +268,14 @@ def decompose_key(mesh, config) -> str:
 
     return cache_key(np.asarray(mesh.vertices), np.asarray(mesh.faces),
                      config.decomposition_params())
+
+
+def test_an_element_an_entity_cannot_find_is_an_internal_trial_error() -> None:
+    import mujoco
+
+    from envs.lookup import element_id
+
+    model = mujoco.MjModel.from_xml_string("<mujoco><worldbody/></mujoco>")
+    assert element_id(model, mujoco.mjtObj.mjOBJ_BODY, "world") == 0
+    with pytest.raises(TrialError, match="no mjOBJ_GEOM named 'object/hull_0'"):
+        element_id(model, mujoco.mjtObj.mjOBJ_GEOM, "object/hull_0")
