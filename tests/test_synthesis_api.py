@@ -9,9 +9,10 @@ import pytest
 import trimesh
 
 import handlegrasp
+from benchmarks.errors import BenchError
 from benchmarks.planners.base import PlannedGrasp
 from handlegrasp import forceclosure as fc
-from handlegrasp.errors import BenchError, GraspError, InputError
+from handlegrasp.errors import GraspError, InputError
 from handlegrasp.grasp import UNIT_TOL, Grasp, check_contacts
 from handlegrasp.synthesis import (
     Problem,

@@ -16,7 +16,7 @@ from typing import Any, ClassVar
 import numpy as np
 import trimesh
 
-from handlegrasp.errors import BenchError
+from benchmarks.errors import BenchError
 from handlegrasp.grasp import Grasp
 from handlegrasp.synthesis.sampled import sample_sets, sample_surface
 

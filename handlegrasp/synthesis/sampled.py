@@ -21,7 +21,6 @@ from typing import TYPE_CHECKING, ClassVar
 import numpy as np
 
 from handlegrasp.errors import HandleGraspError, InputError
-
 from handlegrasp.sampling import sample_triangles
 
 from .generators import Candidate, Proposal
