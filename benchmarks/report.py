@@ -53,6 +53,15 @@ def _ci(block: dict[str, Any]) -> str:
     return f"{_pct(block['success_rate'])} [{100 * lo:.0f}-{100 * hi:.0f}]"
 
 
+def _ci_of(block: dict[str, Any], key: str) -> str:
+    """``rate [lo-hi]`` of ``block[key + "_rate"]`` and ``block[key + "_ci"]`` ("-": none)."""
+    rate = block.get(f"{key}_rate")
+    if rate is None:
+        return "-"
+    lo, hi = block[f"{key}_ci"]
+    return f"{_pct(rate)} [{100 * lo:.0f}-{100 * hi:.0f}]"
+
+
 def _secs(x: float | None) -> str:
     if x is None:
         return "-"
@@ -62,26 +71,36 @@ def _secs(x: float | None) -> str:
 def summary_table(summary: dict[str, Any]) -> str:
     """The headline markdown table: one row per planner."""
     lines = ["| planner | lift-and-shake success [95% CI] | lift | trials | handle contacts | "
-             "plan time median (p90) | plan failed | errors |",
-             "|---|---|---|---|---|---|---|---|"]
+             "held on the handle [95% CI] | plan time median (p90) | plan failed | errors |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for name, b in summary["planners"].items():
         st = b["statuses"]
         errors = st.get("error", 0) + st.get("timeout", 0)
         lines.append(f"| {name} | {_ci(b)} | {_pct(b['lift_rate'])} | {b['trials']} | "
-                     f"{_pct(b['handle_contact_rate'])} | {_secs(b['plan_time_median'])} "
+                     f"{_pct(b['handle_contact_rate'])} | {_ci_of(b, 'held_on_handle')} | "
+                     f"{_secs(b['plan_time_median'])} "
                      f"({_secs(b['plan_time_p90'])}) | {st.get('plan_failed', 0)} | {errors} |")
     return "\n".join(lines)
 
 
-def _grid(blocks: dict[str, dict[str, Any]], planners: Sequence[str], head: str) -> list[str]:
+def _grid(blocks: dict[str, dict[str, Any]], planners: Sequence[str], head: str,
+          key: str = "success") -> list[str]:
+    """Rows x planners of ``k/n rate [CI]``: lift-and-shake success, or with
+    ``key="held_on_handle"`` the combined score (rows without labelled trials left out)."""
     lines = [f"| {head} | " + " | ".join(planners) + " |",
              "|---|" + "---|" * len(planners)]
     for row, by in blocks.items():
         cells = []
         for p in planners:
             b = by.get(p)
-            cells.append("-" if not b else f"{b['successes']}/{b['trials']} {_ci(b)}")
-        lines.append(f"| {row} | " + " | ".join(cells) + " |")
+            if not b:
+                cells.append("-")
+            elif key == "success":
+                cells.append(f"{b['successes']}/{b['trials']} {_ci(b)}")
+            else:
+                cells.append(f"{b[key]}/{b[key + '_trials']} {_ci_of(b, key)}")
+        if key == "success" or any(by.get(p, {}).get(key + "_trials") for p in planners):
+            lines.append(f"| {row} | " + " | ".join(cells) + " |")
     return lines
 
 
@@ -142,15 +161,22 @@ def render_report(summary: dict[str, Any]) -> str:
         out.append(f"| {t['name']} | {t['target']} | {shown} | "
                    f"{ {True: 'yes', False: 'no', None: '-'}[t['met']] } |")
     out += ["", "## Per corpus", ""] + _grid(summary["corpora"], planners, "corpus")
+    out += ["", "## Held on the handle, per corpus", "",
+            "Trials that held AND had every contact on the true handle, over the trials of "
+            "objects whose handle faces are known (a plan that failed counts as a miss).", ""]
+    out += _grid(summary["corpora"], planners, "corpus", key="held_on_handle")
     out += ["", "## Objects with and without a handle", ""]
     out += _grid(summary["handled"], planners, "objects")
     out += ["", "## Per category", ""] + _grid(summary["categories"], planners, "category")
     out += ["", "## Handle contacts (objects with true handle labels)", "",
             "| planner | mean fraction of contacts on the handle | trials with every contact "
-            "on it | labelled trials |", "|---|---|---|---|"]
+            "on it | labelled trials planned | held on the handle [95% CI] |",
+            "|---|---|---|---|---|"]
     for name, b in summary["planners"].items():
         out.append(f"| {name} | {_pct(b['handle_contact_rate'])} | "
-                   f"{_pct(b['all_on_handle_rate'])} | {b['labelled_trials']} |")
+                   f"{_pct(b['all_on_handle_rate'])} | {b['labelled_trials']} | "
+                   f"{b['held_on_handle']}/{b['held_on_handle_trials']} "
+                   f"{_ci_of(b, 'held_on_handle')} |")
     stages = sorted({s for v in summary["stages"].values() for s in v})
     out += ["", "## Planning time per stage (median seconds over trials)", "",
             "| planner | measured from outside | " + " | ".join(stages) + " |",

@@ -3,6 +3,9 @@ category; handle-contact rates; planning time per stage; the issue's targets.
 
 A trial counts in the denominator whatever happened to it: a planner that finds no grasp, a
 trial that crashed or timed out, all count as failures (their numbers are listed separately).
+The combined score, *held on the handle*, is the share of trials that held AND had every
+planned contact on the true handle, over the trials of objects whose handle faces are known
+(``labelled``); a plan that failed on such an object counts in its denominator.
 Trials simulated on the single-hull decomposition fallback are counted per object
 (``fallbacks``): they stay in the rates, but the rates of those objects do not measure the
 planned grasps.
@@ -17,8 +20,8 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["wilson", "rate_block", "summarize", "check_targets", "fallback_counts", "fell_back",
-           "TARGETS", "Z95"]
+__all__ = ["wilson", "rate_block", "held_on_handle", "summarize", "check_targets",
+           "fallback_counts", "fell_back", "TARGETS", "Z95"]
 
 Z95 = 1.959963984540054  # two-sided 95% normal quantile
 
@@ -27,6 +30,7 @@ TARGETS = {
     "handle_success": 0.90,  # lift-and-shake success of `handle`
     "lift_over_hull_random": 0.15,  # points above `hull-random`
     "handle_contacts": 0.95,  # contacts on the true handle, where labels exist
+    "held_on_handle": 0.85,  # held AND every contact on the true handle, where labels exist
     "plan_time_median": 1.0,  # seconds per object
 }
 
@@ -56,8 +60,16 @@ def _quantile(values: Sequence[float], q: float) -> float | None:
     return float(np.quantile(values, q)) if len(values) else None
 
 
+def held_on_handle(record: dict[str, Any]) -> bool:
+    """Whether a trial held (lift-and-shake success) with every planned contact on the true
+    handle (False when the object's handle is unknown or no grasp was planned)."""
+    rate = record.get("handle_contact_rate")
+    return bool(record.get("success")) and rate is not None and float(rate) >= 1.0
+
+
 def rate_block(records: Sequence[dict[str, Any]]) -> dict[str, Any]:
-    """Success, lift, planning-time and handle-contact figures of a group of trials."""
+    """Success, lift, planning-time and handle-contact figures of a group of trials, and the
+    combined score (``held_on_handle*``: over the trials of labelled objects)."""
     n = len(records)
     k = sum(bool(r.get("success")) for r in records)
     lifted = sum(bool(r.get("lifted")) for r in records)
@@ -66,6 +78,9 @@ def rate_block(records: Sequence[dict[str, Any]]) -> dict[str, Any]:
              if r.get("handle_contact_rate") is not None]
     lo, hi = wilson(k, n)
     llo, lhi = wilson(lifted, n)
+    labelled = [r for r in records if r.get("labelled")]
+    both = sum(held_on_handle(r) for r in labelled)
+    blo, bhi = wilson(both, len(labelled))
     return {
         "trials": n, "successes": k, "success_rate": k / n if n else None,
         "success_ci": [lo, hi], "lifted": lifted, "lift_rate": lifted / n if n else None,
@@ -74,6 +89,9 @@ def rate_block(records: Sequence[dict[str, Any]]) -> dict[str, Any]:
         "handle_contact_rate": float(np.mean(rates)) if rates else None,
         "all_on_handle_rate": float(np.mean([r >= 1.0 for r in rates])) if rates else None,
         "labelled_trials": len(rates),
+        "held_on_handle": both, "held_on_handle_trials": len(labelled),
+        "held_on_handle_rate": both / len(labelled) if labelled else None,
+        "held_on_handle_ci": [blo, bhi],
         "statuses": dict(Counter(str(r.get("status")) for r in records)),
         "reasons": dict(Counter(str(r.get("reason")) for r in records)),
     }
@@ -160,6 +178,9 @@ def check_targets(planners: dict[str, dict[str, Any]]) -> list[dict[str, Any]]:
         h = ours["handle_contact_rate"]
         row("handle contacts on the true handle", ">= 95%", h,
             None if h is None else h >= TARGETS["handle_contacts"])
+        b = ours["held_on_handle_rate"]
+        row("handle held on the handle", ">= 85%", b,
+            None if b is None else b >= TARGETS["held_on_handle"])
         t = ours["plan_time_median"]
         row("handle median planning time", "<= 1 s", t,
             None if t is None else t <= TARGETS["plan_time_median"])
