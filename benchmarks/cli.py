@@ -2,6 +2,7 @@
 
     handlegrasp bench [--corpus NAME|DIR]... [--planner NAME]... [--trials N] [--limit N]
                       [--seed S] [--out DIR] [--executor local|ray] [--address ADDR]
+                      [--mass-model realistic|volume]
 """
 
 from __future__ import annotations
@@ -30,6 +31,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
     from .corpora import corpus_names
     from .executors import EXECUTORS
+    from .mass import DEFAULT_MASS_MODEL, MASS_MODELS
     from .planners import planner_names
 
     p = subparsers.add_parser(
@@ -68,6 +70,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--harness", action="append", type=_harness_pair, metavar="FIELD=VALUE",
                    help="override a TrialConfig field, e.g. --harness shake_frequency=3 "
                    "(the bench's own defaults: coacd_timeout=120 coacd_attempts=1)")
+    p.add_argument("--mass-model", choices=MASS_MODELS, default=DEFAULT_MASS_MODEL,
+                   help="realistic: YCB's published masses, containers as empty shells, other "
+                   "objects density x volume by category (benchmarks/mass.py); volume: the old "
+                   "500 kg/m3 x closed volume (default realistic)")
     p.add_argument("--no-replays", action="store_true", help="do not write .rrd replays")
     p.add_argument("--gallery", type=int_at_least(0), default=6, metavar="N",
                    help="trials rendered to the PNG snapshot gallery (6; 0: none)")
@@ -94,7 +100,7 @@ def config_from_args(args: argparse.Namespace) -> Any:
         fingers=args.fingers, mu=args.mu, sets=args.sets, timeout=args.timeout,
         perturbation=args.perturbation, harness={**HARNESS_DEFAULTS, **dict(args.harness or [])},
         replays=not args.no_replays, gallery=args.gallery, retry_errors=args.retry_errors,
-        report_only=args.report_only,
+        report_only=args.report_only, mass_model=args.mass_model,
     )
 
 

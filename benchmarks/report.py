@@ -16,7 +16,7 @@ import numpy as np
 from .summary import fell_back, summarize
 
 __all__ = ["write_outputs", "machine_info", "summary_table", "render_report", "list_replays",
-           "fallback_section", "SUMMARY_FILE", "REPORT_FILE"]
+           "fallback_section", "mass_section", "SUMMARY_FILE", "REPORT_FILE"]
 
 SUMMARY_FILE = "summary.json"
 REPORT_FILE = "report.md"
@@ -127,6 +127,21 @@ def fallback_section(summary: dict[str, Any]) -> list[str]:
     return out
 
 
+def mass_section(summary: dict[str, Any]) -> list[str]:
+    """``## Masses``: each object's simulated mass and where it came from (the run's mass
+    model, ``benchmarks.mass``)."""
+    masses = summary.get("masses") or {}
+    model = (summary.get("config") or {}).get("mass_model", "?")
+    out = ["", "## Masses", "", f"Mass model `{model}` (benchmarks/mass.py).", ""]
+    if not masses:
+        return out + ["No trial recorded a mass."]
+    out += ["| object | category | mass | source |", "|---|---|---|---|"]
+    for uid, m in masses.items():
+        out.append(f"| {uid} | {m.get('category')} | {1000 * m['mass']:.0f} g | "
+                   f"{str(m.get('source')).replace('|', '/')} |")
+    return out
+
+
 def render_report(summary: dict[str, Any]) -> str:
     """``report.md``: headline, per corpus, per category, handle contacts, stages, failures."""
     planners = list(summary["planners"])
@@ -177,6 +192,7 @@ def render_report(summary: dict[str, Any]) -> str:
                    f"{_pct(b['all_on_handle_rate'])} | {b['labelled_trials']} | "
                    f"{b['held_on_handle']}/{b['held_on_handle_trials']} "
                    f"{_ci_of(b, 'held_on_handle')} |")
+    out += mass_section(summary)
     stages = sorted({s for v in summary["stages"].values() for s in v})
     out += ["", "## Planning time per stage (median seconds over trials)", "",
             "| planner | measured from outside | " + " | ".join(stages) + " |",

@@ -28,10 +28,11 @@ from fnmatch import fnmatch
 from pathlib import Path
 from typing import Any
 
-from handlegrasp.errors import BenchError
+from handlegrasp.errors import BenchError, choices
 
 from .corpora import BenchObject, get_corpus
 from .executors import WorkerCrash, make_executor
+from .mass import DEFAULT_MASS_MODEL, MASS_MODELS
 from .planners import Budget, get_planner, planner_names
 from .trial import TrialTask, prepare_pair, run_task, trial_seed
 
@@ -48,7 +49,7 @@ DEFAULT_CORPORA = ("synthetic", "ycb")
 #: mug, pitcher, apple here) would outlast the trial's time limit every time, never cached.
 HARNESS_DEFAULTS: dict[str, Any] = {"coacd_timeout": 120.0, "coacd_attempts": 1}
 #: settings that change a trial's outcome: a resumed run must use the same ones
-IDENTITY = ("seed", "fingers", "mu", "sets", "edges", "perturbation", "harness")
+IDENTITY = ("seed", "fingers", "mu", "sets", "edges", "perturbation", "harness", "mass_model")
 #: version of the trial protocol, part of a run's identity (a folder of older trials is refused):
 #: 2 = the hand's placement is perturbed rigidly (1 moved each contact independently) and the
 #: harness simulates objects of at least 20 g.
@@ -86,6 +87,7 @@ class BenchConfig:
     gallery: int = 6
     retry_errors: bool = False
     report_only: bool = False  # write the report from the trials already done, run nothing
+    mass_model: str = DEFAULT_MASS_MODEL  # benchmarks.mass: "realistic" or "volume"
     harness: dict[str, Any] = field(default_factory=lambda: dict(HARNESS_DEFAULTS))
 
     def __post_init__(self) -> None:
@@ -103,6 +105,9 @@ class BenchConfig:
             raise BenchError(f"timeout must be > 0 seconds, got {self.timeout}")
         for name in self.planners:
             get_planner(name)  # BenchError listing the valid names
+        if self.mass_model not in MASS_MODELS:
+            raise BenchError(f"unknown mass model {self.mass_model!r}: one of "
+                             f"{choices(MASS_MODELS)}")
 
     @property
     def planner_list(self) -> list[str]:
@@ -210,7 +215,8 @@ def make_tasks(config: BenchConfig, objects: Iterable[BenchObject], out: Path) -
                 tasks.append(TrialTask(key=key, obj=obj, planner=planner, trial=trial, seed=seed,
                                        fingers=config.fingers, mu=config.mu,
                                        perturbation=config.perturbation, timeout=config.timeout,
-                                       trial_config=harness, rrd=rrd))
+                                       trial_config=harness, rrd=rrd,
+                                       mass_model=config.mass_model))
     return tasks
 
 
@@ -220,8 +226,9 @@ def _crash_record(task: TrialTask, exc: BaseException) -> dict[str, Any]:
             "has_handle": obj.has_handle, "labelled": obj.labelled, "planner": task.planner.name,
             "trial": task.trial, "seed": task.seed, "status": "error", "success": False,
             "lifted": False, "reason": "crash", "error": f"{type(exc).__name__}: {exc}",
-            "stage": "worker", "plan_time": None, "timings": {}, "handle_contact_rate": None,
-            "sim": {}, "fallback": False, "warnings": []}
+            "stage": "worker", "mass": None, "mass_source": None, "plan_time": None,
+            "timings": {}, "handle_contact_rate": None, "sim": {}, "fallback": False,
+            "warnings": []}
 
 
 def _write_above_bars(msg: str) -> None:

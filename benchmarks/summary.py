@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 
 __all__ = ["wilson", "rate_block", "held_on_handle", "summarize", "check_targets",
-           "fallback_counts", "fell_back", "TARGETS", "Z95"]
+           "object_masses", "fallback_counts", "fell_back", "TARGETS", "Z95"]
 
 Z95 = 1.959963984540054  # two-sided 95% normal quantile
 
@@ -130,8 +130,21 @@ def fallback_counts(records: Iterable[dict[str, Any]]) -> dict[str, int]:
     return dict(sorted(out.items()))
 
 
+def object_masses(records: Iterable[dict[str, Any]]) -> dict[str, dict[str, Any]]:
+    """``corpus/name -> {category, mass, source}`` of every object whose trials recorded a
+    mass (``benchmarks.mass``; the last such trial's), sorted."""
+    out: dict[str, dict[str, Any]] = {}
+    for r in records:
+        if r.get("mass") is not None:
+            out[f"{r['corpus']}/{r['object']}"] = {"category": r.get("category"),
+                                                    "mass": float(r["mass"]),
+                                                    "source": r.get("mass_source")}
+    return dict(sorted(out.items()))
+
+
 def summarize(records: Sequence[dict[str, Any]], planners: Sequence[str]) -> dict[str, Any]:
-    """The ``planners``, ``corpora``, ``categories``, ``handled``, ``stages``, ``targets``,
+    """The ``planners``, ``corpora``, ``categories``, ``handled``, ``stages``, ``masses``,
+    ``targets``,
     ``fallbacks`` (``{corpus/name: trials on the single-hull fallback}``) and
     ``fallbacks_total`` blocks of ``summary.json`` (planners in the given order; unknown ones
     appended)."""
@@ -153,6 +166,7 @@ def summarize(records: Sequence[dict[str, Any]], planners: Sequence[str]) -> dic
     for (handled, name), group in _group(records, "has_handle", "planner").items():
         label = {True: "with handle", False: "without handle"}.get(handled, "unknown")
         out["handled"].setdefault(label, {})[name] = rate_block(group)
+    out["masses"] = object_masses(records)
     out["targets"] = check_targets(out["planners"])
     out["fallbacks"] = fallback_counts(records)
     out["fallbacks_total"] = sum(out["fallbacks"].values())

@@ -27,6 +27,7 @@ import trimesh
 from handlegrasp.errors import HandleGraspError, HandleGraspWarning
 
 from .corpora.base import BenchObject
+from .mass import trial_mass
 from .planners.base import Planner
 
 __all__ = ["TrialTask", "TrialTimeout", "run_task", "prepare_object",
@@ -60,6 +61,7 @@ class TrialTask:
     trial_config: Any = None  # envs.TrialConfig or None for the default
     rrd: str | None = None
     simulator: Callable[..., Any] | None = None  # default envs.run_trial
+    mass_model: str = "realistic"  # benchmarks.mass.MASS_MODELS
     extra: dict[str, Any] = field(default_factory=dict)
 
 
@@ -270,7 +272,8 @@ def run_task(task: TrialTask) -> dict[str, Any]:
         "key": task.key, "corpus": obj.corpus, "object": obj.name, "category": obj.category,
         "has_handle": obj.has_handle, "labelled": obj.labelled, "planner": task.planner.name,
         "trial": task.trial, "seed": task.seed, "status": "error", "success": False,
-        "lifted": False, "reason": None, "error": None, "stage": "plan",
+        "lifted": False, "reason": None, "error": None, "stage": "mass",
+        "mass": None, "mass_source": None,
         "plan_time": None, "timings": {}, "plan_info": {}, "handle_contact_rate": None,
         "contacts": None, "normals": None, "executed_contacts": None,
         "executed_normals": None, "sim": {}, "fallback": False, "warnings": [], "rrd": None,
@@ -279,6 +282,8 @@ def run_task(task: TrialTask) -> dict[str, Any]:
     try:
         with _time_limit(task.timeout), caught_warnings(record["warnings"]):
             mesh = obj.mesh()
+            trial_config, weighed = trial_mass(obj, mesh, task.trial_config, task.mass_model)
+            record.update(mass=weighed.mass, mass_source=weighed.source, stage="plan")
             rng = np.random.default_rng(task.seed)
             radius = fingertip_radius(mesh, task.trial_config)
             t0 = time.perf_counter()
@@ -312,11 +317,13 @@ def run_task(task: TrialTask) -> dict[str, Any]:
             if task.rrd:
                 os.makedirs(os.path.dirname(task.rrd) or ".", exist_ok=True)
             result = simulate(mesh, contacts, normals, mu=task.mu, seed=task.seed,
-                              config=task.trial_config, rrd=task.rrd)
+                              config=trial_config, rrd=task.rrd)
             record.update(status="ok", success=bool(result.success),
                           lifted=bool(result.lifted), reason=str(result.reason),
                           sim=_sim_fields(result), stage="done",
                           fallback=bool(getattr(result, "fallback", False)))
+            if record["sim"].get("mass") is not None:  # what was simulated (the volume model's
+                record["mass"] = record["sim"]["mass"]  # hulls may be refined in the trial)
             record["rrd"] = task.rrd if task.rrd and os.path.exists(task.rrd) else None
     except TrialTimeout as exc:
         record.update(status="timeout", reason="timeout", error=str(exc))

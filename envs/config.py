@@ -71,6 +71,9 @@ class TrialConfig:
     up: tuple[float, float, float] = (0.0, 0.0, 1.0)  # the mesh's up direction (world +z)
     density: float = 500.0  # kg/m^3, used when mass is None
     mass: float | None = None  # kg; overrides density
+    # how `mass` is spread: "solid" (through the closed volume) or "shell" (over the surface, a
+    # thin-walled container: envs.mass); "shell" needs `mass`
+    mass_distribution: str = "solid"
     # Least mass (kg) at density: MuJoCo's soft contacts scale with the lighter body's mass, so a
     # 3 g pencil (thin parts at 500 kg/m^3) is pushed through by a 15 N fingertip (measured: the
     # tip's centre ended inside the pencil's hull); a real pencil or fork weighs more anyway.
@@ -181,6 +184,12 @@ class TrialConfig:
             )
         if self.mass is not None and not (math.isfinite(self.mass) and self.mass > 0):
             raise TrialError(f"TrialConfig.mass must be None or > 0, got {self.mass!r}")
+        if self.mass_distribution not in ("solid", "shell"):
+            raise TrialError("TrialConfig.mass_distribution must be 'solid' or 'shell', got "
+                             f"{self.mass_distribution!r}")
+        if self.mass_distribution == "shell" and self.mass is None:
+            raise TrialError("TrialConfig.mass_distribution='shell' needs a mass (kg); got "
+                             "mass=None")
         if self.fingertip_radius is not None and not self.fingertip_radius > 0:
             raise TrialError(
                 f"TrialConfig.fingertip_radius must be None or > 0, got {self.fingertip_radius!r}"

@@ -6,7 +6,8 @@ coordinates) and a :class:`~envs.config.TrialConfig` into a compiled :class:`Sce
 - the mesh is scaled by ``config.scale`` and rotated so that ``config.up`` is world +z;
 - the object is one free body whose geoms are the CoACD hulls (``envs.decompose``), with the
   mass and inertia of the mesh at ``config.density`` (at least ``config.min_mass``; or
-  ``config.mass``);
+  ``config.mass``, through the volume or, ``config.mass_distribution="shell"``, over the
+  surface: ``envs.mass``);
 - the hand's base sits at the contacts' centroid, welded softly to a mocap target there; each
   fingertip starts on the line of its contact normal, ``config.standoff`` clear of every hull.
 """
@@ -333,6 +334,10 @@ def _mass_properties(
         volume, com, unit = _hull_integrals(hulls)
     if volume <= 1e-15:
         raise TrialError("the object has no volume; cannot give it a mass")
+    if config.mass is not None and config.mass_distribution == "shell":
+        from envs.mass import shell_properties  # the mass over the surface: an empty container
+
+        return shell_properties(world, config.mass)
     if config.mass is not None:
         density = config.mass / volume
     else:

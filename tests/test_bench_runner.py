@@ -54,6 +54,14 @@ def test_outputs_written(run) -> None:
     assert all(r["planner"] == "random" and r["labelled"] for r in records)
     # the random planner's contacts are somewhere on the object: a rate in [0, 1] per trial
     assert all(0.0 <= r["handle_contact_rate"] <= 1.0 for r in records)
+    # the realistic mass model (the default): the synthetic mug and cup are ceramic shells, and
+    # the mass simulated is the one recorded
+    assert all(r["mass_source"].startswith("shell ") and "ceramic" in r["mass_source"]
+               for r in records)
+    assert all(r["mass"] == r["sim"]["mass"] > 0 for r in records)
+    summary = json.loads((out / "summary.json").read_text())
+    assert {m["mass"] for m in summary["masses"].values()} == {r["mass"] for r in records}
+    assert "## Masses" in (out / "report.md").read_text()
 
 
 @pytest.mark.skipif(find_library("OSMesa") is None and not os.environ.get("DISPLAY"),
@@ -129,6 +137,8 @@ def test_resume_refuses_other_settings(run, tmp_path: Path) -> None:
     shutil.copytree(out, copy)
     with pytest.raises(BenchError, match="mu"):
         run_bench(_config(copy, mu=0.3), progress=False, log=lambda _: None)
+    with pytest.raises(BenchError, match="mass_model"):  # masses change outcomes too
+        run_bench(_config(copy, mass_model="volume"), progress=False, log=lambda _: None)
     # trials of an older protocol (its run.json has no protocol version) are refused too
     old = json.loads((copy / "run.json").read_text())
     old["identity"].pop("protocol")
