@@ -1,6 +1,7 @@
 """``handlegrasp bench``: the benchmark's subcommand, registered by ``handlegrasp.cli``.
 
-    handlegrasp bench [--corpus NAME|DIR]... [--planner NAME]... [--trials N] [--limit N]
+    handlegrasp bench [--corpus NAME|DIR]... [--corpus-if-present NAME|DIR]... [--planner NAME]...
+                      [--trials N] [--limit N] [--corpus-limit NAME=N]...
                       [--seed S] [--out DIR] [--executor local|ray] [--address ADDR]
                       [--mass-model realistic|volume]
 """
@@ -25,6 +26,13 @@ def _harness_pair(text: str) -> tuple[str, Any]:
         return key, value
 
 
+def _corpus_limit(text: str) -> tuple[str, int]:
+    name, _, count = text.rpartition("=")
+    if not name or not count.isdigit() or int(count) < 1:
+        raise argparse.ArgumentTypeError(f"expected NAME=N with N >= 1, got {text!r}")
+    return name, int(count)
+
+
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the ``bench`` subcommand to the ``handlegrasp`` parser."""
     from handlegrasp.cli import int_at_least, non_negative_float, positive_float
@@ -46,7 +54,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help=f"a planner ({', '.join(planner_names())}); repeatable (default: all)")
     p.add_argument("--trials", type=int_at_least(1), default=3,
                    help="trials per object and planner (3)")
+    p.add_argument("--corpus-if-present", action="append", metavar="NAME|DIR",
+                   help="a corpus run where its data is on this machine, else skipped with a "
+                   "line saying so (make bench: psb-seg); repeatable")
     p.add_argument("--limit", type=int_at_least(1), help="at most N objects per corpus")
+    p.add_argument("--corpus-limit", action="append", type=_corpus_limit, metavar="NAME=N",
+                   help="at most N objects of corpus NAME (over --limit); repeatable")
     p.add_argument("--object", action="append", metavar="PATTERN",
                    help="only objects whose corpus/name matches (shell pattern, repeatable)")
     p.add_argument("--seed", type=int_at_least(0), default=0, help="base seed of every trial (0)")
@@ -93,7 +106,9 @@ def config_from_args(args: argparse.Namespace) -> Any:
     from .runner import DEFAULT_CORPORA, HARNESS_DEFAULTS, BenchConfig
 
     return BenchConfig(
-        corpora=tuple(args.corpus or DEFAULT_CORPORA), planners=tuple(args.planner or ()),
+        corpora=tuple(args.corpus or (() if args.corpus_if_present else DEFAULT_CORPORA)),
+        optional_corpora=tuple(args.corpus_if_present or ()),
+        corpus_limits=dict(args.corpus_limit or []), planners=tuple(args.planner or ()),
         trials=args.trials, limit=args.limit, objects=tuple(args.object or ()), seed=args.seed,
         out=args.out,
         executor=args.executor, address=args.address, workers=args.workers,

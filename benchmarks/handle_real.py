@@ -13,7 +13,6 @@ Methods are named callables ``(mesh, seed, **opts) -> GraspPlan``; each is a col
 
 from __future__ import annotations
 
-import json
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -22,7 +21,7 @@ import numpy as np
 import trimesh
 
 from benchmarks.corpora.base import realistic_size, rescale, simplify
-from benchmarks.corpora.folder import psb_seg_dir
+from benchmarks.corpora.folder import off_in_frame, psb_seg_dir, read_handles, transfer_faces
 from benchmarks.regions import load_regions
 
 #: ``method(mesh, seed, **opts) -> handlegrasp.GraspPlan``; opts are plan_grasp's (the
@@ -97,8 +96,6 @@ def on_faces(mesh: trimesh.Trimesh, faces: np.ndarray) -> Callable[[np.ndarray],
 def cup_objects(root: Path | None = None,
                 limit: int | None = None) -> tuple[list[RealObject], str | None]:
     """The (first ``limit``) Princeton cups of ``handles.json``, or [] and why not."""
-    from scipy.spatial import cKDTree
-
     from handlegrasp.mesh import load_mesh
 
     root = psb_seg_dir() if root is None else Path(root)
@@ -106,18 +103,15 @@ def cup_objects(root: Path | None = None,
     if not labels.is_file():
         return [], f"skipped: data not found ({labels})"
     out = []
-    for key, entry in list(json.loads(labels.read_text()).items())[:limit]:
+    for key, faces in list(read_handles(root).items())[:limit]:
         path = root / "off" / f"{key}.off"
         prepared = simplify(load_mesh(path))
         mesh, factor = rescale(prepared, realistic_size("cup"))
-        centre = prepared.bounds.mean(axis=0)
-        original = trimesh.load(path, process=False)  # face order of the OFF file
-        original = trimesh.Trimesh((original.vertices - centre) * factor, original.faces,
-                                   process=False)
+        original = off_in_frame(path, prepared.bounds.mean(axis=0), factor)
         handle = np.zeros(len(original.faces), dtype=bool)
-        handle[np.asarray(entry["handle_faces"], dtype=np.int64)] = True
-        _, nearest = cKDTree(original.triangles_center).query(mesh.triangles_center)
-        out.append(RealObject(f"cup {key}", "psb cups", mesh, handle[nearest],
+        handle[faces] = True
+        out.append(RealObject(f"cup {key}", "psb cups", mesh,
+                              transfer_faces(original, handle, mesh),
                               on_faces(original, handle), "the handle loop"))
     return out, None
 

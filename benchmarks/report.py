@@ -147,7 +147,8 @@ def render_report(summary: dict[str, Any]) -> str:
     planners = list(summary["planners"])
     cfg, m = summary["config"], summary["machine"]
     out = ["# handlegrasp benchmark", "",
-           f"Corpora {', '.join(cfg['corpora'])}; planners {', '.join(planners)}; "
+           f"Corpora {', '.join(summary.get('corpora_run') or cfg['corpora'])}; "
+           f"planners {', '.join(planners)}; "
            f"{cfg['trials']} trial(s) per object and planner; {cfg['fingers']} fingers, "
            f"mu {cfg['mu']}, budget {cfg['sets']} sets; seed {cfg['seed']}. "
            f"{summary['objects']} objects, wall time {summary['wall_time']:.0f} s on "
@@ -176,6 +177,10 @@ def render_report(summary: dict[str, Any]) -> str:
         out.append(f"| {t['name']} | {t['target']} | {shown} | "
                    f"{ {True: 'yes', False: 'no', None: '-'}[t['met']] } |")
     out += ["", "## Per corpus", ""] + _grid(summary["corpora"], planners, "corpus")
+    for corpus, blocks in summary["corpora"].items():
+        out += ["", f"### Corpus {corpus}", "", summary_table({"planners": blocks})]
+    for why in (summary.get("skipped_corpora") or {}).values():
+        out += ["", f"- {why}"]
     out += ["", "## Held on the handle, per corpus", "",
             "Trials that held AND had every contact on the true handle, over the trials of "
             "objects whose handle faces are known (a plan that failed counts as a miss).", ""]
@@ -241,9 +246,11 @@ def _decompositions(records: Sequence[dict[str, Any]]) -> dict[str, dict[str, An
 
 def write_outputs(out: Path, config: Any, records: Sequence[dict[str, Any]],
                   objects: Sequence[dict[str, Any]], executor: dict[str, Any], wall: float,
-                  tasks: Sequence[Any] = ()) -> tuple[dict[str, str], dict[str, Any]]:
+                  tasks: Sequence[Any] = (),
+                  skipped: dict[str, str] | None = None) -> tuple[dict[str, str], dict[str, Any]]:
     """Write ``summary.json``, ``report.md``, ``objects.json``, the plots and the gallery.
 
+    ``skipped`` holds the optional corpora left out (name -> why), said in the report.
     Returns the files written (label -> path relative to ``out``) and the summary.
     """
     from .plots import write_plots
@@ -254,6 +261,8 @@ def write_outputs(out: Path, config: Any, records: Sequence[dict[str, Any]],
                    objects=len(objects), generated=time.strftime("%Y-%m-%dT%H:%M:%SZ",
                                                                  time.gmtime()))
     summary["decompositions"] = _decompositions(records)
+    summary["skipped_corpora"] = dict(skipped or {})
+    summary["corpora_run"] = list(dict.fromkeys(o["corpus"] for o in objects))
     files: dict[str, str] = {"trials": "trials.jsonl", "summary": SUMMARY_FILE,
                              "report": REPORT_FILE, "objects": "objects.json"}
     (out / "objects.json").write_text(json.dumps(list(objects), indent=1, default=str) + "\n")

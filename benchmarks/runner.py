@@ -30,7 +30,7 @@ from typing import Any
 
 from handlegrasp.errors import BenchError, choices
 
-from .corpora import BenchObject, get_corpus
+from .corpora import BenchObject, get_corpus, psb_seg_dir
 from .executors import WorkerCrash, make_executor
 from .mass import DEFAULT_MASS_MODEL, MASS_MODELS
 from .planners import Budget, get_planner, planner_names
@@ -38,7 +38,7 @@ from .trial import TrialTask, prepare_pair, run_task, trial_seed
 
 __all__ = ["BenchConfig", "RunResult", "run_bench", "read_records", "append_record",
            "make_tasks", "drop_torn_tail", "HARNESS_DEFAULTS", "TRIALS_FILE", "RUN_FILE",
-           "DEFAULT_CORPORA", "fallback_lines"]
+           "DEFAULT_CORPORA", "fallback_lines", "resolve_corpora"]
 
 TRIALS_FILE = "trials.jsonl"
 RUN_FILE = "run.json"
@@ -68,6 +68,8 @@ class BenchConfig:
     """
 
     corpora: tuple[str, ...] = DEFAULT_CORPORA
+    optional_corpora: tuple[str, ...] = ()  # run where their data is present, else skipped
+    corpus_limits: dict[str, int] = field(default_factory=dict)  # per corpus, over `limit`
     planners: tuple[str, ...] = ()  # empty: every registered planner
     trials: int = 3
     limit: int | None = None
@@ -95,8 +97,12 @@ class BenchConfig:
             raise BenchError(f"trials must be >= 1, got {self.trials}")
         if self.limit is not None and self.limit < 1:
             raise BenchError(f"limit must be >= 1 (or omitted for every object), got {self.limit}")
-        if not self.corpora:
+        if not self.corpora and not self.optional_corpora:
             raise BenchError("give at least one corpus")
+        for name, n in self.corpus_limits.items():
+            if not (isinstance(n, int) and n >= 1):
+                raise BenchError(f"the limit of corpus {name!r} must be an integer >= 1, "
+                                 f"got {n!r}")
         if self.fingers < 4:
             raise BenchError(f"fingers must be >= 4, got {self.fingers}")
         if not self.mu > 0:
@@ -124,6 +130,7 @@ class BenchConfig:
     def to_dict(self) -> dict[str, Any]:
         out = dataclasses.asdict(self)
         out["corpora"], out["planners"] = list(self.corpora), self.planner_list
+        out["optional_corpora"] = list(self.optional_corpora)
         out["objects"] = list(self.objects)
         return out
 
@@ -268,6 +275,26 @@ def _progress(total: int, desc: str, enabled: bool) -> Any:
                 smoothing=0.1)
 
 
+def resolve_corpora(config: BenchConfig) -> tuple[list[tuple[str, Any]], dict[str, str]]:
+    """The run's ``(name, corpus)`` pairs, and ``{name: why skipped}`` of the optional corpora
+    whose data is not on this machine (a required corpus that is missing raises
+    :class:`BenchError`)."""
+    out = [(name, get_corpus(name)) for name in config.corpora]
+    skipped: dict[str, str] = {}
+    for name in config.optional_corpora:
+        if name in config.corpora:
+            continue
+        try:
+            out.append((name, get_corpus(name)))
+        except BenchError as exc:
+            skipped[name] = f"corpus {name} skipped: {exc}"
+            if name == "psb-seg":
+                skipped[name] += f" (looked in {psb_seg_dir()}; set $HANDLEGRASP_PSB_SEG)"
+    if not out:
+        raise BenchError("no corpus to run: " + "; ".join(skipped.values()))
+    return out, skipped
+
+
 def run_bench(config: BenchConfig, *, progress: bool = True,
               log: Callable[[str], None] | None = None) -> RunResult:
     """Run (or resume) the benchmark described by ``config`` and write its report.
@@ -281,8 +308,11 @@ def run_bench(config: BenchConfig, *, progress: bool = True,
     out = Path(config.out)
     out.mkdir(parents=True, exist_ok=True)
     _check_resume(out, config)
-    corpora = [get_corpus(name) for name in config.corpora]
-    objects = [obj for corpus in corpora for obj in corpus.objects(config.limit)]
+    corpora, skipped = resolve_corpora(config)
+    for line in skipped.values():
+        say(f"bench: {line}")
+    objects = [obj for name, corpus in corpora
+               for obj in corpus.objects(config.corpus_limits.get(name, config.limit))]
     if config.objects:
         objects = [o for o in objects if any(fnmatch(o.uid, pat) for pat in config.objects)]
         if not objects:
@@ -342,6 +372,6 @@ def run_bench(config: BenchConfig, *, progress: bool = True,
     for line in fallback_lines(records):
         say(line)
     files, summary = write_outputs(out, config, records, list(objects_info.values()), machine,
-                                   wall, tasks=tasks)
+                                   wall, tasks=tasks, skipped=skipped)
     return RunResult(records, list(objects_info.values()), len(todo), len(tasks) - len(todo),
                      files, summary)

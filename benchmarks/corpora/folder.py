@@ -9,15 +9,20 @@ them (``db/*/m*/m*.off`` models are named ``m<ID>``), else from the mesh's paren
 from __future__ import annotations
 
 import csv
+import json
 import os
 import re
 from pathlib import Path
+
+import numpy as np
+import trimesh
 
 from handlegrasp.errors import BenchError
 
 from .base import MAX_FACES, BenchObject, Corpus, realistic_size, rescale, simplify
 
-__all__ = ["FolderCorpus", "PSBSegCorpus", "read_cla", "MESH_SUFFIXES", "psb_seg_dir"]
+__all__ = ["FolderCorpus", "PSBSegCorpus", "read_cla", "MESH_SUFFIXES", "psb_seg_dir",
+           "read_handles", "off_in_frame", "transfer_faces"]
 
 MESH_SUFFIXES = (".off", ".obj", ".stl", ".ply", ".glb", ".gltf")
 
@@ -109,6 +114,12 @@ class FolderCorpus(Corpus):
     def _has_handle(self, path: Path, category: str) -> bool | None:
         return None
 
+    def _handle_labels(self, path: Path, mesh: trimesh.Trimesh, centre: np.ndarray,
+                       factor: float) -> np.ndarray | None:
+        """(F,) int face labels of ``mesh`` (1 on the true handle, 0 elsewhere), or None where
+        the folder does not say where the handle is."""
+        return None
+
     def objects(self, limit: int | None = None) -> list[BenchObject]:
         from handlegrasp.mesh import load_mesh
 
@@ -121,7 +132,9 @@ class FolderCorpus(Corpus):
             mesh = simplify(load_mesh(path), self.max_faces)
             meta = {k: mesh.metadata[k] for k in ("simplified",) if k in mesh.metadata}
             size = self.size if self.size is not None else realistic_size(category)
+            centre = mesh.bounds.mean(axis=0)  # rescale's centre, in the file's units
             mesh, factor = rescale(mesh, size)
+            labels = self._handle_labels(path, mesh, centre, factor)
             name = path.relative_to(self.root).with_suffix("").as_posix()
             if name in used:
                 name = path.relative_to(self.root).as_posix()
@@ -129,9 +142,39 @@ class FolderCorpus(Corpus):
             out.append(BenchObject(
                 corpus=self.name, name=name, category=category.lower(), vertices=mesh.vertices,
                 faces=mesh.faces, has_handle=self._has_handle(path, category),
+                face_labels=labels, handle_label=None if labels is None else 1,
                 source=str(path), scale=factor, meta=meta,
             ))
         return out
+
+
+def read_handles(root: str | os.PathLike[str]) -> dict[str, np.ndarray]:
+    """Mesh number (``"21"``) -> (m,) int handle faces of the OFF file, from psb-seg's
+    ``handles.json`` (empty where the file is absent)."""
+    path = Path(root) / "handles.json"
+    if not path.is_file():
+        return {}
+    return {str(k): np.asarray(v["handle_faces"], dtype=np.int64)
+            for k, v in json.loads(path.read_text()).items()}
+
+
+def off_in_frame(path: str | os.PathLike[str], centre: np.ndarray,
+                 factor: float) -> trimesh.Trimesh:
+    """The mesh file as stored (its own face order, ``process=False``), moved by ``-centre``
+    and scaled by ``factor``: into the frame of the bench's (simplified, rescaled) copy."""
+    raw = trimesh.load(path, process=False)
+    return trimesh.Trimesh((np.asarray(raw.vertices) - centre) * factor, raw.faces,
+                           process=False)
+
+
+def transfer_faces(original: trimesh.Trimesh, flags: np.ndarray,
+                   mesh: trimesh.Trimesh) -> np.ndarray:
+    """(F,) bool on ``mesh``'s faces: the flag ((F0,) bool) of the ``original`` face whose
+    centroid is nearest each face's centroid (both meshes in one frame)."""
+    from scipy.spatial import cKDTree
+
+    _, nearest = cKDTree(original.triangles_center).query(mesh.triangles_center)
+    return np.asarray(flags, dtype=bool)[nearest]
 
 
 def psb_seg_dir() -> Path:
@@ -144,7 +187,9 @@ def psb_seg_dir() -> Path:
 
 class PSBSegCorpus(FolderCorpus):
     """The Princeton Segmentation Benchmark subset (Cup, Plier, Vase) where present; the cups
-    of genus 1 and the pliers have handles."""
+    of genus 1 and the pliers have handles. The 13 cups of ``handles.json`` are labelled: a
+    face of the bench's mesh is on the handle when the nearest OFF face (by centroid) is one
+    of its ``handle_faces``."""
 
     name = "psb-seg"
     description = "Princeton Segmentation Benchmark subset in ../shared/data/psb-seg"
@@ -175,13 +220,25 @@ class PSBSegCorpus(FolderCorpus):
         if not self.available():
             raise BenchError(f"the psb-seg corpus is not on this machine (looked in {self.root})")
         manifest = self._read_manifest()
+        labelled = read_handles(self.root)
         groups: dict[str, list[Path]] = {}
-        for path in sorted((self.root / "off").glob("*.off"), key=lambda p: int(p.stem)
-                           if p.stem.isdigit() else 0):
+        # the labelled cups first, so that a limit keeps the cups whose handles are scored
+        for path in sorted((self.root / "off").glob("*.off"), key=lambda p: (
+                p.stem not in labelled, int(p.stem) if p.stem.isdigit() else 0)):
             category = manifest.get(path.name, ("unknown", -1))[0]
             groups.setdefault(category, []).append(path)
         category = {p: c for c, ps in groups.items() for p in ps}
         return [(p, category[p]) for p in _interleave(groups)]
+
+    def _handle_labels(self, path: Path, mesh: trimesh.Trimesh, centre: np.ndarray,
+                       factor: float) -> np.ndarray | None:
+        faces = read_handles(self.root).get(path.stem)
+        if faces is None:
+            return None
+        original = off_in_frame(path, centre, factor)
+        handle = np.zeros(len(original.faces), dtype=bool)
+        handle[faces] = True
+        return transfer_faces(original, handle, mesh).astype(np.int64)
 
     def _has_handle(self, path: Path, category: str) -> bool | None:
         kind, genus = self._read_manifest().get(path.name, (category, -1))
