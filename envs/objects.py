@@ -170,7 +170,8 @@ def mass_properties(
 
     ``world`` is the mesh in world units, ``hulls`` the (k_i, 3) hull vertices in world units.
     The density is ``config.density`` (at least ``config.min_mass`` in all), or what gives
-    ``config.mass``.
+    ``config.mass``; with ``config.mass_distribution="shell"``, ``config.mass`` is spread over
+    the surface instead (an empty container: :func:`envs.mass.shell_properties`).
     """
     if world.is_watertight and abs(world.volume) > 1e-12:
         sign = 1.0 if world.volume > 0 else -1.0  # trimesh's integrals follow the winding
@@ -181,6 +182,10 @@ def mass_properties(
         volume, com, unit = _hull_integrals(hulls)
     if volume <= 1e-15:
         raise TrialError("the object has no volume; cannot give it a mass")
+    if config.mass is not None and config.mass_distribution == "shell":
+        from envs.mass import shell_properties  # the mass over the surface: an empty container
+
+        return shell_properties(world, config.mass)
     if config.mass is not None:
         density = config.mass / volume
     else:

@@ -7,7 +7,8 @@ arena attaches them):
 
 - the object (:class:`envs.objects.ObjectEntity`) is one free body whose geoms are the CoACD
   hulls (``envs.decompose``), scaled by ``config.scale`` and turned so that ``config.up`` is
-  world +z, with the mass of :func:`envs.objects.mass_properties`;
+  world +z, with the mass of :func:`envs.objects.mass_properties` (through the volume, or
+  with ``config.mass_distribution="shell"`` over the surface: ``envs.mass``);
 - the hand (:class:`envs.hand.FingertipHand`): its base sits at the contacts' centroid, welded
   softly to a mocap target there; each fingertip starts on the line of its contact normal,
   ``config.standoff`` clear of every hull;
