@@ -17,6 +17,8 @@ _EXPORTS: dict[str, str] = {
     "plan_grasp": "handlegrasp.pipeline",
     "GraspPlan": "handlegrasp.plan",
     "Part": "handlegrasp.plan",
+    "PointCloud": "handlegrasp.pointcloud",
+    "DepthView": "handlegrasp.depth",
     "ObjectFrame": "handlegrasp.frame",
     "segment": "handlegrasp.segmentation",
     "bundled_path": "handlegrasp.assets",

@@ -102,20 +102,32 @@ non_negative_float = float_bounded(0.0)
 positive_float = float_bounded(0.0, strict=True)
 
 
-def _add_mesh_source(parser: argparse.ArgumentParser) -> None:
-    """MESH or ``--bundled NAME``: exactly one of the two."""
+def _add_mesh_source(parser: argparse.ArgumentParser, views: bool = False) -> None:
+    """MESH or ``--bundled NAME`` (or, with ``views``, ``--depth VIEW.npz``): exactly one."""
     from handlegrasp.assets import BUNDLED
 
     names = sorted(BUNDLED)
     source = parser.add_mutually_exclusive_group(required=True)
     source.add_argument("mesh", nargs="?", metavar="MESH",
-                        help="OFF, OBJ, STL, PLY, GLB or GLTF file")
+                        help="OFF, OBJ, STL, PLY, GLB or GLTF file" + (
+                            "; or a point cloud seen from one camera: a PLY without faces, "
+                            ".xyz or .npy ((N, 3) points or (N, 6) points and normals)"
+                            if views else ""))
+    if views:
+        source.add_argument("--depth", metavar="VIEW.npz",
+                            help="plan from one depth image: an .npz with depth (H, W) metres "
+                                 "along the optical axis, K (3, 3) intrinsics and "
+                                 "camera_to_world (4, 4), OpenCV camera axes")
     source.add_argument("--bundled", metavar="NAME", choices=names,
                         help=f"use a mesh shipped with the package ({', '.join(names)}) "
                              "instead of MESH")
 
 
 def _mesh_arg(args: argparse.Namespace) -> str:
+    if getattr(args, "depth", None):
+        if not str(args.depth).lower().endswith(".npz"):
+            raise HandleGraspError(f"--depth {args.depth}: a depth view is an .npz file")
+        return str(args.depth)
     if getattr(args, "bundled", None):
         from handlegrasp.assets import bundled_path
 
@@ -187,9 +199,11 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
     plan = plan_grasp(_mesh_arg(args), fingers=args.fingers, mu=args.mu, seed=args.seed,
                       gravity=gravity, **opts)
     if args.rrd:
+        from handlegrasp.view_surface import single_view_input
         from handlegrasp.viz import log_plan
 
-        log_plan(_mesh_arg(args), plan, args.rrd)
+        view = single_view_input(_mesh_arg(args))  # a view is shown as its reconstructed surface
+        log_plan(_mesh_arg(args) if view is None else view.mesh, plan, args.rrd)
     if args.json:
         text = json.dumps(plan.to_dict(), indent=2)
         if args.json == "-":
@@ -212,8 +226,9 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
               f"hull {fc['hull']}, epsilon {fc['epsilon']:.4f}")
         print(f"fingertip   radius {plan.fingertip_radius:.4g} mesh units "
               f"({plan.fingertip_radius_source})")
-        for c, n in zip(plan.contacts, plan.normals, strict=True):
-            print(f"  contact   {np.round(c, 5).tolist()}  normal {np.round(n, 3).tolist()}")
+        for c, n, seen in zip(plan.contacts, plan.normals, plan.observed, strict=True):
+            print(f"  contact   {np.round(c, 5).tolist()}  normal {np.round(n, 3).tolist()}"
+                  + ("" if seen else "  (not observed)"))
         print("timings     " + ", ".join(f"{k} {v * 1000:.0f} ms" for k, v in plan.timings.items()))
         if args.rrd:
             print(f"recording   {args.rrd}")
@@ -273,7 +288,7 @@ def build_parser() -> argparse.ArgumentParser:
     info.set_defaults(handler=_cmd_info)
 
     grasp = sub.add_parser("grasp", help="plan a force-closure grasp on the object's handle")
-    _add_mesh_source(grasp)
+    _add_mesh_source(grasp, views=True)
     grasp.add_argument("--fingers", type=int_at_least(4), default=4,
                        help="number of contacts, >= 4 (default 4)")
     grasp.add_argument("--mu", type=positive_float, default=0.5,

@@ -34,8 +34,8 @@ import trimesh
 
 from handlegrasp.errors import MeshError, choices
 
-__all__ = ["load_mesh", "SUPPORTED_FORMATS", "MAX_FACES", "MAX_BYTES", "MIN_EXTENT", "MAX_EXTENT",
-           "DEGENERATE_RTOL"]
+__all__ = ["load_mesh", "ply_face_count", "SUPPORTED_FORMATS", "MAX_FACES", "MAX_BYTES",
+           "MIN_EXTENT", "MAX_EXTENT", "DEGENERATE_RTOL"]
 
 log = logging.getLogger(__name__)
 
@@ -169,7 +169,8 @@ def _read(path: Path, *, max_faces: int, max_bytes: int) -> trimesh.Trimesh:
             process=False,
         )
     if isinstance(loaded, trimesh.PointCloud) or hasattr(loaded, "vertices"):
-        raise MeshError(f"{path}: has points but no faces; a triangle mesh is needed")
+        raise MeshError(f"{path}: has points but no faces; a triangle mesh is needed (plan_grasp "
+                        "and 'handlegrasp grasp' take it as a point cloud)")
     raise MeshError(f"{path}: holds a {type(loaded).__name__}, not a triangle mesh")
 
 
@@ -231,6 +232,17 @@ def _off_face_count(head: bytes) -> int | None:
         return int(tokens[2])
     except (IndexError, ValueError):
         return None
+
+
+def ply_face_count(path: Path | str) -> int | None:
+    """The face count a PLY file's header states: 0 for a point cloud (vertices, no ``element
+    face``), None when the header cannot be read."""
+    with Path(path).open("rb") as fh:
+        head = fh.read(HEADER_BYTES)
+    if not head.startswith(b"ply") or b"end_header" not in head:
+        return None
+    count = _ply_face_count(head)
+    return 0 if count is None else count
 
 
 def _ply_face_count(head: bytes) -> int | None:

@@ -73,7 +73,11 @@ def plan_grasp(
     Parameters
     ----------
     mesh_or_path
-        A mesh file path or a ``trimesh.Trimesh`` (validated and repaired by ``load_mesh``).
+        A mesh file path or a ``trimesh.Trimesh`` (validated and repaired by ``load_mesh``), or
+        a single view: a :class:`handlegrasp.PointCloud`, an (N, 3) / (N, 6) array, a
+        :class:`handlegrasp.depth.DepthView`, or a ``.xyz`` / ``.npy`` / face-less PLY / depth
+        ``.npz`` file, planned on the open surface :mod:`handlegrasp.view_surface`
+        reconstructs (``Part.faces`` index its faces; a note says so).
     fingers
         Number of contacts, >= 4.
     mu
@@ -111,7 +115,11 @@ def plan_grasp(
         No part could be fitted, or no part admitted a force-closure grasp; says what was tried.
     """
     from handlegrasp import forceclosure as fc
+    from handlegrasp.view_surface import single_view_input
 
+    view = single_view_input(mesh_or_path)  # a point cloud or depth view: plan on its surface
+    if view is not None:
+        return view.finish(plan_grasp(view.mesh, fingers, mu, seed, gravity, **opts))
     g_world = _check_args(fingers, mu, gravity, opts)
     edges = int(opts.get("edges", 8))
     rng = np.random.default_rng(seed)

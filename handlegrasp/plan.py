@@ -6,7 +6,9 @@ areas in those units squared, angles in radians, times in seconds. Its ``names``
 each of a part's 15 ``superquadric`` numbers and 8 ``code`` numbers is; each part also gives
 them keyed by name (``superquadric_by_name``, ``code_by_name``). ``handle_found`` says whether
 any part is a handle, ``no_handle_reason`` why not (None when one is); when none is, ``handle``
-keeps its meaning, the part chosen to grasp. Keys of earlier versions keep their meaning.
+keeps its meaning, the part chosen to grasp. ``observed`` says per contact whether it lies on
+the observed surface (all True for a mesh, and for a single view's reconstructed surface).
+Keys of earlier versions keep their meaning.
 """
 
 from __future__ import annotations
@@ -162,6 +164,9 @@ class GraspPlan:
         grasp is on, the body's best.
     no_handle_reason : str or None
         Why no part is a handle; None exactly when ``handle_found``.
+    observed : (n,) bool
+        Per contact, whether it lies on the observed surface (the input mesh, or the surface a
+        single view saw) rather than on a fitted model of an unseen side; default all True.
     """
 
     contacts: np.ndarray
@@ -184,12 +189,19 @@ class GraspPlan:
     handle_method: str | None = None
     handle_found: bool = True
     no_handle_reason: str | None = None
+    observed: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         contacts = _array(self.contacts, (None, 3), "contacts")
         normals = _array(self.normals, (len(contacts), 3), "normals")
         object.__setattr__(self, "contacts", contacts)
         object.__setattr__(self, "normals", normals)
+        observed = np.ones(len(contacts), dtype=bool) if self.observed is None \
+            else np.asarray(self.observed)
+        if observed.shape != (len(contacts),) or observed.dtype != bool:
+            raise InputError(f"observed must be a ({len(contacts)},) bool array, one per "
+                             f"contact, got {observed.dtype} of shape {observed.shape}")
+        object.__setattr__(self, "observed", observed)
         if not 0 <= self.handle < len(self.parts):
             raise InputError(f"handle {self.handle} is not an index into {len(self.parts)} parts")
         if self.grasp_part < 0:
@@ -223,6 +235,7 @@ class GraspPlan:
             "input_path": self.input_path,
             "contacts": self.contacts.tolist(),
             "normals": self.normals.tolist(),
+            "observed": [bool(v) for v in self.observed],
             "handle": int(self.handle),
             "handle_found": self.handle_found,
             "no_handle_reason": self.no_handle_reason,

@@ -1,0 +1,220 @@
+"""The surface one depth camera sees, reconstructed as an open triangle mesh.
+
+The pipeline (segmentation, superquadric fits, handle choice, contact search) works on a mesh.
+A single view is a 2.5D surface seen from one point, so it is triangulated where it was seen:
+
+- a :class:`~handlegrasp.depth.DepthView`: the pixel grid, two triangles per 2x2 block of valid
+  pixels (:func:`grid_mesh`);
+- a :class:`~handlegrasp.pointcloud.PointCloud`: its points projected onto the plane one unit in
+  front of the camera (along the mean viewing direction) and Delaunay-triangulated there
+  (:func:`cloud_mesh`); a cloud without a camera position is taken as seen from the origin.
+
+Either way a triangle whose longest edge exceeds :data:`MAX_EDGE_FACTOR` times the footprint of
+one pixel (or of the cloud's median angular spacing) at the triangle's nearest depth is dropped:
+it bridges a depth discontinuity (a handle and the body behind it), not a surface. Every
+triangle is wound to face the camera, so the mesh's normals point out of the object. The mesh is
+left open (holes are not filled: the unseen side is unknown, not flat).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from os import PathLike
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import trimesh
+
+from handlegrasp.depth import DepthView, load_depth
+from handlegrasp.errors import InputError
+from handlegrasp.pointcloud import PointCloud, is_point_cloud_file, load_point_cloud
+
+__all__ = ["grid_mesh", "cloud_mesh", "reconstruct", "single_view_input", "ViewInput",
+           "MAX_EDGE_FACTOR", "MAX_VIEW_ANGLE"]
+
+#: A triangle with an edge longer than this many pixel footprints at its depth bridges a depth
+#: discontinuity. A grid triangle's edges are 1 and sqrt(2) footprints on a surface facing the
+#: camera and grow as 1/cos of the angle to the surface: 6 keeps surfaces up to ~76 degrees
+#: from facing the camera, and drops every jump deeper than ~6 footprints (~6 mm at 0.6 m for
+#: a 640-pixel, 60-degree camera).
+MAX_EDGE_FACTOR = 6.0
+#: A cloud's points must lie within this angle (degrees) of the mean viewing direction.
+MAX_VIEW_ANGLE = 80.0
+
+
+def _keep_short(vertices: np.ndarray, faces: np.ndarray, depth: np.ndarray,
+                spacing: float) -> np.ndarray:
+    """(F,) bool: triangles whose longest edge is at most MAX_EDGE_FACTOR * spacing * depth,
+    with ``depth`` (V,) each vertex's depth along the viewing axis and ``spacing`` the angular
+    size of one sample (radians; a pixel: 1 / focal length)."""
+    tri = vertices[faces]
+    longest = np.linalg.norm(tri - np.roll(tri, 1, axis=1), axis=2).max(axis=1)
+    return longest <= MAX_EDGE_FACTOR * spacing * depth[faces].min(axis=1)
+
+
+def _finish(vertices: np.ndarray, faces: np.ndarray, what: str) -> trimesh.Trimesh:
+    if len(faces) == 0:
+        raise InputError(f"{what}: no surface is left after dropping the triangles across depth "
+                         f"discontinuities (edges over {MAX_EDGE_FACTOR:g} sample footprints); "
+                         "the points are too sparse or scattered to form a surface")
+    mesh = trimesh.Trimesh(vertices, faces, process=False)
+    mesh.remove_unreferenced_vertices()
+    return mesh
+
+
+def grid_mesh(view: DepthView) -> trimesh.Trimesh:
+    """The depth image's valid pixels triangulated on their grid, in world coordinates.
+
+    Returns
+    -------
+    trimesh.Trimesh
+        Open mesh; vertices (V, 3) are the valid pixels' world points, faces (F, 3) face the
+        camera. Raises :class:`InputError` when no triangle is left.
+    """
+    h, w = view.depth.shape
+    valid = view.valid
+    index = -np.ones((h, w), dtype=np.int64)
+    index[valid] = np.arange(int(valid.sum()))
+    vertices = view.world_points()[valid]
+    depth = view.depth[valid]
+    a, b = index[:-1, :-1], index[:-1, 1:]   # (r, c), (r, c + 1)
+    c, d = index[1:, :-1], index[1:, 1:]     # (r + 1, c), (r + 1, c + 1)
+    # wound (r,c) -> (r+1,c) -> (r,c+1): in the OpenCV camera frame its normal points at the camera
+    faces = np.concatenate([np.stack([a, c, b], -1).reshape(-1, 3),
+                            np.stack([b, c, d], -1).reshape(-1, 3)])
+    faces = faces[(faces >= 0).all(axis=1)]
+    spacing = 1.0 / float(np.sqrt(view.K[0, 0] * view.K[1, 1]))
+    faces = faces[_keep_short(vertices, faces, depth, spacing)]
+    return _finish(vertices, faces, "the depth image")
+
+
+def cloud_mesh(cloud: PointCloud) -> trimesh.Trimesh:
+    """The cloud triangulated as seen from its camera (the origin when it has none).
+
+    Returns
+    -------
+    trimesh.Trimesh
+        Open mesh on the cloud's points (V <= N: points no triangle keeps are dropped), faces
+        facing the camera. Raises :class:`InputError` when the points do not lie within
+        :data:`MAX_VIEW_ANGLE` of one viewing direction or no triangle is left.
+    """
+    from scipy.spatial import Delaunay, cKDTree
+
+    points = np.asarray(cloud.points, dtype=float)
+    rays = points - cloud.viewpoint
+    dist = np.linalg.norm(rays, axis=1)
+    if not dist.min() > 0:
+        raise InputError("a point of the cloud lies at the camera position; give the camera's "
+                         "true position (PointCloud(camera=...))")
+    axis = (rays / dist[:, None]).mean(axis=0)
+    cos_min = float(np.cos(np.radians(MAX_VIEW_ANGLE)))
+    if not np.linalg.norm(axis) > 0:
+        raise InputError("the cloud surrounds its camera position: it is no single view")
+    axis /= np.linalg.norm(axis)
+    depth = rays @ axis
+    if (depth <= cos_min * dist).any():
+        where = "the origin (no camera position was given)" if cloud.camera is None \
+            else "the camera"
+        raise InputError(f"the cloud is not one view from {where}: some points lie more than "
+                         f"{MAX_VIEW_ANGLE:g} degrees from the mean viewing direction; give "
+                         "the camera position the points were seen from")
+    x = np.cross(axis, [1.0, 0.0, 0.0] if abs(axis[0]) < 0.9 else [0.0, 1.0, 0.0])
+    x /= np.linalg.norm(x)
+    y = np.cross(axis, x)
+    plane = np.stack([rays @ x, rays @ y], axis=1) / depth[:, None]
+    try:
+        faces = np.asarray(Delaunay(plane).simplices, dtype=np.int64)
+    except Exception as exc:  # scipy's QhullError: all points on one line of sight, ...
+        raise InputError(f"the cloud cannot be triangulated as one view: {exc}") from None
+    p = plane[faces]
+    signed = (p[:, 1, 0] - p[:, 0, 0]) * (p[:, 2, 1] - p[:, 0, 1]) \
+        - (p[:, 2, 0] - p[:, 0, 0]) * (p[:, 1, 1] - p[:, 0, 1])
+    # (x, y, axis) is right-handed, so a triangle counter-clockwise in the plane faces away
+    flip = signed > 0
+    faces[flip] = faces[flip][:, ::-1]
+    spacing = float(np.median(cKDTree(plane).query(plane, k=2)[0][:, 1]))
+    faces = faces[_keep_short(points, faces, depth, spacing)]
+    return _finish(points, faces, "the point cloud")
+
+
+ViewSource = PointCloud | DepthView | np.ndarray
+
+
+@dataclass(frozen=True)
+class ViewInput:
+    """A single view turned into the mesh ``plan_grasp`` plans on.
+
+    Attributes
+    ----------
+    mesh : trimesh.Trimesh
+        The reconstructed open surface; a plan's ``Part.faces`` index its faces.
+    notes : list of str
+        What the plan should say about its input.
+    input_path : str or None
+        The file the view came from.
+    seconds : float
+        Time spent loading and reconstructing.
+    """
+
+    mesh: trimesh.Trimesh
+    notes: list[str] = field(default_factory=list)
+    input_path: str | None = None
+    seconds: float = 0.0
+
+    def finish(self, plan: Any) -> Any:
+        """``plan`` (a GraspPlan on :attr:`mesh`) with the view's notes, its input path, the
+        reconstruction time (``timings["view"]``, added to ``total``) and every contact marked
+        as on the observed surface."""
+        timings = dict(plan.timings)
+        timings["view"] = self.seconds
+        timings["total"] = timings.get("total", 0.0) + self.seconds
+        return replace(plan, notes=self.notes + list(plan.notes), input_path=self.input_path,
+                       observed=np.ones(len(plan.contacts), dtype=bool), timings=timings)
+
+
+def reconstruct(source: ViewSource | str | PathLike[str]) -> tuple[trimesh.Trimesh, list[str]]:
+    """The open mesh of a view (DepthView, PointCloud, (N, 3) or (N, 6) array, or a
+    point-cloud / depth ``.npz`` file) and notes on how it was made."""
+    if isinstance(source, str | PathLike):
+        path = Path(source)
+        source = load_depth(path) if path.suffix.lower() == ".npz" else load_point_cloud(path)
+    if isinstance(source, np.ndarray):
+        arr = np.asarray(source, dtype=float)
+        if arr.ndim != 2 or arr.shape[1] not in (3, 6):
+            raise InputError(f"a point cloud array must have shape (N, 3) or (N, 6) (points and "
+                             f"normals), got {arr.shape}")
+        source = PointCloud(arr[:, :3], arr[:, 3:] if arr.shape[1] == 6 else None)
+    if isinstance(source, DepthView):
+        mesh = grid_mesh(source)
+        return mesh, [f"single view: a {source.depth.shape[1]}x{source.depth.shape[0]} depth "
+                      f"image, {int(source.valid.sum()):,} valid pixels triangulated on their grid "
+                      f"({len(mesh.faces):,} faces, open); every contact is on the observed "
+                      "surface, the unseen side is unknown"]
+    mesh = cloud_mesh(source)
+    notes = [f"single view: a cloud of {len(source):,} points triangulated as seen from its "
+             f"camera ({len(mesh.faces):,} faces, open); every contact is on the observed "
+             "surface, the unseen side is unknown"]
+    if source.camera is None:
+        notes.append("the cloud has no camera position: it was taken as seen from the origin "
+                     "(depth sensors give clouds in their own frame)")
+    return mesh, notes
+
+
+def single_view_input(source: object) -> ViewInput | None:
+    """``plan_grasp``'s entry: a :class:`ViewInput` for a single view (a PointCloud, a
+    DepthView, an (N, 3)/(N, 6) array, a ``.xyz``/``.npy``/face-less PLY/depth ``.npz`` path),
+    None for a mesh."""
+    import time
+
+    start = time.perf_counter()
+    path = None
+    if isinstance(source, str | PathLike):
+        suffix = Path(source).suffix.lower()
+        if suffix != ".npz" and not is_point_cloud_file(source):
+            return None
+        path = str(source)
+    elif not isinstance(source, PointCloud | DepthView | np.ndarray):
+        return None
+    mesh, notes = reconstruct(source)  # type: ignore[arg-type]
+    return ViewInput(mesh, notes, path, time.perf_counter() - start)
