@@ -111,7 +111,8 @@ class DepthView:
 def _check_intrinsics(value: object, shape: tuple[int, int]) -> np.ndarray:
     K = np.array(value, dtype=float)
     if K.shape != (3, 3) or not np.isfinite(K).all():
-        raise InputError(f"K must be a finite (3, 3) intrinsics matrix, got shape {K.shape}")
+        raise InputError(f"K must be a finite (3, 3) intrinsics matrix, got "
+                         f"{'one with NaN/inf' if K.shape == (3, 3) else K.shape}")
     if not (K[0, 0] > 0 and K[1, 1] > 0) or K[1, 0] != 0 or not np.allclose(K[2], [0, 0, 1]):
         raise InputError("K must be [[fx, s, cx], [0, fy, cy], [0, 0, 1]] with fx, fy > 0 "
                          f"(pixels); got {np.round(K, 4).tolist()}")
@@ -130,8 +131,8 @@ def _check_intrinsics(value: object, shape: tuple[int, int]) -> np.ndarray:
 def _check_pose(value: object) -> np.ndarray:
     pose = np.array(value, dtype=float)
     if pose.shape != (4, 4) or not np.isfinite(pose).all():
-        raise InputError(f"camera_to_world must be a finite (4, 4) matrix, got shape "
-                         f"{pose.shape}")
+        raise InputError(f"camera_to_world must be a finite (4, 4) matrix, got "
+                         f"{'one with NaN/inf' if pose.shape == (4, 4) else pose.shape}")
     rot = pose[:3, :3]
     ortho = float(np.abs(rot.T @ rot - np.eye(3)).max())
     if not np.allclose(pose[3], [0, 0, 0, 1]) or ortho > RIGID_TOLERANCE \

@@ -41,10 +41,10 @@ def _finite_array(value: object, shape: tuple[int | None, ...], name: str) -> np
         raise InputError(f"{name} must be an array of numbers: {exc}") from None
     if arr.ndim != len(shape) or any(s is not None and s != a
                                      for s, a in zip(shape, arr.shape, strict=True)):
-        want = "(" + ", ".join("N" if s is None else str(s) for s in shape) + ")"
+        want = "(" + ", ".join("N" if s is None else str(s) for s in shape) \
+            + ("," if len(shape) == 1 else "") + ")"
         raise InputError(f"{name} must have shape {want}, got {arr.shape}")
-    finite = np.isfinite(arr).reshape(len(arr), -1).all(axis=1) if arr.ndim > 1 \
-        else np.isfinite(arr)
+    finite = np.isfinite(arr).all(axis=tuple(range(1, arr.ndim)))
     if not finite.all():
         first = int(np.flatnonzero(~finite)[0])
         raise InputError(f"{name} must be finite: {int((~finite).sum()):,} of {len(arr):,} rows "

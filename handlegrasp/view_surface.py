@@ -134,8 +134,17 @@ def cloud_mesh(cloud: PointCloud) -> trimesh.Trimesh:
     flip = signed > 0
     faces[flip] = faces[flip][:, ::-1]
     spacing = float(np.median(cKDTree(plane).query(plane, k=2)[0][:, 1]))
-    faces = faces[_keep_short(points, faces, depth, spacing)]
+    faces = _canonical(faces[_keep_short(points, faces, depth, spacing)])
     return _finish(points, faces, "the point cloud")
+
+
+def _canonical(faces: np.ndarray) -> np.ndarray:
+    """(F, 3) faces in an order that depends only on their point indices, not on qhull's
+    output order: each starts at its smallest index (winding kept), sorted lexicographically.
+    So a cloud moved rigidly with its camera gives the same faces in the same order."""
+    order = (np.argmin(faces, axis=1)[:, None] + np.arange(3)) % 3
+    rolled = np.take_along_axis(faces, order, axis=1)
+    return rolled[np.lexsort(rolled.T[::-1])]
 
 
 ViewSource = PointCloud | DepthView | np.ndarray
