@@ -30,8 +30,8 @@ from handlegrasp.depth import DepthView, load_depth
 from handlegrasp.errors import InputError
 from handlegrasp.pointcloud import PointCloud, is_point_cloud_file, load_point_cloud
 
-__all__ = ["grid_mesh", "cloud_mesh", "reconstruct", "single_view_input", "ViewInput",
-           "MAX_EDGE_FACTOR", "MAX_VIEW_ANGLE"]
+__all__ = ["grid_mesh", "grid_stride", "cloud_mesh", "thin", "reconstruct", "single_view_input",
+           "ViewInput", "MAX_EDGE_FACTOR", "MAX_VIEW_ANGLE", "MAX_VIEW_POINTS"]
 
 #: A triangle with an edge longer than this many pixel footprints at its depth bridges a depth
 #: discontinuity. A grid triangle's edges are 1 and sqrt(2) footprints on a surface facing the
@@ -41,6 +41,12 @@ __all__ = ["grid_mesh", "cloud_mesh", "reconstruct", "single_view_input", "ViewI
 MAX_EDGE_FACTOR = 6.0
 #: A cloud's points must lie within this angle (degrees) of the mean viewing direction.
 MAX_VIEW_ANGLE = 80.0
+#: A view is thinned to about this many points before it is triangulated: the pipeline's time
+#: grows with the faces, and ~4,000 points still sample a 10 cm object every ~2 mm.
+MAX_VIEW_POINTS = 4000
+#: A Delaunay triangle whose area in the view plane is below this share of a sample's square
+#: is a sliver (on the hull of the points): its winding is not defined, so it is dropped.
+SLIVER_SHARE = 1e-6
 
 
 def _keep_short(vertices: np.ndarray, faces: np.ndarray, depth: np.ndarray,
@@ -63,34 +69,64 @@ def _finish(vertices: np.ndarray, faces: np.ndarray, what: str) -> trimesh.Trime
     return mesh
 
 
-def grid_mesh(view: DepthView) -> trimesh.Trimesh:
+def grid_stride(view: DepthView, max_points: int = MAX_VIEW_POINTS) -> int:
+    """Every how many rows and columns :func:`grid_mesh` keeps a pixel: the smallest stride
+    that leaves at most about ``max_points`` valid pixels."""
+    return max(1, int(np.ceil(np.sqrt(view.valid.sum() / max_points))))
+
+
+def grid_mesh(view: DepthView, max_points: int = MAX_VIEW_POINTS) -> trimesh.Trimesh:
     """The depth image's valid pixels triangulated on their grid, in world coordinates.
+
+    Every :func:`grid_stride`-th row and column is kept, so about ``max_points`` pixels at most.
 
     Returns
     -------
     trimesh.Trimesh
-        Open mesh; vertices (V, 3) are the valid pixels' world points, faces (F, 3) face the
-        camera. Raises :class:`InputError` when no triangle is left.
+        Open mesh; vertices (V, 3) are the kept valid pixels' world points, faces (F, 3) face
+        the camera. Raises :class:`InputError` when no triangle is left.
     """
-    h, w = view.depth.shape
-    valid = view.valid
+    step = grid_stride(view, max_points)
+    valid = view.valid[::step, ::step]
+    h, w = valid.shape
     index = -np.ones((h, w), dtype=np.int64)
     index[valid] = np.arange(int(valid.sum()))
-    vertices = view.world_points()[valid]
-    depth = view.depth[valid]
+    vertices = view.world_points()[::step, ::step][valid]
+    depth = view.depth[::step, ::step][valid]
     a, b = index[:-1, :-1], index[:-1, 1:]   # (r, c), (r, c + 1)
     c, d = index[1:, :-1], index[1:, 1:]     # (r + 1, c), (r + 1, c + 1)
     # wound (r,c) -> (r+1,c) -> (r,c+1): in the OpenCV camera frame its normal points at the camera
     faces = np.concatenate([np.stack([a, c, b], -1).reshape(-1, 3),
                             np.stack([b, c, d], -1).reshape(-1, 3)])
     faces = faces[(faces >= 0).all(axis=1)]
-    spacing = 1.0 / float(np.sqrt(view.K[0, 0] * view.K[1, 1]))
+    spacing = step / float(np.sqrt(view.K[0, 0] * view.K[1, 1]))
     faces = faces[_keep_short(vertices, faces, depth, spacing)]
     return _finish(vertices, faces, "the depth image")
 
 
-def cloud_mesh(cloud: PointCloud) -> trimesh.Trimesh:
-    """The cloud triangulated as seen from its camera (the origin when it has none).
+def thin(points: np.ndarray, max_points: int = MAX_VIEW_POINTS) -> np.ndarray:
+    """(M,) int: indices of a subset of ``points`` (N, 3) at least ``r`` apart, M about
+    ``max_points`` (all of them when N <= max_points). Greedy in index order, so the subset
+    depends only on the points' order and distances, never on their pose."""
+    from scipy.spatial import cKDTree
+
+    if len(points) <= max_points:
+        return np.arange(len(points))
+    tree = cKDTree(points)
+    spacing = float(np.median(tree.query(points, k=2)[0][:, 1]))
+    radius = spacing * np.sqrt(len(points) / max_points)
+    free = np.ones(len(points), dtype=bool)
+    keep = []
+    for i, near in enumerate(tree.query_ball_point(points, radius)):
+        if free[i]:
+            keep.append(i)
+            free[near] = False
+    return np.asarray(keep, dtype=np.int64)
+
+
+def cloud_mesh(cloud: PointCloud, max_points: int = MAX_VIEW_POINTS) -> trimesh.Trimesh:
+    """The cloud triangulated as seen from its camera (the origin when it has none), thinned
+    first to about ``max_points`` points (:func:`thin`).
 
     Returns
     -------
@@ -102,6 +138,7 @@ def cloud_mesh(cloud: PointCloud) -> trimesh.Trimesh:
     from scipy.spatial import Delaunay, cKDTree
 
     points = np.asarray(cloud.points, dtype=float)
+    points = points[thin(points, max_points)]
     rays = points - cloud.viewpoint
     dist = np.linalg.norm(rays, axis=1)
     if not dist.min() > 0:
@@ -130,10 +167,12 @@ def cloud_mesh(cloud: PointCloud) -> trimesh.Trimesh:
     p = plane[faces]
     signed = (p[:, 1, 0] - p[:, 0, 0]) * (p[:, 2, 1] - p[:, 0, 1]) \
         - (p[:, 2, 0] - p[:, 0, 0]) * (p[:, 1, 1] - p[:, 0, 1])
+    spacing = float(np.median(cKDTree(plane).query(plane, k=2)[0][:, 1]))
+    keep = np.abs(signed) > 2 * SLIVER_SHARE * spacing**2
+    faces, signed = faces[keep], signed[keep]
     # (x, y, axis) is right-handed, so a triangle counter-clockwise in the plane faces away
     flip = signed > 0
     faces[flip] = faces[flip][:, ::-1]
-    spacing = float(np.median(cKDTree(plane).query(plane, k=2)[0][:, 1]))
     faces = _canonical(faces[_keep_short(points, faces, depth, spacing)])
     return _finish(points, faces, "the point cloud")
 
@@ -195,15 +234,18 @@ def reconstruct(source: ViewSource | str | PathLike[str]) -> tuple[trimesh.Trime
                              f"normals), got {arr.shape}")
         source = PointCloud(arr[:, :3], arr[:, 3:] if arr.shape[1] == 6 else None)
     if isinstance(source, DepthView):
-        mesh = grid_mesh(source)
+        mesh, step = grid_mesh(source), grid_stride(source)
+        every = "" if step == 1 else f", every {step}th row and column kept,"
         return mesh, [f"single view: a {source.depth.shape[1]}x{source.depth.shape[0]} depth "
-                      f"image, {int(source.valid.sum()):,} valid pixels triangulated on their grid "
-                      f"({len(mesh.faces):,} faces, open); every contact is on the observed "
-                      "surface, the unseen side is unknown"]
+                      f"image, {int(source.valid.sum()):,} valid pixels{every} triangulated on "
+                      f"their grid ({len(mesh.vertices):,} points, {len(mesh.faces):,} faces, "
+                      "open); every contact is on the observed surface, the unseen side is "
+                      "unknown"]
     mesh = cloud_mesh(source)
-    notes = [f"single view: a cloud of {len(source):,} points triangulated as seen from its "
-             f"camera ({len(mesh.faces):,} faces, open); every contact is on the observed "
-             "surface, the unseen side is unknown"]
+    thinned = "" if len(source) <= MAX_VIEW_POINTS else f" thinned to ~{MAX_VIEW_POINTS:,}"
+    notes = [f"single view: a cloud of {len(source):,} points{thinned}, triangulated as seen "
+             f"from its camera ({len(mesh.vertices):,} points, {len(mesh.faces):,} faces, open); "
+             "every contact is on the observed surface, the unseen side is unknown"]
     if source.camera is None:
         notes.append("the cloud has no camera position: it was taken as seen from the origin "
                      "(depth sensors give clouds in their own frame)")

@@ -173,7 +173,7 @@ def test_cli_plans_from_cloud_files_and_depth(tmp_path, capsys) -> None:
     assert main(["grasp", "--depth", str(tmp_path / "ball.npz"), "--json", "-"]) == 0
     plan = json.loads(capsys.readouterr().out)
     assert plan["input_path"] == str(tmp_path / "ball.npz") and plan["observed"] == [True] * 4
-    assert any(n.startswith("single view: a 32x24 depth image") for n in plan["notes"])
+    assert any(n.startswith("single view: a 32x24 depth image, ") for n in plan["notes"])
     view = _view()
     np.savez(tmp_path / "bad.npz", depth=view.depth.T, K=view.K,
              camera_to_world=view.camera_to_world)

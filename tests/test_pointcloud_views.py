@@ -1,8 +1,9 @@
 """Single views on known answers: a box seen from a corner shows exactly three faces, a ball's
 view fits a ball, and a view moved rigidly with its camera gives the same grasp, moved.
 
-Views are rendered exactly by a small z-buffer rasteriser in numpy (perspective-correct depth
-of each pixel centre), so the tests need no OpenGL."""
+Views are rendered exactly by the benchmark's z-buffer rasteriser in numpy
+(:func:`benchmarks.views.rasterise`: the perspective-correct depth of each pixel centre), so the
+tests need no OpenGL."""
 
 from __future__ import annotations
 
@@ -10,6 +11,7 @@ import numpy as np
 import pytest
 import trimesh
 
+from benchmarks.views import look_at, rasterise
 from handlegrasp import PointCloud, plan_grasp
 from handlegrasp.depth import DepthView
 from handlegrasp.superquadric import fit
@@ -35,54 +37,11 @@ POSE_RTOL = 1e-6
 JITTER_PIXELS = 0.2
 
 
-def _look_at(eye: np.ndarray, target: np.ndarray) -> np.ndarray:
-    """(4, 4) OpenCV camera_to_world at ``eye`` looking at ``target``, world +z up in the image."""
-    z = target - eye
-    z = z / np.linalg.norm(z)
-    x = np.cross(z, [0.0, 0.0, 1.0])
-    x /= np.linalg.norm(x)
-    pose = np.eye(4)
-    pose[:3, :3] = np.stack([x, np.cross(z, x), z], axis=1)
-    pose[:3, 3] = eye
-    return pose
-
-
-def _rasterise(mesh: trimesh.Trimesh, pose: np.ndarray, K: np.ndarray,
-               shape: tuple[int, int]) -> np.ndarray:
-    """(H, W) depth along the optical axis of the mesh's nearest surface (0: background)."""
-    h, w = shape
-    tri = ((np.asarray(mesh.vertices) - pose[:3, 3]) @ pose[:3, :3])[np.asarray(mesh.faces)]
-    tri = tri[(tri[:, :, 2] > 1e-6).all(axis=1)]
-    z = tri[:, :, 2]
-    u, v = K[0, 0] * tri[:, :, 0] / z + K[0, 2], K[1, 1] * tri[:, :, 1] / z + K[1, 2]
-    u0 = np.clip(np.ceil(u.min(1)), 0, w).astype(int)
-    u1 = np.clip(np.floor(u.max(1)), -1, w - 1).astype(int)
-    v0 = np.clip(np.ceil(v.min(1)), 0, h).astype(int)
-    v1 = np.clip(np.floor(v.max(1)), -1, h - 1).astype(int)
-    nu, nv = np.maximum(u1 - u0 + 1, 0), np.maximum(v1 - v0 + 1, 0)
-    count = nu * nv
-    t = np.repeat(np.arange(len(tri)), count)
-    k = np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count)
-    pu, pv = u0[t] + k % nu[t], v0[t] + k // nu[t]
-    (ax, bx, cx), (ay, by, cy) = u[t].T, v[t].T
-    den = (by - cy) * (ax - cx) + (cx - bx) * (ay - cy)
-    ok = np.abs(den) > 1e-12
-    den = np.where(ok, den, 1.0)
-    w0 = ((by - cy) * (pu - cx) + (cx - bx) * (pv - cy)) / den
-    w1 = ((cy - ay) * (pu - cx) + (ax - cx) * (pv - cy)) / den
-    inside = ok & (w0 >= 0) & (w1 >= 0) & (1 - w0 - w1 >= 0)
-    inv_z = w0 / z[t, 0] + w1 / z[t, 1] + (1 - w0 - w1) / z[t, 2]
-    depth = np.full(h * w, np.inf)
-    np.minimum.at(depth, (pv * w + pu)[inside], 1.0 / inv_z[inside])
-    depth[~np.isfinite(depth)] = 0.0
-    return depth.reshape(h, w)
-
-
 def _render(mesh: trimesh.Trimesh, eye: object, target: object, h: int = 72, w: int = 96,
             f: float = 90.0) -> DepthView:
     K = np.array([[f, 0, (w - 1) / 2], [0, f, (h - 1) / 2], [0, 0, 1.0]])
-    pose = _look_at(np.asarray(eye, float), np.asarray(target, float))
-    return DepthView(_rasterise(mesh, pose, K, (h, w)), K, pose)
+    pose = look_at(np.asarray(eye, float), np.asarray(target, float))
+    return DepthView(rasterise(mesh.vertices, mesh.faces, pose, K, (h, w)), K, pose)
 
 
 def _clusters(mesh: trimesh.Trimesh) -> list[tuple[np.ndarray, float]]:
