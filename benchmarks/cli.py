@@ -79,6 +79,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="check the success-rate gates (default: benchmarks/gates.toml, "
                    "section [full]) and exit 1 when one fails")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--view", choices=["full", "single", "both"], default="full",
+                   help="plan on the whole mesh (full, default), on one noisy depth view of it "
+                        "(single; the trial still runs on the whole object), or both side by "
+                        "side with the same trial seeds")
     p.set_defaults(handler=cmd_bench)
 
 
@@ -94,7 +98,7 @@ def config_from_args(args: argparse.Namespace) -> Any:
         fingers=args.fingers, mu=args.mu, sets=args.sets, timeout=args.timeout,
         perturbation=args.perturbation, harness={**HARNESS_DEFAULTS, **dict(args.harness or [])},
         replays=not args.no_replays, gallery=args.gallery, retry_errors=args.retry_errors,
-        report_only=args.report_only,
+        report_only=args.report_only, view=args.view,
     )
 
 
@@ -106,6 +110,10 @@ def cmd_bench(args: argparse.Namespace) -> int:
     config = config_from_args(args)
     result = run_bench(config, progress=not args.quiet)
     print(summary_table(result.summary))
+    if config.view != "full":
+        from .view_mode import side_by_side
+
+        print("\n" + side_by_side(result.records))
     print(f"\n{len(result.records)} trials ({result.ran} run now, {result.skipped} resumed); "
           f"report: {config.out}/report.md")
     for t in result.summary["targets"]:

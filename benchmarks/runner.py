@@ -33,6 +33,7 @@ from handlegrasp.errors import BenchError
 from .corpora import BenchObject, get_corpus
 from .executors import WorkerCrash, make_executor
 from .planners import Budget, get_planner, planner_names
+from .view_mode import planner_label, views_of
 from .trial import TrialTask, prepare_pair, run_task, trial_seed
 
 __all__ = ["BenchConfig", "RunResult", "run_bench", "read_records", "append_record",
@@ -86,6 +87,7 @@ class BenchConfig:
     gallery: int = 6
     retry_errors: bool = False
     report_only: bool = False  # write the report from the trials already done, run nothing
+    view: str = "full"  # "full", "single" (one noisy depth view) or "both" (benchmarks.view_mode)
     harness: dict[str, Any] = field(default_factory=lambda: dict(HARNESS_DEFAULTS))
 
     def __post_init__(self) -> None:
@@ -103,6 +105,7 @@ class BenchConfig:
             raise BenchError(f"timeout must be > 0 seconds, got {self.timeout}")
         for name in self.planners:
             get_planner(name)  # BenchError listing the valid names
+        views_of(self.view)  # BenchError listing the valid modes
 
     @property
     def planner_list(self) -> list[str]:
@@ -201,23 +204,27 @@ def make_tasks(config: BenchConfig, objects: Iterable[BenchObject], out: Path) -
     for trial in range(config.trials):
         for obj in objects:
             seed = trial_seed(config.seed, obj.uid, trial)
-            for planner in planners:
-                key = f"{obj.uid}|{planner.name}|{trial}"
-                rrd = None
-                if config.replays:
-                    rrd = str(out / "replays" / obj.corpus / obj.name.replace("/", "_")
-                              / f"{planner.name}-{trial}.rrd")
-                tasks.append(TrialTask(key=key, obj=obj, planner=planner, trial=trial, seed=seed,
-                                       fingers=config.fingers, mu=config.mu,
-                                       perturbation=config.perturbation, timeout=config.timeout,
-                                       trial_config=harness, rrd=rrd))
+            for view in views_of(config.view):
+                for planner in planners:
+                    label = planner_label(planner.name, view)
+                    key = f"{obj.uid}|{label}|{trial}"
+                    rrd = None
+                    if config.replays:
+                        rrd = str(out / "replays" / obj.corpus / obj.name.replace("/", "_")
+                                  / f"{label}-{trial}.rrd")
+                    tasks.append(TrialTask(key=key, obj=obj, planner=planner, trial=trial,
+                                           seed=seed, fingers=config.fingers, mu=config.mu,
+                                           perturbation=config.perturbation,
+                                           timeout=config.timeout, trial_config=harness, rrd=rrd,
+                                           extra={"view": view}))
     return tasks
 
 
 def _crash_record(task: TrialTask, exc: BaseException) -> dict[str, Any]:
     obj = task.obj
     return {"key": task.key, "corpus": obj.corpus, "object": obj.name, "category": obj.category,
-            "has_handle": obj.has_handle, "labelled": obj.labelled, "planner": task.planner.name,
+            "has_handle": obj.has_handle, "labelled": obj.labelled,
+            "planner": planner_label(task.planner.name, task.extra.get("view", "full")),
             "trial": task.trial, "seed": task.seed, "status": "error", "success": False,
             "lifted": False, "reason": "crash", "error": f"{type(exc).__name__}: {exc}",
             "stage": "worker", "plan_time": None, "timings": {}, "handle_contact_rate": None,

@@ -281,9 +281,21 @@ def run_task(task: TrialTask) -> dict[str, Any]:
             mesh = obj.mesh()
             rng = np.random.default_rng(task.seed)
             radius = fingertip_radius(mesh, task.trial_config)
+            view = task.extra.get("view", "full")
+            seen = mesh
+            if view != "full":  # the planner sees one depth view; the trial runs on the object
+                from .view_mode import planner_label, planning_mesh
+
+                record["planner"] = planner_label(task.planner.name, view)
+                try:
+                    seen, record["view"] = planning_mesh(mesh, task.planner.name, task.seed)
+                except HandleGraspError as exc:  # the view shows too little to plan on
+                    record.update(status="plan_failed", reason="plan_failed",
+                                  error=f"{type(exc).__name__}: {exc}")
+                    return record
             t0 = time.perf_counter()
             try:
-                grasp = task.planner.plan(mesh, fingers=task.fingers, mu=task.mu,
+                grasp = task.planner.plan(seen, fingers=task.fingers, mu=task.mu,
                                           gravity=np.array(GRAVITY_DIRECTION), rng=rng,
                                           seed=task.seed, fingertip_radius=radius)
             except HandleGraspError as exc:

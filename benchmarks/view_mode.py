@@ -1,0 +1,94 @@
+"""The bench's view modes: plan on the whole mesh (``full``) or on one noisy depth view of it
+(``single``); the trial always executes on the whole object.
+
+In ``single`` mode a trial renders the object as it rests on the table from a camera drawn
+from the trial's seed (:func:`benchmarks.views.render_view`, with its noise model; the table is
+never drawn, so no table pixel reaches the planner), and the planner sees only what the view
+gives:
+
+- ``handle``, ``handle-hull`` and ``random``: the open surface triangulated on the depth grid
+  (:func:`handlegrasp.view_surface.grid_mesh`), so every contact lies on the observed surface;
+- the hull baselines (``hull-random``, ``hull-best``): the convex hull of the visible points.
+
+Records of a single-view trial carry the planner's name with :data:`SINGLE_SUFFIX`
+(``handle@single``), so every table of the report shows them beside the full-mesh rows, with
+the same trial seeds (paired).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import trimesh
+
+from handlegrasp.errors import BenchError, choices
+
+__all__ = ["VIEW_MODES", "SINGLE_SUFFIX", "views_of", "planner_label", "planning_mesh",
+           "HULL_PLANNERS", "side_by_side"]
+
+VIEW_MODES = ("full", "single", "both")
+SINGLE_SUFFIX = "@single"
+#: planners that get the convex hull of the visible points instead of the open view surface
+HULL_PLANNERS = ("hull-random", "hull-best")
+
+
+def views_of(mode: str) -> tuple[str, ...]:
+    """The views a ``--view`` mode runs: ``("full",)``, ``("single",)`` or both."""
+    if mode not in VIEW_MODES:
+        raise BenchError(f"unknown view mode {mode!r}; valid are {choices(VIEW_MODES)}")
+    return ("full", "single") if mode == "both" else (mode,)
+
+
+def planner_label(planner: str, view: str) -> str:
+    """The name a record carries: the planner's, with ``@single`` for a single view."""
+    return planner if view == "full" else planner + SINGLE_SUFFIX
+
+
+def planning_mesh(mesh: trimesh.Trimesh, planner: str, seed: int) -> tuple[trimesh.Trimesh,
+                                                                             dict[str, Any]]:
+    """What ``planner`` sees of ``mesh`` (metres, +z up) in a single view drawn from the
+    trial's ``seed``, and facts for the record (pixels seen, camera position)."""
+    from handlegrasp.view_surface import grid_mesh
+
+    from .views import render_view
+
+    view = render_view(mesh, np.random.default_rng([seed, 2]))
+    info: dict[str, Any] = {"view": "single", "pixels": int(view.valid.sum()),
+                            "camera": np.round(view.camera, 4).tolist()}
+    if planner in HULL_PLANNERS:
+        hull = trimesh.convex.convex_hull(view.point_cloud().points)
+        info["surface"] = "convex hull of the visible points"
+        return hull, info
+    surface = grid_mesh(view)
+    info["surface"] = f"open depth-grid surface, {len(surface.faces)} faces"
+    return surface, info
+
+
+def side_by_side(records: list[dict[str, Any]]) -> str:
+    """A markdown table: per planner and corpus, success and handle contacts, full and single
+    view, over the same trial seeds."""
+    groups: dict[tuple[str, str, str], list[dict[str, Any]]] = {}
+    for r in records:
+        name = str(r["planner"])
+        view = "single" if name.endswith(SINGLE_SUFFIX) else "full"
+        base = name.removesuffix(SINGLE_SUFFIX)
+        groups.setdefault((base, str(r["corpus"]), view), []).append(r)
+    lines = ["| planner | corpus | full: success | single: success | single / full | full: "
+             "handle contacts | single: handle contacts | single: plan failed |",
+             "|---|---|---|---|---|---|---|---|"]
+
+    def rate(rs: list[dict[str, Any]], key: str) -> float:
+        values = [float(r[key]) for r in rs if r.get(key) is not None]
+        return float(np.mean(values)) if values else float("nan")
+
+    for base, corpus in sorted({(b, c) for b, c, _ in groups}):
+        full = groups.get((base, corpus, "full"), [])
+        single = groups.get((base, corpus, "single"), [])
+        s_full, s_single = rate(full, "success"), rate(single, "success")
+        ratio = s_single / s_full if s_full > 0 else float("nan")
+        failed = sum(r.get("status") == "plan_failed" for r in single)
+        lines.append(f"| {base} | {corpus} | {s_full:.1%} ({len(full)}) | {s_single:.1%} "
+                     f"({len(single)}) | {ratio:.2f} | {rate(full, 'handle_contact_rate'):.1%} "
+                     f"| {rate(single, 'handle_contact_rate'):.1%} | {failed} |")
+    return "\n".join(lines)
