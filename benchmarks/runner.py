@@ -33,8 +33,8 @@ from handlegrasp.errors import BenchError
 from .corpora import BenchObject, get_corpus
 from .executors import WorkerCrash, make_executor
 from .planners import Budget, get_planner, planner_names
-from .view_mode import planner_label, views_of
 from .trial import TrialTask, prepare_pair, run_task, trial_seed
+from .view_mode import planner_label, views_of
 
 __all__ = ["BenchConfig", "RunResult", "run_bench", "read_records", "append_record",
            "make_tasks", "drop_torn_tail", "HARNESS_DEFAULTS", "TRIALS_FILE", "RUN_FILE",

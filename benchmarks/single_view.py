@@ -3,8 +3,9 @@ on random noisy views of the synthetic and YCB objects (:mod:`benchmarks.views`)
 
 ``python -m benchmarks.single_view [--corpus synthetic --corpus ycb] [--limit 12] [--views 2]``
 prints two markdown tables and writes them to ``results/single_view.md``. A view counts as
-"handle visible" when at least half of the true handle's area faces the camera unoccluded
-(face centres within 2 mm of the exact depth image).
+"handle visible" when at least half of what one view can see of the true handle is seen: a
+quarter of its area (:data:`VISIBLE_SHARE`; a closed part shows at most about half its surface
+to one camera) faces the camera unoccluded (face centres within 2 mm of the exact depth).
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ import numpy as np
 from .views import NoiseModel, intrinsics, look_at, rasterise, render_view
 
 VISIBLE_ATOL = 0.002
+VISIBLE_SHARE = 0.25
 TIMING_POINTS = 20_000
 
 
@@ -78,7 +80,7 @@ def handle_contacts(corpora: list[str], limit: int, views: int, seed: int) -> st
     from handlegrasp import plan_grasp
     from handlegrasp.errors import HandleGraspError
 
-    lines = ["| object | views | handle >= 1/2 visible | planned | handle contacts (visible "
+    lines = ["| object | views | handle visible | planned | handle contacts (visible "
              "views) | handle found | plan s (median) |", "|---|---|---|---|---|---|---|"]
     totals = {"visible": 0, "rate": []}
     for name in corpora:
@@ -89,8 +91,11 @@ def handle_contacts(corpora: list[str], limit: int, views: int, seed: int) -> st
             rng = np.random.default_rng([seed, sum(map(ord, obj.name))])
             n_vis, n_ok, rates, found, secs = 0, 0, [], 0, []
             for _ in range(views):
-                view = render_view(mesh, rng, NoiseModel())
-                visible = handle_visible(obj, view) >= 0.5
+                try:
+                    view = render_view(mesh, rng, NoiseModel())
+                except HandleGraspError:  # the object covers too few pixels
+                    continue
+                visible = handle_visible(obj, view) >= VISIBLE_SHARE
                 n_vis += visible
                 try:
                     start = time.perf_counter()

@@ -23,8 +23,8 @@ import trimesh
 
 from handlegrasp.depth import DepthView
 
-__all__ = ["look_at", "rasterise", "render_view", "sample_camera", "NoiseModel", "add_noise",
-           "IMAGE_SHAPE", "FOV_Y_DEG", "ELEVATION_DEG", "DISTANCE_M"]
+__all__ = ["look_at", "intrinsics", "rasterise", "render_view", "sample_camera", "NoiseModel",
+           "add_noise", "IMAGE_SHAPE", "FOV_Y_DEG", "ELEVATION_DEG", "DISTANCE_M"]
 
 IMAGE_SHAPE = (480, 640)
 FOV_Y_DEG = 43.0

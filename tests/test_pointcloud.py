@@ -14,8 +14,12 @@ from handlegrasp import PointCloud, load_mesh
 from handlegrasp.cli import main
 from handlegrasp.depth import DepthView, load_depth
 from handlegrasp.errors import HandleGraspError, InputError, MeshError
-from handlegrasp.pointcloud import (MIN_POINTS, estimate_normals, is_point_cloud_file,
-                                    load_point_cloud)
+from handlegrasp.pointcloud import (
+    MIN_POINTS,
+    estimate_normals,
+    is_point_cloud_file,
+    load_point_cloud,
+)
 
 # PCA normals of points exactly on a plane are its normal up to rounding.
 PLANE_NORMAL_ATOL = 1e-9
