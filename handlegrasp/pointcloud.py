@@ -196,6 +196,11 @@ def load_point_cloud(path: str | PathLike[str], camera: Any = None) -> PointClou
                         f"valid formats are {choices(POINT_CLOUD_FORMATS)}")
     if not p.is_file():
         raise MeshError(f"{p}: no such file")
+    from handlegrasp.mesh import MAX_BYTES
+
+    if p.stat().st_size > MAX_BYTES:
+        raise MeshError(f"{p}: the file has {p.stat().st_size:,} bytes, more than the limit of "
+                        f"{MAX_BYTES:,} bytes")
     try:
         if ext == "npy":
             data = np.load(p, allow_pickle=False)
