@@ -113,14 +113,14 @@ def _add_mesh_source(parser: argparse.ArgumentParser, views: bool = False) -> No
                             "; or a point cloud seen from one camera: a PLY without faces, "
                             ".xyz or .npy ((N, 3) points or (N, 6) points and normals)"
                             if views else ""))
+    source.add_argument("--bundled", metavar="NAME", choices=names,
+                        help=f"use a mesh shipped with the package ({', '.join(names)}) "
+                             "instead of MESH")
     if views:
         source.add_argument("--depth", metavar="VIEW.npz",
                             help="plan from one depth image: an .npz with depth (H, W) metres "
                                  "along the optical axis, K (3, 3) intrinsics and "
                                  "camera_to_world (4, 4), OpenCV camera axes")
-    source.add_argument("--bundled", metavar="NAME", choices=names,
-                        help=f"use a mesh shipped with the package ({', '.join(names)}) "
-                             "instead of MESH")
 
 
 def _mesh_arg(args: argparse.Namespace) -> str:

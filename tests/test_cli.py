@@ -131,9 +131,10 @@ def test_unknown_bundled_name_lists_the_valid_names(command: str) -> None:
     assert message.startswith("argument --bundled: invalid choice: 'teapot' (choose from 'mug')")
 
 
-@pytest.mark.parametrize("command", ["info", "grasp"])
-def test_neither_mesh_nor_bundled_says_one_is_required(command: str) -> None:
-    assert "one of the arguments MESH --bundled is required" in _one_error_line(_run(command))
+@pytest.mark.parametrize("command, sources", [("info", "MESH --bundled"),
+                                              ("grasp", "MESH --bundled --depth")])
+def test_neither_mesh_nor_bundled_says_one_is_required(command: str, sources: str) -> None:
+    assert f"one of the arguments {sources} is required" in _one_error_line(_run(command))
 
 
 def test_stl_with_inf_prints_only_the_error_line(tmp_path: Path) -> None:
