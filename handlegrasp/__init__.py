@@ -22,6 +22,8 @@ _EXPORTS: dict[str, str] = {
     "Grasp": "handlegrasp.grasp",
     "SynthesisConfig": "handlegrasp.synthesis",
     "Part": "handlegrasp.plan",
+    "PointCloud": "handlegrasp.pointcloud",
+    "DepthView": "handlegrasp.depth",
     "ObjectFrame": "handlegrasp.frame",
     "segment": "handlegrasp.segmentation",
     "bundled_path": "handlegrasp.assets",

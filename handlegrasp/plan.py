@@ -8,6 +8,8 @@ them keyed by name (``superquadric_by_name``, ``code_by_name``). ``handle_found`
 any part is a handle, ``no_handle_reason`` why not (None when one is); when none is, ``handle``
 keeps its meaning, the part chosen to grasp. ``config`` is the plan's
 :class:`~handlegrasp.config.PlanConfig` (every setting that made it; None when not recorded).
+``observed`` says per contact whether it lies on the observed surface (all True for a mesh,
+and for a single view's reconstructed surface).
 Keys of earlier versions keep their meaning.
 """
 
@@ -168,6 +170,9 @@ class GraspPlan:
     config : PlanConfig or None
         The settings the plan was made with (:class:`handlegrasp.config.PlanConfig`; None:
         not recorded).
+    observed : (n,) bool
+        Per contact, whether it lies on the observed surface (the input mesh, or the surface a
+        single view saw) rather than on a fitted model of an unseen side; default all True.
     """
 
     contacts: np.ndarray
@@ -191,11 +196,19 @@ class GraspPlan:
     handle_found: bool = True
     no_handle_reason: str | None = None
     config: Any = None
+    observed: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         grasp = Grasp(self.contacts, self.normals)  # the one grasp validator; unit normals
         object.__setattr__(self, "contacts", grasp.contacts)
         object.__setattr__(self, "normals", grasp.normals)
+        contacts = grasp.contacts
+        observed = np.ones(len(contacts), dtype=bool) if self.observed is None \
+            else np.asarray(self.observed)
+        if observed.shape != (len(contacts),) or observed.dtype != bool:
+            raise InputError(f"observed must be a ({len(contacts)},) bool array, one per "
+                             f"contact, got {observed.dtype} of shape {observed.shape}")
+        object.__setattr__(self, "observed", observed)
         if not 0 <= self.handle < len(self.parts):
             raise InputError(f"handle {self.handle} is not an index into {len(self.parts)} parts")
         if self.grasp_part < 0:
@@ -235,6 +248,7 @@ class GraspPlan:
             "input_path": self.input_path,
             "contacts": self.contacts.tolist(),
             "normals": self.normals.tolist(),
+            "observed": [bool(v) for v in self.observed],
             "handle": int(self.handle),
             "handle_found": self.handle_found,
             "no_handle_reason": self.no_handle_reason,
