@@ -16,10 +16,7 @@ import trimesh
 
 from handlegrasp.errors import TrialError
 
-__all__ = ["surface_integrals", "shell_properties", "closed_volume", "MASS_DISTRIBUTIONS"]
-
-#: how ``TrialConfig.mass`` is spread over the object
-MASS_DISTRIBUTIONS = ("solid", "shell")
+__all__ = ["surface_integrals", "shell_properties", "closed_volume"]
 
 
 def surface_integrals(mesh: trimesh.Trimesh) -> tuple[float, np.ndarray, np.ndarray]:
