@@ -23,10 +23,12 @@ VISIBLE_SHARE = 0.25
 TIMING_POINTS = 20_000
 
 
-def timing(repeats: int = 3) -> str:
-    """Median plan_grasp wall and CPU time on a 20,000-point cloud of the synthetic mug."""
+def timing(repeats: int = 5) -> str:
+    """Median plan_grasp wall and CPU time on a 20,000-point cloud of the synthetic mug and on
+    its depth image, seeds 0..repeats-1 (plans that fail are timed too, and counted)."""
     from handlegrasp import PointCloud, plan_grasp
     from handlegrasp.depth import DepthView
+    from handlegrasp.errors import HandleGraspError
     from handlegrasp.synth import make_object
 
     mug = make_object("mug", 40).mesh
@@ -38,19 +40,23 @@ def timing(repeats: int = 3) -> str:
     full = view.point_cloud()
     pick = np.random.default_rng(0).choice(len(full), TIMING_POINTS, replace=False)
     cloud = PointCloud(full.points[pick], camera=full.camera)
-    lines = [f"| input | points | total s (median of {repeats}) | CPU s | stages (s) |",
-             "|---|---|---|---|---|"]
+    lines = [f"| input | points | wall s (median of {repeats}) | CPU s | plans failed | stages of "
+             "the plans made (s, median) |", "|---|---|---|---|---|---|"]
     for name, source, n in (("cloud (view-plane Delaunay)", cloud, len(cloud)),
                             ("depth image (grid)", view, int(view.valid.sum()))):
-        runs, cpu = [], []
+        runs, wall, cpu, failed = [], [], [], 0
         for seed in range(repeats):
-            start = time.process_time()
-            runs.append(plan_grasp(source, seed=seed).timings)
-            cpu.append(time.process_time() - start)
-        median = {k: float(np.median([r[k] for r in runs])) for k in runs[0]}
-        stages = ", ".join(f"{k} {v:.2f}" for k, v in median.items() if k != "total")
-        lines.append(f"| {name} | {n:,} | {median['total']:.2f} | {np.median(cpu):.2f} | "
-                     f"{stages} |")
+            start, start_cpu = time.perf_counter(), time.process_time()
+            try:
+                runs.append(plan_grasp(source, seed=seed).timings)
+            except HandleGraspError:  # timed too: a failed search is the slow path
+                failed += 1
+            wall.append(time.perf_counter() - start)
+            cpu.append(time.process_time() - start_cpu)
+        stages = ", ".join(f"{k} {float(np.median([r[k] for r in runs])):.2f}"
+                           for k in (runs[0] if runs else {}) if k != "total")
+        lines.append(f"| {name} | {n:,} | {np.median(wall):.2f} | {np.median(cpu):.2f} | "
+                     f"{failed} | {stages} |")
     return "\n".join(lines)
 
 
