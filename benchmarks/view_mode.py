@@ -22,7 +22,8 @@ from typing import Any
 import numpy as np
 import trimesh
 
-from handlegrasp.errors import BenchError, choices
+from benchmarks.errors import BenchError
+from handlegrasp.errors import choices
 
 __all__ = ["VIEW_MODES", "SINGLE_SUFFIX", "views_of", "planner_label", "planning_mesh",
            "HULL_PLANNERS", "side_by_side"]

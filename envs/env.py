@@ -10,7 +10,7 @@ Actions, one vector of ``n + 6`` numbers (see :meth:`GraspEnv.action_spec`):
 
 An action outside the bounds of :meth:`GraspEnv.action_spec` is clipped to them element-wise (as
 a policy's raw output usually is); an action of the wrong shape or with a non-finite number
-raises :class:`~handlegrasp.errors.TrialError`.
+raises :class:`~envs.errors.TrialError`.
 
 Episodes follow ``dm_env``'s contract: :meth:`GraspEnv.reset` returns a FIRST timestep, then
 :meth:`GraspEnv.step` returns MID timesteps until a LAST one. The first ``step`` of a new

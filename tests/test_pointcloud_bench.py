@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 import trimesh
 
+from benchmarks.errors import BenchError
 from benchmarks.runner import BenchConfig, make_tasks
 from benchmarks.view_mode import planning_mesh, side_by_side, views_of
 from benchmarks.views import (
@@ -21,7 +22,6 @@ from benchmarks.views import (
     sample_camera,
 )
 from handlegrasp.depth import DepthView
-from handlegrasp.errors import BenchError
 
 # The sampled noise's standard deviation matches the model's to this share (10,000 pixels:
 # the standard error of a standard deviation is 1/sqrt(2n) = 0.7%).
