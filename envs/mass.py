@@ -57,9 +57,9 @@ def shell_properties(mesh: trimesh.Trimesh,
 def closed_volume(mesh: trimesh.Trimesh, hulls: tuple[np.ndarray, ...]) -> float:
     """The volume the scene weighs a solid by (m^3 when ``mesh`` is in metres): the mesh's when
     it is watertight, else the sum of its convex hulls' ((k, 3) vertex arrays, in the same
-    units; overlaps counted twice), as ``envs.scene`` does."""
+    units; overlaps counted twice), as ``envs.objects`` does."""
     if mesh.is_watertight and abs(mesh.volume) > 1e-12:
         return abs(float(mesh.volume))
-    from envs.scene import _hull_integrals  # the scene's own integral (imported late: cycle)
+    from envs.objects import _hull_integrals  # the object entity's own integral (late: cycle)
 
     return float(_hull_integrals(tuple(hulls))[0])

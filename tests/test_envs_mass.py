@@ -10,7 +10,7 @@ import trimesh
 from envs import TrialConfig
 from envs.errors import TrialError
 from envs.mass import closed_volume, shell_properties, surface_integrals
-from envs.scene import _mass_properties
+from envs.objects import mass_properties
 
 #: a box's surface is exactly its triangles: the integrals are exact to rounding
 EXACT = 1e-9
@@ -46,8 +46,8 @@ def test_thin_spherical_shell_is_two_thirds_m_r2() -> None:
 def test_shell_is_heavier_in_inertia_than_the_same_mass_solid() -> None:
     # a mass on the walls resists turning more than the same mass filling the box
     box = trimesh.creation.box(extents=(0.1, 0.06, 0.04))
-    _, _, shell = _mass_properties(box, (), TrialConfig(mass=MASS, mass_distribution="shell"))
-    mass, _, solid = _mass_properties(box, (), TrialConfig(mass=MASS))
+    _, _, shell = mass_properties(box, (), TrialConfig(mass=MASS, mass_distribution="shell"))
+    mass, _, solid = mass_properties(box, (), TrialConfig(mass=MASS))
     assert mass == pytest.approx(MASS, rel=EXACT)
     assert (np.diag(shell) > np.diag(solid)).all()
     b, c = 0.06, 0.04  # the box sides across the x axis
