@@ -73,6 +73,9 @@ class PlanConfig:
         In mesh units: contacts leave room for a fingertip sphere this big (0: a point
         fingertip); None: the rule of :mod:`handlegrasp.fingertip`, the mesh taken to be in
         metres.
+    synthesis : SynthesisConfig or None
+        How the contact search searches and ranks (:class:`handlegrasp.SynthesisConfig`);
+        None: its defaults, recorded as such.
     """
 
     segment: dict[str, Any] | None = None
@@ -84,6 +87,7 @@ class PlanConfig:
     budget: int | None = None
     edges: int = DEFAULT_EDGES
     fingertip_radius: float | None = None
+    synthesis: Any = None
 
     def __post_init__(self) -> None:
         from handlegrasp.superquadric.fit import MIN_POINTS
@@ -120,6 +124,12 @@ class PlanConfig:
                                    or not math.isfinite(radius) or radius < 0):
             raise InputError(f"fingertip_radius must be a finite length >= 0 in mesh units (0: "
                              f"a point fingertip) or None (the default rule), got {radius!r}")
+        if self.synthesis is not None:
+            from handlegrasp.synthesis.config import SynthesisConfig
+
+            if not isinstance(self.synthesis, SynthesisConfig):
+                raise InputError(f"synthesis must be a handlegrasp.SynthesisConfig or None (its "
+                                 f"defaults), got {type(self.synthesis).__name__}")
 
     @classmethod
     def from_options(cls, **opts: Any) -> PlanConfig:
@@ -143,6 +153,7 @@ class PlanConfig:
             os.fspath(w) if isinstance(w, str | os.PathLike) else "HandleNet (in memory)")
         out["fingertip_radius"] = None if self.fingertip_radius is None \
             else float(self.fingertip_radius)
+        out["synthesis"] = None if self.synthesis is None else self.synthesis.to_dict()
         return out
 
 

@@ -156,6 +156,7 @@ def plan_grasp(
                     center=np.zeros(3), edges=edges,
                     fingertip_radius=radius / size if radius > 0 else None,
                     **({} if config.budget is None else {"budget": config.budget}),
+                    config=config.synthesis,
                 )
                 grasp_part = part
                 break

@@ -34,6 +34,7 @@ BOX = trimesh.creation.box((0.06, 0.04, 0.10)).subdivide()
     ({"weights": 3}, "weights must be a path"),
     ({"fingertip_radius": -0.01}, "fingertip_radius must be a finite length >= 0"),
     ({"fingertip_radius": float("inf")}, "fingertip_radius"),
+    ({"synthesis": {"searches": ["random"]}}, "synthesis must be a handlegrasp.SynthesisConfig"),
 ])
 def test_bad_settings_raise_and_say_what_is_valid(kwargs: dict, match: str) -> None:
     with pytest.raises(InputError, match=match):
@@ -76,7 +77,23 @@ def test_the_plan_json_writes_the_config() -> None:
     data = json.loads(json.dumps(plan_grasp(BOX, seed=0, budget=50).to_dict()))
     assert data["config"] == {"segment": None, "fit_points": 1500, "fit_seed": 0,
                               "handle_method": "geometric", "weights": None, "load": None,
-                              "budget": 50, "edges": 8, "fingertip_radius": None}
+                              "budget": 50, "edges": 8, "fingertip_radius": None,
+                              "synthesis": None}
+
+
+def test_the_synthesis_config_reaches_the_search_and_the_json() -> None:
+    from handlegrasp import SynthesisConfig
+
+    only_random = SynthesisConfig(searches=("random",))
+    plan = plan_grasp(BOX, seed=0, config=PlanConfig(synthesis=only_random))
+    assert plan.config.synthesis == only_random
+    data = json.loads(json.dumps(plan.to_dict()))
+    assert data["config"]["synthesis"] == only_random.to_dict()
+    assert data["config"]["synthesis"]["searches"] == ["random"]
+    # the same search as the default's second one, asked first: a different grasp than the
+    # pinch search's, so the config was used, not dropped
+    default = plan_grasp(BOX, seed=0)
+    assert not np.array_equal(plan.contacts, default.contacts)
 
 
 def test_gravity_has_one_check() -> None:
