@@ -7,11 +7,12 @@ dm_control and rerun are loaded only when a scene, an environment or a replay is
 ``envs.decompose`` is the decomposition module (a submodule binds its own name on the package,
 so the name cannot also be its function): call ``envs.decompose.decompose(mesh, config)``.
 
-Main entry points::
+Main entry points (``grasp`` is a :class:`handlegrasp.Grasp`, a plan's or a planner's; each
+also takes ``contacts, normals`` arrays in its place, validated once: ``envs.scene.as_grasp``)::
 
-    envs.run_trial(mesh_or_path, contacts, normals, *, mu=0.5, seed=0, config=None, rrd=None)
+    envs.run_trial(mesh_or_path, grasp, *, mu=0.5, seed=0, config=None, rrd=None)
         -> envs.TrialResult
-    envs.GraspEnv(mesh, contacts, normals, mu=0.5, config=None)   # a dm_env.Environment
+    envs.GraspEnv(mesh, grasp, mu=0.5, config=None)               # a dm_env.Environment
     envs.TrialConfig(...)                                         # every number of the trial
 """
 

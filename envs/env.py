@@ -42,8 +42,9 @@ from dm_env import specs
 from envs.config import GRAVITY, TrialConfig
 from envs.decompose import Decomposition, DecompositionFallbackWarning, fallback_message
 from envs.errors import TrialError
-from envs.scene import Scene, build_scene, check_grasp, load_object
+from envs.scene import Scene, as_grasp, build_scene, check_on_surface, load_object
 from handlegrasp.decomposition import DecompositionError
+from handlegrasp.grasp import Grasp
 
 __all__ = ["GraspEnv", "UNSTABLE_WARNINGS", "HAND_REACH"]
 
@@ -85,7 +86,8 @@ class GraspEnv(dm_env.Environment):
     Parameters
     ----------
     mesh, contacts, normals
-        Optional task to load now (else call :meth:`reset` with them).
+        Optional task to load now (else call :meth:`reset` with them): the grasp is a
+        :class:`handlegrasp.Grasp` (``normals`` None) or (n, 3) contacts and (n, 3) normals.
     mu
         Friction of the object and the fingertips.
     config
@@ -95,7 +97,7 @@ class GraspEnv(dm_env.Environment):
     def __init__(
         self,
         mesh: Any = None,
-        contacts: Any = None,
+        contacts: Grasp | Any = None,
         normals: Any = None,
         *,
         mu: float = 0.5,
@@ -112,23 +114,34 @@ class GraspEnv(dm_env.Environment):
 
     # --- task ---------------------------------------------------------------------------------
     def load(
-        self, mesh: Any, contacts: Any, normals: Any, *, mu: float = 0.5,
+        self, mesh: Any, contacts: Grasp | Any, normals: Any = None, *, mu: float = 0.5,
         decomposition: Decomposition | None = None,
     ) -> Scene:
         """Load a task: validate the grasp against the mesh, decompose, build the scene.
 
+        ``contacts`` is a :class:`handlegrasp.Grasp` (``normals`` None; used as it is), or
+        (n, 3) contacts with (n, 3) normals, validated here (:func:`envs.scene.as_grasp`). The
+        contacts must lie within ``config.surface_tolerance`` of the surface.
+
         Warns :class:`DecompositionFallbackWarning` when the scene's object is the single-hull
         fallback (CoACD failed).
+
+        Raises
+        ------
+        TrialError
+            No grasp, a bad grasp, a contact off the surface, bad mu, an uncompilable scene.
         """
-        if contacts is None or normals is None:
+        if contacts is None or (normals is None and not isinstance(contacts, Grasp)):
             raise TrialError("a task needs a mesh, contacts (n, 3) and normals (n, 3)")
         obj = load_object(mesh)
-        c, n = check_grasp(
-            contacts, normals, obj, tolerance=self.config.surface_tolerance / self.config.scale
-        )
-        scene = build_scene(obj, c, n, mu=mu, config=self.config, decomposition=decomposition)
+        grasp = as_grasp(contacts, normals)
+        check_on_surface(obj, grasp.contacts, self.config.surface_tolerance / self.config.scale)
+        # the scene's normals are the grasp's divided by their length once more, as when the
+        # scene validated its arrays itself: a trial's last bits stay what they were (CHANGELOG)
+        grasp = Grasp.normalised(*grasp)
+        scene = build_scene(obj, grasp, mu=mu, config=self.config, decomposition=decomposition)
         if decomposition is None:
-            scene = self._refine(obj, c, n, mu, scene)
+            scene = self._refine(obj, grasp, mu, scene)
         dec = scene.decomposition
         if dec.fallback:
             label = f"{_mesh_label(mesh, obj)} (decomposition {dec.key or 'not cached'})"
@@ -145,9 +158,7 @@ class GraspEnv(dm_env.Environment):
         self._reset_next_step = True
         return self._scene
 
-    def _refine(
-        self, obj: Any, c: np.ndarray, n: np.ndarray, mu: float, scene: Scene
-    ) -> Scene:
+    def _refine(self, obj: Any, grasp: Grasp, mu: float, scene: Scene) -> Scene:
         """Decompose more finely while a fingertip is blocked by the hulls but not by the mesh
         (the hulls fill a gap of the object, such as a handle's loop); see TrialConfig.
 
@@ -165,7 +176,8 @@ class GraspEnv(dm_env.Environment):
             blocked = ~scene.meta["clear"]
             if not blocked.any() or threshold <= cfg.refine_min_threshold:
                 break
-            if not reachable(obj, c[blocked], n[blocked], cfg).any():
+            stuck = Grasp(grasp.contacts[blocked], grasp.normals[blocked])
+            if not reachable(obj, stuck, config=cfg).any():
                 break  # blocked on the mesh itself: the trial reports penetration_at_start
             threshold = max(threshold / 2, cfg.refine_min_threshold)
             finer = cfg.replace(coacd_threshold=threshold, allow_fallback=False)
@@ -174,7 +186,7 @@ class GraspEnv(dm_env.Environment):
             except DecompositionError as exc:
                 scene.meta["refine_errors"] = [f"threshold {threshold:g}: {exc}"]
                 break
-            scene = build_scene(obj, c, n, mu=mu, config=cfg, decomposition=dec)
+            scene = build_scene(obj, grasp, mu=mu, config=cfg, decomposition=dec)
             scene.meta["coacd_threshold"] = threshold
         return scene
 
@@ -205,9 +217,10 @@ class GraspEnv(dm_env.Environment):
 
     # --- dm_env -------------------------------------------------------------------------------
     def reset(
-        self, mesh: Any = None, contacts: Any = None, normals: Any = None, *, mu: float = 0.5
+        self, mesh: Any = None, contacts: Grasp | Any = None, normals: Any = None, *,
+        mu: float = 0.5,
     ) -> dm_env.TimeStep:
-        """Start an episode (loading a new task first when one is given)."""
+        """Start an episode (loading a new task first when one is given: :meth:`load`)."""
         if mesh is not None:
             self.load(mesh, contacts, normals, mu=mu)
         model, data = self.model, self.data

@@ -15,6 +15,7 @@ import numpy as np
 
 from envs.config import TrialConfig
 from handlegrasp.fingertip import hand_radius, start_tries
+from handlegrasp.grasp import Grasp
 
 __all__ = ["reachable", "fingertip_radius"]
 
@@ -26,7 +27,7 @@ def fingertip_radius(extent: float, config: TrialConfig | None = None) -> float:
 
 
 def reachable(
-    mesh: Any, contacts: Any, normals: Any, config: TrialConfig | None = None
+    mesh: Any, contacts: Grasp | Any, normals: Any = None, config: TrialConfig | None = None
 ) -> np.ndarray:
     """(n,) bool: whether each contact has a clear fingertip start on its normal line.
 
@@ -34,8 +35,10 @@ def reachable(
     ----------
     mesh
         The object (anything ``handlegrasp.load_mesh`` takes), in units of ``config.scale``.
-    contacts, normals : (n, 3) float
-        The grasp in the mesh's coordinates, outward normals.
+    contacts, normals
+        The grasp in the mesh's coordinates: a :class:`handlegrasp.Grasp` (used as it is, with
+        ``normals`` None), or (n, 3) contacts and (n, 3) outward normals
+        (:func:`envs.scene.as_grasp` validates them and makes the normals unit).
     config
         The trial's settings (``scale``, radius rule, ``standoff``, ``adapt_radius``).
 
@@ -43,13 +46,18 @@ def reachable(
     -----
     A start is clear when the sphere centre lies at least radius + standoff from the surface
     (exact distance to the mesh) for some gap in [standoff, standoff + 3 cm], as in the scene.
+
+    Raises
+    ------
+    TrialError
+        A bad grasp (:func:`envs.scene.as_grasp`).
     """
-    from envs.scene import check_grasp, load_object
+    from envs.scene import as_grasp, load_object
     from handlegrasp.geometry import signed_distance
 
     config = config or TrialConfig()
     obj = load_object(mesh)
-    c, n = check_grasp(contacts, normals)
+    c, n = as_grasp(contacts, normals)
     s = config.scale
     c, ext = c * s, float(np.max(obj.extents)) * s
     radius = fingertip_radius(ext, config)

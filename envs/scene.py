@@ -1,9 +1,9 @@
 """The trial scene: the assembly of an object entity, a hand entity and the hand's target.
 
-:func:`build_scene` turns a mesh, a grasp (contacts and outward normals, in the mesh's own
-coordinates) and a :class:`~envs.config.TrialConfig` into a compiled :class:`Scene`, composed as
-dm_control composes a task from entities (each owns its PyMJCF model and its element names; the
-arena attaches them):
+:func:`build_scene` turns a mesh, a grasp (a :class:`handlegrasp.Grasp`, or contacts and outward
+normals, in the mesh's own coordinates; :func:`as_grasp`, the harness's one entry check) and a
+:class:`~envs.config.TrialConfig` into a compiled :class:`Scene`, composed as dm_control composes
+a task from entities (each owns its PyMJCF model and its element names; the arena attaches them):
 
 - the object (:class:`envs.objects.ObjectEntity`) is one free body whose geoms are the CoACD
   hulls (``envs.decompose``), scaled by ``config.scale`` and turned so that ``config.up`` is
@@ -32,9 +32,9 @@ from envs.lookup import element_id
 from envs.objects import ObjectEntity, up_rotation
 from envs.reach import fingertip_radius
 from handlegrasp.fingertip import start_tries
-from handlegrasp.grasp import check_contacts
+from handlegrasp.grasp import Grasp
 
-__all__ = ["Scene", "build_scene", "load_object", "check_grasp", "up_rotation"]
+__all__ = ["Scene", "build_scene", "load_object", "as_grasp", "check_grasp", "up_rotation"]
 
 def load_object(mesh_or_path: Any) -> trimesh.Trimesh:
     """Load a mesh through ``handlegrasp.load_mesh`` (validated and repaired)."""
@@ -43,13 +43,51 @@ def load_object(mesh_or_path: Any) -> trimesh.Trimesh:
     return load_mesh(mesh_or_path)
 
 
+def as_grasp(contacts: Grasp | Any, normals: Any = None) -> Grasp:
+    """The harness's grasp at its entry: a :class:`handlegrasp.Grasp` as it is (validated where
+    it was made), or (n, 3) contacts and (n, 3) outward normals validated into one.
+
+    Arrays go through :meth:`Grasp.normalised`: the contacts as floats, the normals divided by
+    their length (:func:`handlegrasp.grasp.check_contacts`, the validator of every grasp
+    boundary); a Grasp is not validated or divided again.
+
+    Raises
+    ------
+    TrialError
+        Wrong shapes, NaN/inf, zero normals (the message says which rows), or a Grasp passed
+        together with normals.
+    """
+    if isinstance(contacts, Grasp):
+        if normals is not None:
+            raise TrialError("pass a handlegrasp.Grasp alone (it holds its normals) or (n, 3) "
+                             "contacts with (n, 3) normals, not a Grasp and normals")
+        return contacts
+    return Grasp.normalised(contacts, normals, error=TrialError)
+
+
+def check_on_surface(mesh: trimesh.Trimesh, contacts: np.ndarray, tolerance: float) -> None:
+    """Raise :class:`TrialError` unless every (n, 3) contact lies within ``tolerance`` (mesh
+    units) of the surface of ``mesh`` (the message says which contacts, and how far)."""
+    from handlegrasp.geometry import closest_point
+
+    _, dist, _ = closest_point(mesh, contacts)
+    far = np.flatnonzero(dist > tolerance)
+    if len(far):
+        raise TrialError(
+            f"contacts {far.tolist()} lie {np.round(dist[far], 4).tolist()} from the surface; "
+            f"they must be within {tolerance} of it"
+        )
+
+
 def check_grasp(
-    contacts: Any, normals: Any, mesh: trimesh.Trimesh | None = None, tolerance: float = 0.01
+    contacts: Grasp | Any, normals: Any = None, mesh: trimesh.Trimesh | None = None,
+    tolerance: float = 0.01,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Validate a grasp: (n, 3) finite contacts, (n, 3) finite non-zero normals, on the surface.
 
-    Returns the contacts as floats and the normals made unit. With ``mesh``, every contact must
-    lie within ``tolerance`` (mesh units) of its surface.
+    Returns the contacts as floats and the normals made unit (:func:`as_grasp`; a
+    :class:`handlegrasp.Grasp` is returned as its arrays). With ``mesh``, every contact must
+    lie within ``tolerance`` (mesh units) of its surface (:func:`check_on_surface`).
 
     Raises
     ------
@@ -58,18 +96,10 @@ def check_grasp(
         validator of every grasp boundary), or a contact off the surface (the message says
         which).
     """
-    c, n = check_contacts(contacts, normals, error=TrialError)
+    grasp = as_grasp(contacts, normals)
     if mesh is not None:
-        from handlegrasp.geometry import closest_point
-
-        _, dist, _ = closest_point(mesh, c)
-        far = np.flatnonzero(dist > tolerance)
-        if len(far):
-            raise TrialError(
-                f"contacts {far.tolist()} lie {np.round(dist[far], 4).tolist()} from the surface; "
-                f"they must be within {tolerance} of it"
-            )
-    return c, n
+        check_on_surface(mesh, grasp.contacts, tolerance)
+    return grasp.contacts, grasp.normals
 
 
 @dataclass(frozen=True)
@@ -110,8 +140,8 @@ class Scene:
 
 def build_scene(
     mesh: trimesh.Trimesh,
-    contacts: np.ndarray,
-    normals: np.ndarray,
+    contacts: Grasp | np.ndarray,
+    normals: np.ndarray | None = None,
     *,
     mu: float,
     config: TrialConfig,
@@ -123,14 +153,23 @@ def build_scene(
     ----------
     mesh : trimesh.Trimesh
         The object in its own units and coordinates.
-    contacts, normals : (n, 3) float
-        The grasp in the mesh's coordinates; normals point out of the object.
+    contacts : Grasp or (n, 3) float
+        The grasp in the mesh's coordinates (a :class:`handlegrasp.Grasp`, used as it is), or
+        its contacts, with ``normals``.
+    normals : (n, 3) float or None
+        Outward normals at ``contacts`` when those are an array (:func:`as_grasp` validates
+        them and makes them unit); None with a Grasp.
     mu : float
         Sliding friction of object and fingertips.
+
+    Raises
+    ------
+    TrialError
+        Bad mu, a bad grasp (:func:`as_grasp`), an uncompilable scene.
     """
     if not (np.isfinite(mu) and mu > 0):
         raise TrialError(f"mu must be a finite number > 0, got {mu!r}")
-    contacts, normals = check_grasp(contacts, normals)
+    contacts, normals = as_grasp(contacts, normals)
     dec = decomposition if decomposition is not None else decompose(mesh, config)
     obj = ObjectEntity(mesh, dec, config, mu)
     hulls, mass, extent = obj.hulls, obj.mass, obj.extent

@@ -19,7 +19,8 @@ import numpy as np
 from envs.config import TrialConfig
 from envs.env import GraspEnv
 from envs.errors import TrialError
-from envs.scene import check_grasp
+from envs.scene import as_grasp
+from handlegrasp.grasp import Grasp
 
 __all__ = ["run_trial", "TrialResult", "ScriptedPolicy", "REASONS"]
 
@@ -183,8 +184,8 @@ def _smooth(u: float) -> float:
 
 def run_trial(
     mesh_or_path: Any,
-    contacts: Any,
-    normals: Any,
+    contacts: Grasp | Any,
+    normals: Any = None,
     *,
     mu: float = 0.5,
     seed: int = 0,
@@ -197,8 +198,12 @@ def run_trial(
     ----------
     mesh_or_path
         The object (anything ``handlegrasp.load_mesh`` takes), in units of ``config.scale``.
-    contacts, normals : (n, 3) float
-        The grasp in the mesh's coordinates; normals point OUT of the object.
+    contacts : Grasp or (n, 3) float
+        The grasp in the mesh's coordinates: a :class:`handlegrasp.Grasp` (a planner's, used as
+        it is), or its contacts, with ``normals``.
+    normals : (n, 3) float or None
+        With array ``contacts``: their normals, pointing OUT of the object (validated here,
+        once, and made unit: :func:`envs.scene.as_grasp`). None with a Grasp.
     mu
         Friction coefficient of object and fingertips (the planner's mu).
     seed
@@ -225,11 +230,12 @@ def run_trial(
     if not isinstance(seed, int | np.integer):
         raise TrialError(f"seed must be an int, got {seed!r}")
     rng = np.random.default_rng(int(seed))
-    c = contacts
+    grasp = as_grasp(contacts, normals)
     if config.seed_perturbation > 0:
-        c, _ = check_grasp(contacts, normals)
-        c = c + rng.normal(scale=config.seed_perturbation / config.scale, size=c.shape)
-    env = GraspEnv(mesh_or_path, c, normals, mu=mu, config=config)
+        c = grasp.contacts
+        grasp = Grasp(c + rng.normal(scale=config.seed_perturbation / config.scale, size=c.shape),
+                      grasp.normals)
+    env = GraspEnv(mesh_or_path, grasp, mu=mu, config=config)
     scene = env.scene
     recorder = None
     if rrd is not None:
