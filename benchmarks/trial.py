@@ -25,8 +25,10 @@ import numpy as np
 import trimesh
 
 from handlegrasp.errors import HandleGraspError, HandleGraspWarning
+from handlegrasp.grasp import Grasp
 
 from .corpora.base import BenchObject
+from .errors import BenchError
 from .mass import trial_mass
 from .planners.base import Planner
 
@@ -60,7 +62,7 @@ class TrialTask:
     timeout: float = 300.0
     trial_config: Any = None  # envs.TrialConfig or None for the default
     rrd: str | None = None
-    simulator: Callable[..., Any] | None = None  # default envs.run_trial
+    simulator: Callable[..., Any] | None = None  # (mesh, Grasp, **kw); default envs.run_trial
     mass_model: str = "realistic"  # benchmarks.mass.MASS_MODELS
     extra: dict[str, Any] = field(default_factory=dict)
 
@@ -318,6 +320,9 @@ def run_task(task: TrialTask) -> dict[str, Any]:
                                              task.perturbation, prng)
             record["executed_contacts"] = _json_array(contacts)
             record["executed_normals"] = _json_array(normals)
+            # the misplaced hand's grasp: a new Grasp, its normals divided by their length as
+            # the harness divided the arrays it was passed before (a trial's last bits stay)
+            executed = Grasp.normalised(contacts, normals, error=BenchError)
             record["stage"] = "simulate"
             simulate = task.simulator
             if simulate is None:
@@ -326,7 +331,7 @@ def run_task(task: TrialTask) -> dict[str, Any]:
                 simulate = envs.run_trial
             if task.rrd:
                 os.makedirs(os.path.dirname(task.rrd) or ".", exist_ok=True)
-            result = simulate(mesh, contacts, normals, mu=task.mu, seed=task.seed,
+            result = simulate(mesh, executed, mu=task.mu, seed=task.seed,
                               config=trial_config, rrd=task.rrd)
             record.update(status="ok", success=bool(result.success),
                           lifted=bool(result.lifted), reason=str(result.reason),
