@@ -54,14 +54,17 @@ def as_grasp(contacts: Grasp | Any, normals: Any = None) -> Grasp:
     Raises
     ------
     TrialError
-        Wrong shapes, NaN/inf, zero normals (the message says which rows), or a Grasp passed
-        together with normals.
+        Wrong shapes, NaN/inf, zero normals (the message says which rows), missing contacts or
+        normals, or a Grasp passed together with normals.
     """
     if isinstance(contacts, Grasp):
         if normals is not None:
             raise TrialError("pass a handlegrasp.Grasp alone (it holds its normals) or (n, 3) "
                              "contacts with (n, 3) normals, not a Grasp and normals")
         return contacts
+    if contacts is None or normals is None:
+        raise TrialError("a grasp is a handlegrasp.Grasp, or (n, 3) contacts with (n, 3) "
+                         f"normals; got {'no contacts' if contacts is None else 'no normals'}")
     return Grasp.normalised(contacts, normals, error=TrialError)
 
 

@@ -34,6 +34,14 @@ def test_arrays_become_the_grasp_a_planner_would_make() -> None:
     assert as_grasp(grasp) is grasp  # a Grasp is taken as it is, not validated again
 
 
+def test_arrays_without_normals_are_refused(config) -> None:
+    contacts, _ = examples.box_pinch()
+    with pytest.raises(TrialError, match="got no normals"):
+        envs.run_trial(examples.box(), contacts, config=config)
+    with pytest.raises(TrialError, match="got no contacts"):
+        envs.reachable(examples.box(), None, config=config)
+
+
 @pytest.mark.parametrize("entry", ["run_trial", "GraspEnv", "build_scene", "reachable"])
 def test_a_grasp_and_normals_together_are_refused(entry: str, config) -> None:
     contacts, normals = examples.box_pinch()
