@@ -83,13 +83,17 @@ def side_by_side(records: list[dict[str, Any]]) -> str:
         values = [float(r[key]) for r in rs if r.get(key) is not None]
         return float(np.mean(values)) if values else float("nan")
 
+    def cell(value: float, form: str) -> str:  # "-" where nothing was measured
+        return "-" if not np.isfinite(value) else format(value, form)
+
     for base, corpus in sorted({(b, c) for b, c, _ in groups}):
         full = groups.get((base, corpus, "full"), [])
         single = groups.get((base, corpus, "single"), [])
         s_full, s_single = rate(full, "success"), rate(single, "success")
         ratio = s_single / s_full if s_full > 0 else float("nan")
         failed = sum(r.get("status") == "plan_failed" for r in single)
-        lines.append(f"| {base} | {corpus} | {s_full:.1%} ({len(full)}) | {s_single:.1%} "
-                     f"({len(single)}) | {ratio:.2f} | {rate(full, 'handle_contact_rate'):.1%} "
-                     f"| {rate(single, 'handle_contact_rate'):.1%} | {failed} |")
+        lines.append(f"| {base} | {corpus} | {cell(s_full, '.1%')} ({len(full)}) | "
+                     f"{cell(s_single, '.1%')} ({len(single)}) | {cell(ratio, '.2f')} | "
+                     f"{cell(rate(full, 'handle_contact_rate'), '.1%')} | "
+                     f"{cell(rate(single, 'handle_contact_rate'), '.1%')} | {failed} |")
     return "\n".join(lines)

@@ -104,4 +104,4 @@ def test_side_by_side_table() -> None:
                {"planner": "handle@single", "corpus": "c", "success": False,
                 "status": "plan_failed", "handle_contact_rate": None}]
     row = side_by_side(records).splitlines()[-1]
-    assert row == "| handle | c | 100.0% (1) | 0.0% (1) | 0.00 | 100.0% | nan% | 1 |"
+    assert row == "| handle | c | 100.0% (1) | 0.0% (1) | 0.00 | 100.0% | - | 1 |"
