@@ -25,26 +25,15 @@ TARGET = {"median": 0.01, "p90": 0.03}  # of the object's bounding-box diagonal
 
 def part_chamfer(mesh: trimesh.Trimesh, faces: np.ndarray, sq: object,
                  rng: np.random.Generator, n: int = SAMPLES) -> float:
-    """Two-way point-to-plane Chamfer distance between ``mesh``'s ``faces`` and ``sq``."""
-    from scipy.spatial import cKDTree
+    """Two-way point-to-plane Chamfer distance between ``mesh``'s ``faces`` and ``sq``: ``n``
+    area-uniform samples of the faces (:func:`handlegrasp.sampling.sample_triangles`, the face
+    normals at them) against ``sq``'s surface (:func:`benchmarks.tubes.points_chamfer`)."""
+    from benchmarks.tubes import points_chamfer
+    from handlegrasp.sampling import sample_triangles
 
-    from handlegrasp.superquadric import surface_normals
-
-    area = mesh.area_faces[faces]
-    pick = faces[rng.choice(len(faces), size=n, p=area / area.sum())]
-    u, v = rng.random((2, n))
-    flip = u + v > 1
-    u, v = np.where(flip, 1 - u, u), np.where(flip, 1 - v, v)
-    tri = mesh.triangles[pick]
-    pa = tri[:, 0] + u[:, None] * (tri[:, 1] - tri[:, 0]) + v[:, None] * (tri[:, 2] - tri[:, 0])
-    na = mesh.face_normals[pick]
-    pb = sq.sample_surface(n, rng)  # type: ignore[attr-defined]
-    nb = surface_normals(sq, pb)  # type: ignore[arg-type]
-    _, ib = cKDTree(pb).query(pa)
-    _, ia = cKDTree(pa).query(pb)
-    da = np.abs(np.einsum("ij,ij->i", pa - pb[ib], nb[ib]))
-    db = np.abs(np.einsum("ij,ij->i", pb - pa[ia], na[ia]))
-    return 0.5 * (float(da.mean()) + float(db.mean()))
+    faces = np.asarray(faces)
+    points, rows = sample_triangles(mesh.triangles[faces], n, rng, areas=mesh.area_faces[faces])
+    return points_chamfer(points, mesh.face_normals[faces[rows]], sq, rng, n)
 
 
 def _errors(objects: list[RealObject], rng: np.random.Generator) -> tuple[list[float], int, dict]:
