@@ -131,24 +131,17 @@ def points_chamfer(points: np.ndarray, normals: np.ndarray, sq: object,
     """Two-way point-to-plane Chamfer distance between oriented points and ``sq``'s surface.
 
     The same measure as :func:`benchmarks.superquadric_real.part_chamfer`, with the part's
-    samples given: ``(mean |(a - b) . n_b| + mean |(b - a) . n_a|) / 2`` over nearest pairs.
+    samples given (:func:`handlegrasp.superquadric.distance.oriented_chamfer`).
 
     Parameters
     ----------
     points, normals : (m, 3) float
     sq : Superquadric
     """
-    from scipy.spatial import cKDTree
-
-    from handlegrasp.superquadric import surface_normals
+    from handlegrasp.superquadric.distance import oriented_chamfer, surface_normals
 
     pb = sq.sample_surface(n, rng)  # type: ignore[attr-defined]
-    nb = surface_normals(sq, pb)  # type: ignore[arg-type]
-    _, ib = cKDTree(pb).query(points)
-    _, ia = cKDTree(points).query(pb)
-    da = np.abs(np.einsum("ij,ij->i", points - pb[ib], nb[ib]))
-    db = np.abs(np.einsum("ij,ij->i", pb - points[ia], normals[ia]))
-    return 0.5 * (float(da.mean()) + float(db.mean()))
+    return oriented_chamfer(points, normals, pb, surface_normals(sq, pb))  # type: ignore[arg-type]
 
 
 TUBE_NOISE = 0.002  # Gaussian noise per coordinate, fraction of the points' diagonal

@@ -19,7 +19,8 @@ from handlegrasp.errors import InputError
 if TYPE_CHECKING:
     from handlegrasp.superquadric.model import Superquadric
 
-__all__ = ["surface_normals", "bbox_diagonal", "chamfer_distance", "CHAMFER_SAMPLES"]
+__all__ = ["surface_normals", "bbox_diagonal", "chamfer_distance", "oriented_chamfer",
+           "CHAMFER_SAMPLES"]
 
 CHAMFER_SAMPLES = 20000  # points per surface for chamfer_distance
 _FD_STEP = 1e-6  # central-difference step for normals, relative to the bounding-box diagonal
@@ -74,11 +75,26 @@ def chamfer_distance(
     -------
     float, in world units (divide by :func:`bbox_diagonal` for a relative error)
     """
-    from scipy.spatial import cKDTree
-
     gen = np.random.default_rng(rng)
     pa, pb = a.sample_surface(n, gen), b.sample_surface(n, gen)
-    na, nb = surface_normals(a, pa), surface_normals(b, pb)
+    return oriented_chamfer(pa, surface_normals(a, pa), pb, surface_normals(b, pb))
+
+
+def oriented_chamfer(pa: np.ndarray, na: np.ndarray, pb: np.ndarray, nb: np.ndarray) -> float:
+    """Two-way point-to-plane Chamfer distance between two sets of oriented points.
+
+    ``(mean |(a - b) . n_b| + mean |(b - a) . n_a|) / 2``, each point paired with its nearest
+    point of the other set.
+
+    Parameters
+    ----------
+    pa, na : (m, 3) float
+        Points and unit normals of one surface.
+    pb, nb : (k, 3) float
+        Points and unit normals of the other.
+    """
+    from scipy.spatial import cKDTree
+
     _, ib = cKDTree(pb).query(pa)
     _, ia = cKDTree(pa).query(pb)
     da = np.abs(np.einsum("ij,ij->i", pa - pb[ib], nb[ib]))
