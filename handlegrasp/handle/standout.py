@@ -16,7 +16,13 @@ same for every seed and for micrometre changes of the vertices:
 - a part *stands out* when at least :data:`STANDOUT_SHARE` of its area lies more than
   :data:`STANDOUT_MARGIN` (of the object's diagonal) outside the convex hull of the rest of the
   object, while it is slim (hull volume at most :data:`GRIP_BULK` of the object's) and elongated
-  (largest principal spread at least :data:`GRIP_ELONGATION` times its smallest).
+  (largest principal spread at least :data:`GRIP_ELONGATION` times its smallest);
+- a handle is one thing even when the segmentation cut it into pieces (a pitcher's strap into
+  its outer face, its inner face and its top end): each piece then lies inside the hull of its
+  other pieces, but still outside the body. So where the *bulky* parts (each one's hull more
+  than :data:`GRIP_BULK` of the object's) together make a body, a slim part is also measured
+  against their hull alone, and stands out when it stands out of that; the object then has a
+  body.
 
 Taking the body as a union, not as one part, matters on real meshes: a scanned cup's wall, rim,
 base and inner wall often come out as separate segments, none of them bulky alone. On an object
@@ -80,8 +86,8 @@ class PartShapes:
     spread : (S, 3) float
         Area-weighted principal standard deviations of the part's face centres, descending.
     has_body : bool
-        Whether the parts that do not stand out, together, make a body (measured over all the
-        object's parts, so it stays with a :meth:`subset`). None: not measured, then the rule
+        Whether the bulky parts, or else the parts that do not stand out, together make a
+        body (measured over all the object's parts, so it stays with a :meth:`subset`). None: not measured, then the rule
         takes the body to be a single part that is one.
     """
 
@@ -138,6 +144,15 @@ def _spread(centres: np.ndarray, weights: np.ndarray) -> np.ndarray:
     return np.sqrt(np.clip(np.linalg.eigvalsh(cov)[::-1], 0.0, None))
 
 
+def _beyond(hull: object, centres: np.ndarray, area: np.ndarray) -> float:
+    """Share of the area of faces with (m, 3) ``centres`` and (m,) ``area`` that lies more than
+    :data:`STANDOUT_MARGIN` outside ``hull``."""
+    eq = hull.equations  # type: ignore[attr-defined]
+    # the largest facet-plane distance is a lower bound of the distance outside the hull
+    beyond = (centres @ eq[:, :3].T + eq[:, 3]).max(axis=1) > STANDOUT_MARGIN
+    return float(area[beyond].sum() / max(float(area.sum()), np.finfo(float).tiny))
+
+
 def part_shapes(unit: trimesh.Trimesh, part_faces: Sequence[np.ndarray]) -> PartShapes:
     """Measure every part of a normalised mesh (unit bounding-box diagonal).
 
@@ -175,28 +190,41 @@ def part_shapes(unit: trimesh.Trimesh, part_faces: Sequence[np.ndarray]) -> Part
     volume = float(whole.volume) if whole is not None else 0.0  # type: ignore[attr-defined]
     bulk = bulk / volume if volume > 0 else np.zeros(s)
     for k, f in enumerate(groups):
+        if len(f):
+            spread[k] = _spread(centres[f], area[f])
+    # the bulky parts, when together they make a body: a slim part is also measured against
+    # their hull alone, so a handle cut into pieces, each inside the hull of its other pieces,
+    # still stands out of the body
+    bulky = [k for k in range(s) if bulk[k] > GRIP_BULK]
+    body = None
+    if bulky and volume > 0:
+        union = np.concatenate([groups[k] for k in bulky])
+        hull = _hull(np.concatenate([extreme[k] for k in bulky]))
+        if hull is not None and _is_body(float(hull.volume) / volume,  # type: ignore[attr-defined]
+                                         _spread(centres[union], area[union])):
+            body = hull
+    for k, f in enumerate(groups):
         if len(f) == 0:
             continue
-        spread[k] = _spread(centres[f], area[f])
-        rest = _hull(np.concatenate([e for j, e in enumerate(extreme) if j != k]))
-        if rest is None:
-            continue
-        eq = rest.equations  # type: ignore[attr-defined]
         pick = f[::max(1, len(f) // MEASURED_FACES)]
-        # the largest facet-plane distance is a lower bound of the distance outside the hull
-        beyond = (centres[pick] @ eq[:, :3].T + eq[:, 3]).max(axis=1) > STANDOUT_MARGIN
-        outside[k] = float(area[pick][beyond].sum()
-                           / max(float(area[pick].sum()), np.finfo(float).tiny))
+        against = [_hull(np.concatenate([e for j, e in enumerate(extreme) if j != k]))]
+        if body is not None and k not in bulky:
+            against.append(body)
+        for hull in against:
+            if hull is not None:
+                outside[k] = max(outside[k], _beyond(hull, centres[pick], area[pick]))
     shapes = PartShapes(outside, bulk, spread)
+    if body is not None:  # the bulky parts are a body (they never stand out: not slim)
+        return PartShapes(outside, bulk, spread, True)
     rest = [np.asarray(f, dtype=np.int64) for f, out in zip(part_faces, shapes.stands_out(),
                                                             strict=True) if not out]
     if not rest or volume <= 0:
         return PartShapes(outside, bulk, spread, False)
-    body = np.concatenate(rest)
-    hull = _hull(vertices[_used(faces[body], len(vertices))])
+    union = np.concatenate(rest)
+    hull = _hull(vertices[_used(faces[union], len(vertices))])
     body_bulk = float(hull.volume) / volume if hull is not None else 0.0  # type: ignore
     return PartShapes(outside, bulk, spread,
-                      _is_body(body_bulk, _spread(centres[body], area[body])))
+                      _is_body(body_bulk, _spread(centres[union], area[union])))
 
 
 def standout_rule(shapes: PartShapes) -> np.ndarray:
@@ -221,3 +249,44 @@ def standout_rule(shapes: PartShapes) -> np.ndarray:
     if not has_body:
         return np.zeros((len(stands), len(stands)), dtype=bool)
     return ~stands[:, None] & stands[None, :]
+
+
+def free_faces(unit: trimesh.Trimesh, part_faces: Sequence[np.ndarray], grip: Sequence[int],
+               stands: np.ndarray) -> np.ndarray:
+    """The faces of a grip that stand free of the body: where a hand closes around a handle.
+
+    A handle meets its body at its ends (a mug's loop at its two roots, a pitcher's strap at the
+    rim); the hand holds the stretch between them, which lies outside the body. Here the body
+    is, as for the rule, every part that does not stand out, taken together.
+
+    Parameters
+    ----------
+    unit : trimesh.Trimesh
+        The normalised mesh.
+    part_faces : sequence of (m_i,) int, length S
+        Faces of each part.
+    grip : sequence of int
+        The parts the grip is made of (the handle and its pieces).
+    stands : (S,) bool
+        The parts that stand out (:meth:`PartShapes.stands_out`).
+
+    Returns
+    -------
+    (k,) int
+        The faces of ``grip``'s parts, in their order, whose centres lie more than
+        :data:`STANDOUT_MARGIN` outside the convex hull of the body; empty when there is no
+        body to measure against.
+    """
+    faces = np.concatenate([np.asarray(part_faces[k], dtype=np.int64) for k in grip])
+    rest = [np.asarray(f, dtype=np.int64) for f, out in zip(part_faces, stands, strict=True)
+            if not out]
+    if not rest:
+        return np.zeros(0, dtype=np.int64)
+    tri = np.asarray(unit.faces)
+    hull = _hull(np.asarray(unit.vertices, dtype=float)[_used(tri[np.concatenate(rest)],
+                                                               len(unit.vertices))])
+    if hull is None:
+        return np.zeros(0, dtype=np.int64)
+    eq = hull.equations  # type: ignore[attr-defined]
+    centres = np.asarray(unit.triangles_center)[faces]
+    return faces[(centres @ eq[:, :3].T + eq[:, 3]).max(axis=1) > STANDOUT_MARGIN]
