@@ -25,7 +25,7 @@ from handlegrasp.errors import GraspError, InputError, PlanError
 from handlegrasp.gravity import unit_gravity
 from handlegrasp.mesh import MeshSource
 from handlegrasp.plan import GraspPlan, Part
-from handlegrasp.region import interior_faces
+from handlegrasp.region import handle_pieces, interior_faces, slim_stretch
 from handlegrasp.timing import Clock
 
 __all__ = ["plan_grasp", "OPTIONS"]
@@ -52,6 +52,23 @@ def _check_args(fingers: int, mu: float, gravity: object, config: PlanConfig | N
             or not np.isfinite(mu):
         raise InputError(f"mu must be a finite number > 0, got {mu!r}")
     return config, None if gravity is None else unit_gravity(gravity)
+
+
+def _free_grip(found: Any) -> np.ndarray | None:
+    """The faces of the handle and its pieces that stand free of the body
+    (:func:`handlegrasp.handle.standout.free_faces`), or None: no body, the handle does not
+    stand out, or no face is free."""
+    from handlegrasp.handle.standout import free_faces
+
+    shapes = found.shapes
+    if shapes is None or not shapes.has_body:
+        return None
+    stands = shapes.stands_out()
+    grip = handle_pieces(found.unit, found.part_faces, found.handle, stands)
+    if not stands[found.handle]:
+        return None
+    free = free_faces(found.unit, found.part_faces, grip, stands)
+    return free if len(free) else None
 
 
 def plan_grasp(
@@ -141,11 +158,21 @@ def plan_grasp(
                   for i, why in enumerate(found.fit_errors or []) if why]
     radius, radius_source = _fingertip(config.fingertip_radius, found.mesh, notes)
     order = found.part_order()
-    # the handle's interior first (away from its seams with the rest), then the whole part
-    inner = interior_faces(unit, part_faces[handle], radius / size)
-    regions = [(p, part_faces[p]) for p in order]
-    if inner is not None and len(inner) < len(part_faces[handle]):
-        regions.insert(0, (handle, inner))
+    # on the handle, from the surest faces to the whole part: on an object with a body, the
+    # stretch of the handle (with the pieces the segmentation cut it into) that stands free of
+    # the body; else its slim stretch (not where the object widens into a head); then the
+    # whole part; each first on its interior (away from its seams with the rest)
+    margin = radius / size
+    grips = [_free_grip(found)]
+    if grips[0] is None:
+        grips[0] = slim_stretch(unit, part_faces[handle], margin)
+    regions = []
+    for faces in (grips[0], part_faces[handle]):
+        if faces is not None:
+            inner = interior_faces(unit, faces, margin)
+            regions += [(handle, f) for f in (inner, faces)
+                        if f is not None and (f is faces or len(f) < len(faces))]
+    regions += [(p, part_faces[p]) for p in order[1:]]
     tried: list[str] = []
     grasp, grasp_part = None, handle
     with clock.stage("grasp"):
@@ -161,7 +188,7 @@ def plan_grasp(
                 grasp_part = part
                 break
             except GraspError as exc:
-                where = "" if len(faces) == len(part_faces[part]) else ", away from its seams"
+                where = "" if faces is part_faces[part] else ", its grip stretch or interior"
                 tried.append(f"part {part} ({len(faces)} faces{where}): {exc}")
     if grasp is None:
         raise PlanError(f"no {fingers}-finger force-closure grasp (mu {mu}) on any of the "

@@ -10,6 +10,7 @@ part when too little is left or no grasp closes there.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -17,11 +18,16 @@ import numpy as np
 if TYPE_CHECKING:
     import trimesh
 
-__all__ = ["MIN_INTERIOR_SHARE", "interior_faces"]
+__all__ = ["MIN_INTERIOR_SHARE", "WIDENING", "SLABS", "interior_faces", "slim_stretch",
+           "handle_pieces"]
 
 # Below half the part's area left, the seams are most of the part (a short stub, a part cut
 # into strips): the interior is no longer the grip, so the whole part is used.
 MIN_INTERIOR_SHARE = 0.5
+# A tool's head or blade is two to four times as wide as its handle (a hammer's head, a
+# wrench's jaws, a spatula's blade); a handle's own taper stays well under half again as wide.
+WIDENING = 1.5
+SLABS = 32  # the part's length is cut into this many slabs across its axis
 
 
 def interior_faces(mesh: trimesh.Trimesh, faces: np.ndarray, margin: float) -> np.ndarray | None:
@@ -61,3 +67,126 @@ def interior_faces(mesh: trimesh.Trimesh, faces: np.ndarray, margin: float) -> n
     if area[keep].sum() < MIN_INTERIOR_SHARE * area[faces].sum():
         return None
     return keep
+
+
+def handle_pieces(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray], handle: int,
+                  pieces: np.ndarray) -> list[int]:
+    """The handle and the parts it is in pieces with: one handle the segmentation cut apart.
+
+    A handle that stands out of a body is sometimes cut into strips (its outer and inner faces,
+    an end where it meets the body); each strip stands out too. The hand closes around all of
+    them, so the grasp is planned on their union.
+
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh
+        The whole object.
+    part_faces : sequence of (m_i,) int, length S
+        Faces of each part.
+    handle : int
+        The chosen part.
+    pieces : (S,) bool
+        The parts that may be pieces of the handle (those standing out of the body).
+
+    Returns
+    -------
+    list of int
+        ``handle`` first, then the parts of ``pieces`` reached from it through parts of
+        ``pieces`` that share a vertex, ascending; ``[handle]`` when the handle is not in
+        ``pieces``.
+    """
+    pieces = np.asarray(pieces, dtype=bool)
+    if pieces.shape != (len(part_faces),):
+        raise ValueError(f"pieces must be ({len(part_faces)},) bool, got {pieces.shape}")
+    if not pieces[handle]:
+        return [handle]
+    tri = np.asarray(mesh.faces)
+    used = [np.unique(tri[np.asarray(part_faces[k], dtype=np.int64)]) if pieces[k] else None
+            for k in range(len(part_faces))]
+    group, frontier = {handle}, [handle]
+    while frontier:
+        k = frontier.pop()
+        for j in np.flatnonzero(pieces).tolist():
+            if j not in group and np.intersect1d(used[k], used[j]).size:  # type: ignore[arg-type]
+                group.add(j)
+                frontier.append(j)
+    return [handle] + sorted(group - {handle})
+
+
+def slim_stretch(mesh: trimesh.Trimesh, faces: np.ndarray, margin: float) -> np.ndarray | None:
+    """The faces of a part along its slim stretch: a hand holds a handle where it is narrow,
+    not where the object widens into a head, jaws or a blade.
+
+    The object is cut across the part's long axis (the largest principal direction of its
+    faces) into :data:`SLABS` slabs over the part's length. A slab is wide when the object's
+    section there spans more than :data:`WIDENING` times the part's typical section (the
+    area-weighted median over its faces), across either of the two other directions. Faces
+    within ``margin`` of a wide slab along the axis are dropped, so a fingertip does not sit
+    on the flare either. A curved part (a mug's loop) whose every slab crosses the body is
+    wide nowhere relative to itself, and is kept whole.
+
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh
+        The whole object.
+    faces : (m,) int
+        The part's face indices.
+    margin : float
+        Distance along the axis (mesh units, the fingertip radius) kept clear of a wide slab.
+
+    Returns
+    -------
+    (k,) int or None
+        The kept faces, a subset of ``faces`` in their order; None when no face is dropped or
+        the kept faces hold less than :data:`MIN_INTERIOR_SHARE` of the part's area.
+    """
+    faces = np.asarray(faces, dtype=np.int64)
+    if len(faces) < 3:
+        return None
+    area = np.asarray(mesh.area_faces)[faces]
+    centres = np.asarray(mesh.triangles_center)[faces]
+    w = area / max(float(area.sum()), np.finfo(float).tiny)
+    d = centres - w @ centres
+    axes = np.linalg.eigh((d * w[:, None]).T @ d)[1][:, ::-1]  # columns: long axis first
+    t = d @ axes[:, 0]
+    lo, hi = float(t.min()), float(t.max())
+    if not hi > lo:
+        return None
+    points = np.concatenate([np.asarray(mesh.vertices), np.asarray(mesh.triangles_center)])
+    local = (points - w @ centres) @ axes
+    inside = (local[:, 0] >= lo) & (local[:, 0] <= hi)
+    slab = np.minimum(((local[inside, 0] - lo) / (hi - lo) * SLABS).astype(np.int64), SLABS - 1)
+    low = np.full((SLABS, 2), np.inf)
+    high = np.full((SLABS, 2), -np.inf)
+    np.minimum.at(low, slab, local[inside, 1:])
+    np.maximum.at(high, slab, local[inside, 1:])
+    span = np.where(np.isfinite(low), high - low, np.nan)  # (SLABS, 2), NaN: an empty slab
+    own = np.minimum(((t - lo) / (hi - lo) * SLABS).astype(np.int64), SLABS - 1)
+    typical = [_weighted_median(span[own, i], area) for i in range(2)]
+    wide = np.zeros(SLABS, dtype=bool)
+    for i in range(2):
+        with np.errstate(invalid="ignore"):
+            wide |= span[:, i] > WIDENING * typical[i]
+    if not wide.any():
+        return None
+    # a face is near a wide slab when any point of it (a contact may land anywhere on it) is
+    # within the margin of the slab
+    start = lo + np.flatnonzero(wide) * (hi - lo) / SLABS
+    span_t = (np.asarray(mesh.vertices)[np.asarray(mesh.faces)[faces]] - w @ centres) @ axes[:, 0]
+    first, last = span_t.min(axis=1), span_t.max(axis=1)
+    near = ((last[:, None] > start[None, :] - margin)
+            & (first[:, None] < start[None, :] + (hi - lo) / SLABS + margin)).any(axis=1)
+    keep = faces[~near]
+    if len(keep) == len(faces) or area[~near].sum() < MIN_INTERIOR_SHARE * area.sum():
+        return None
+    return keep
+
+
+def _weighted_median(values: np.ndarray, weights: np.ndarray) -> float:
+    """The weighted median of the finite ``values`` (m,), NaN when there is none."""
+    ok = np.isfinite(values)
+    if not ok.any():
+        return float("nan")
+    order = np.argsort(values[ok])
+    cumulative = np.cumsum(weights[ok][order])
+    return float(values[ok][order][np.searchsorted(cumulative, 0.5 * cumulative[-1])])
