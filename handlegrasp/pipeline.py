@@ -64,9 +64,9 @@ def _free_grip(found: Any) -> np.ndarray | None:
     if shapes is None or not shapes.has_body:
         return None
     stands = shapes.stands_out()
-    grip = handle_pieces(found.unit, found.part_faces, found.handle, stands)
     if not stands[found.handle]:
         return None
+    grip = handle_pieces(found.unit, found.part_faces, found.handle, stands)
     free = free_faces(found.unit, found.part_faces, grip, stands)
     return free if len(free) else None
 
