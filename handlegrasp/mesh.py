@@ -33,6 +33,7 @@ import numpy as np
 import trimesh
 
 from handlegrasp.errors import MeshError, choices
+from handlegrasp.winding import fix_winding
 
 __all__ = ["load_mesh", "ply_face_count", "SUPPORTED_FORMATS", "MAX_FACES", "MAX_BYTES",
            "MIN_EXTENT", "MAX_EXTENT", "DEGENERATE_RTOL"]
@@ -363,7 +364,7 @@ def _repair(mesh: trimesh.Trimesh) -> list[str]:
         return repairs
     before = mesh.faces.copy()
     if not mesh.is_winding_consistent:
-        trimesh.repair.fix_winding(mesh)
+        fix_winding(mesh)
     if mesh.is_watertight and mesh.volume < 0:
         mesh.invert()
     changed = int((before != mesh.faces).any(axis=1).sum())
