@@ -54,21 +54,21 @@ def _check_args(fingers: int, mu: float, gravity: object, config: PlanConfig | N
     return config, None if gravity is None else unit_gravity(gravity)
 
 
-def _free_grip(found: Any) -> np.ndarray | None:
+def _free_grip(found: Any) -> tuple[np.ndarray | None, list[int]]:
     """The faces of the handle and its pieces that stand free of the body
     (:func:`handlegrasp.handle.standout.free_faces`), or None: no body, the handle does not
-    stand out, or no face is free."""
+    stand out, or no face is free; and the pieces (the handle first)."""
     from handlegrasp.handle.standout import free_faces
 
     shapes = found.shapes
     if shapes is None or not shapes.has_body:
-        return None
+        return None, [found.handle]
     stands = shapes.stands_out()
     if not stands[found.handle]:
-        return None
+        return None, [found.handle]
     grip = handle_pieces(found.unit, found.part_faces, found.handle, stands)
     free = free_faces(found.unit, found.part_faces, grip, stands)
-    return free if len(free) else None
+    return (free if len(free) else None), grip
 
 
 def plan_grasp(
@@ -163,11 +163,11 @@ def plan_grasp(
     # the body; else its slim stretch (not where the object widens into a head); then the
     # whole part; each first on its interior (away from its seams with the rest)
     margin = radius / size
-    grips = [_free_grip(found)]
-    if grips[0] is None:
-        grips[0] = slim_stretch(unit, part_faces[handle], margin)
+    grip, pieces = _free_grip(found)
+    if grip is None:
+        grip, pieces = slim_stretch(unit, part_faces[handle], margin), [handle]
     regions = []
-    for faces in (grips[0], part_faces[handle]):
+    for faces in (grip, part_faces[handle]):
         if faces is not None:
             inner = interior_faces(unit, faces, margin)
             regions += [(handle, f) for f in (inner, faces)
@@ -186,6 +186,10 @@ def plan_grasp(
                     config=config.synthesis,
                 )
                 grasp_part = part
+                if len(pieces) > 1 and len(np.setdiff1d(grasp.faces, part_faces[handle])):
+                    notes.append(f"the handle (part {handle}) was cut into pieces that stand "
+                                 f"out of the body together (parts {pieces}); the contacts "
+                                 "are on their free stretch")
                 break
             except GraspError as exc:
                 where = "" if faces is part_faces[part] else ", its grip stretch or interior"

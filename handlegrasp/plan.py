@@ -138,7 +138,9 @@ class GraspPlan:
         ``sufficient`` (bool), ``hull`` (bool), ``epsilon`` (float) for the final grasp.
     mu, fingers, seed : the settings the plan was made with.
     grasp_part : int
-        The part the contacts are on: ``handle`` unless no grasp closed there.
+        The part the contacts are on: ``handle`` unless no grasp closed there. A handle that
+        was cut into pieces standing out of the body together may carry them on its pieces
+        too (a note says so; docs/ARCHITECTURE.md, "Data flow of plan_grasp", step 6).
     notes : list of str
         What the pipeline had to work around (e.g. a fallback part).
     frame : ObjectFrame or None

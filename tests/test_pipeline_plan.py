@@ -28,6 +28,7 @@ POSE_RTOL = 1e-6
 NOISE_RTOL = 1e-5
 # A part counts as "the handle" when most of its area lies on the labelled handle faces.
 MAJORITY = 0.5
+GRAVITY_SEEDS = range(4)  # plan seeds among which the weight must change some grasp
 
 
 @pytest.fixture(scope="module")
@@ -195,11 +196,15 @@ def test_bad_arguments_raise_input_error(kwargs: dict, match: str) -> None:
 def test_gravity_is_taken_in_the_input_coordinates(mug, mug_plan) -> None:
     gravity = np.array([0.0, 0.0, -1.0])
     plan = plan_grasp(mug.mesh, seed=0, gravity=gravity)
-    # the weight changes the grasp (seen with point fingertips: with the default 8 mm ones the
-    # first grasp found on this handle happens to hold the weight too)
-    point = plan_grasp(mug.mesh, seed=0, fingertip_radius=0)
-    point_weight = plan_grasp(mug.mesh, seed=0, gravity=gravity, fingertip_radius=0)
-    assert not np.allclose(point_weight.contacts, point.contacts)
+    # the weight changes the grasp for some seed (seen with point fingertips: with the default
+    # 8 mm ones, or on the stretch of this handle standing free of the body with some seeds,
+    # the first grasp found happens to hold the weight too)
+    changed = []
+    for seed in GRAVITY_SEEDS:
+        point = plan_grasp(mug.mesh, seed=seed, fingertip_radius=0)
+        point_weight = plan_grasp(mug.mesh, seed=seed, gravity=gravity, fingertip_radius=0)
+        changed.append(not np.allclose(point_weight.contacts, point.contacts))
+    assert any(changed)
     moved, rotation, translation, scale = _moved(mug.mesh, 3)
     moved_plan = plan_grasp(moved, seed=0, gravity=rotation @ gravity * 9.81,
                             fingertip_radius=scale * plan.fingertip_radius)
