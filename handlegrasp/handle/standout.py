@@ -87,8 +87,8 @@ class PartShapes:
         Area-weighted principal standard deviations of the part's face centres, descending.
     has_body : bool
         Whether the bulky parts, or else the parts that do not stand out, together make a
-        body (measured over all the object's parts, so it stays with a :meth:`subset`). None: not measured, then the rule
-        takes the body to be a single part that is one.
+        body (measured over all the object's parts, so it stays with a :meth:`subset`). None:
+        not measured, then the rule takes the body to be a single part that is one.
     """
 
     outside: np.ndarray
