@@ -71,6 +71,10 @@ class Analysis:
     no_handle : str or None
         Why no part is a handle (a ball, a box, an apple:
         :func:`handlegrasp.handle.nohandle.no_handle_reason`); None when one is.
+    pieces : list of int
+        The handle and the touching parts that stand out of the body with it, the handle first
+        (:mod:`handlegrasp.handle.pieces`: a handle the segmentation cut apart, named by its
+        largest piece); ``[handle]`` when it is in one piece.
     """
 
     mesh: trimesh.Trimesh
@@ -89,6 +93,11 @@ class Analysis:
     method: str = DEFAULT_METHOD
     shapes: Any = None
     no_handle: str | None = None
+    pieces: list[int] = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        if not self.pieces:
+            object.__setattr__(self, "pieces", [self.handle])
 
     def part_order(self) -> list[int]:
         """The parts to place a grasp on, in the order to try them: the handle, then the other
@@ -139,6 +148,7 @@ def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *
     """
     from handlegrasp.handle.choose import choose_handle
     from handlegrasp.handle.nohandle import no_handle_reason
+    from handlegrasp.handle.pieces import handle_pieces, named_piece
     from handlegrasp.handle.standout import part_shapes
 
     if handle_method not in HANDLE_METHODS:
@@ -162,6 +172,11 @@ def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *
             shapes=None if shapes is None else shapes.subset(big))
         scores = np.full(len(part_faces), np.nan)
         scores[big] = big_scores
+        handle, pieces = big[choice], [big[choice]]
+        if shapes is not None and shapes.has_body and shapes.stands_out()[handle]:
+            pieces = handle_pieces(unit, part_faces, handle, shapes.stands_out())
+            handle = named_piece(pieces, areas, big)
+            pieces = [handle] + sorted(set(pieces) - {handle})
     return Analysis(mesh, frame, size, unit, part_faces, areas, fitted, codes, scores, big,
-                    big[choice], parts.fit_errors, parts.body, handle_method, shapes,
-                    no_handle_reason(unit, part_faces, areas, codes, big, big[choice]))
+                    handle, parts.fit_errors, parts.body, handle_method, shapes,
+                    no_handle_reason(unit, part_faces, areas, codes, big, handle), pieces)

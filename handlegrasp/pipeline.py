@@ -25,7 +25,7 @@ from handlegrasp.errors import GraspError, InputError, PlanError
 from handlegrasp.gravity import unit_gravity
 from handlegrasp.mesh import MeshSource
 from handlegrasp.plan import GraspPlan, Part
-from handlegrasp.region import handle_pieces, interior_faces, slim_stretch
+from handlegrasp.region import interior_faces, slim_stretch
 from handlegrasp.timing import Clock
 
 __all__ = ["plan_grasp", "OPTIONS"]
@@ -54,21 +54,17 @@ def _check_args(fingers: int, mu: float, gravity: object, config: PlanConfig | N
     return config, None if gravity is None else unit_gravity(gravity)
 
 
-def _free_grip(found: Any) -> tuple[np.ndarray | None, list[int]]:
+def _free_grip(found: Any) -> np.ndarray | None:
     """The faces of the handle and its pieces that stand free of the body
-    (:func:`handlegrasp.handle.standout.free_faces`), or None: no body, the handle does not
-    stand out, or no face is free; and the pieces (the handle first)."""
-    from handlegrasp.handle.standout import free_faces
+    (:func:`handlegrasp.handle.pieces.free_faces`), or None: no body, the handle does not
+    stand out, or no face is free."""
+    from handlegrasp.handle.pieces import free_faces
 
     shapes = found.shapes
-    if shapes is None or not shapes.has_body:
-        return None, [found.handle]
-    stands = shapes.stands_out()
-    if not stands[found.handle]:
-        return None, [found.handle]
-    grip = handle_pieces(found.unit, found.part_faces, found.handle, stands)
-    free = free_faces(found.unit, found.part_faces, grip, stands)
-    return (free if len(free) else None), grip
+    if shapes is None or not shapes.has_body or not shapes.stands_out()[found.handle]:
+        return None
+    free = free_faces(found.unit, found.part_faces, found.pieces, shapes.stands_out())
+    return free if len(free) else None
 
 
 def plan_grasp(
@@ -163,9 +159,10 @@ def plan_grasp(
     # the body; else its slim stretch (not where the object widens into a head); then the
     # whole part; each first on its interior (away from its seams with the rest)
     margin = radius / size
-    grip, pieces = _free_grip(found)
+    pieces = found.pieces
+    grip = _free_grip(found)
     if grip is None:
-        grip, pieces = slim_stretch(unit, part_faces[handle], margin), [handle]
+        grip = slim_stretch(unit, part_faces[handle], margin)
     regions = []
     for faces in (grip, part_faces[handle]):
         if faces is not None:

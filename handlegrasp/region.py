@@ -10,7 +10,6 @@ part when too little is left or no grasp closes there.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -18,8 +17,7 @@ import numpy as np
 if TYPE_CHECKING:
     import trimesh
 
-__all__ = ["MIN_INTERIOR_SHARE", "WIDENING", "SLABS", "interior_faces", "slim_stretch",
-           "handle_pieces"]
+__all__ = ["MIN_INTERIOR_SHARE", "WIDENING", "SLABS", "interior_faces", "slim_stretch"]
 
 # Below half the part's area left, the seams are most of the part (a short stub, a part cut
 # into strips): the interior is no longer the grip, so the whole part is used.
@@ -67,50 +65,6 @@ def interior_faces(mesh: trimesh.Trimesh, faces: np.ndarray, margin: float) -> n
     if area[keep].sum() < MIN_INTERIOR_SHARE * area[faces].sum():
         return None
     return keep
-
-
-def handle_pieces(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray], handle: int,
-                  pieces: np.ndarray) -> list[int]:
-    """The handle and the parts it is in pieces with: one handle the segmentation cut apart.
-
-    A handle that stands out of a body is sometimes cut into strips (its outer and inner faces,
-    an end where it meets the body); each strip stands out too. The hand closes around all of
-    them, so the grasp is planned on their union.
-
-    Parameters
-    ----------
-    mesh : trimesh.Trimesh
-        The whole object.
-    part_faces : sequence of (m_i,) int, length S
-        Faces of each part.
-    handle : int
-        The chosen part.
-    pieces : (S,) bool
-        The parts that may be pieces of the handle (those standing out of the body).
-
-    Returns
-    -------
-    list of int
-        ``handle`` first, then the parts of ``pieces`` reached from it through parts of
-        ``pieces`` that share a vertex, ascending; ``[handle]`` when the handle is not in
-        ``pieces``.
-    """
-    pieces = np.asarray(pieces, dtype=bool)
-    if pieces.shape != (len(part_faces),):
-        raise ValueError(f"pieces must be ({len(part_faces)},) bool, got {pieces.shape}")
-    if not pieces[handle]:
-        return [handle]
-    tri = np.asarray(mesh.faces)
-    used = [np.unique(tri[np.asarray(part_faces[k], dtype=np.int64)]) if pieces[k] else None
-            for k in range(len(part_faces))]
-    group, frontier = {handle}, [handle]
-    while frontier:
-        k = frontier.pop()
-        for j in np.flatnonzero(pieces).tolist():
-            if j not in group and np.intersect1d(used[k], used[j]).size:  # type: ignore[arg-type]
-                group.add(j)
-                frontier.append(j)
-    return [handle] + sorted(group - {handle})
 
 
 def slim_stretch(mesh: trimesh.Trimesh, faces: np.ndarray, margin: float) -> np.ndarray | None:
