@@ -73,8 +73,8 @@ class Analysis:
         :func:`handlegrasp.handle.nohandle.no_handle_reason`); None when one is.
     pieces : list of int
         The handle and the touching parts that stand out of the body with it, the handle first
-        (:mod:`handlegrasp.handle.pieces`: a handle the segmentation cut apart, named by its
-        largest piece); ``[handle]`` when it is in one piece.
+        (:mod:`handlegrasp.handle.pieces`: a handle the segmentation cut apart);
+        ``[handle]`` when it is in one piece.
     """
 
     mesh: trimesh.Trimesh
@@ -148,7 +148,7 @@ def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *
     """
     from handlegrasp.handle.choose import choose_handle
     from handlegrasp.handle.nohandle import no_handle_reason
-    from handlegrasp.handle.pieces import handle_pieces, named_piece
+    from handlegrasp.handle.pieces import handle_pieces
     from handlegrasp.handle.standout import part_shapes
 
     if handle_method not in HANDLE_METHODS:
@@ -175,8 +175,6 @@ def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *
         handle, pieces = big[choice], [big[choice]]
         if shapes is not None and shapes.has_body and shapes.stands_out()[handle]:
             pieces = handle_pieces(unit, part_faces, handle, shapes.stands_out())
-            handle = named_piece(pieces, areas, big)
-            pieces = [handle] + sorted(set(pieces) - {handle})
     return Analysis(mesh, frame, size, unit, part_faces, areas, fitted, codes, scores, big,
                     handle, parts.fit_errors, parts.body, handle_method, shapes,
                     no_handle_reason(unit, part_faces, areas, codes, big, handle), pieces)

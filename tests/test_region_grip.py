@@ -9,7 +9,7 @@ import pytest
 import trimesh
 
 from handlegrasp.frame import normalised
-from handlegrasp.handle.pieces import free_faces, handle_pieces, named_piece
+from handlegrasp.handle.pieces import free_faces, handle_pieces
 from handlegrasp.handle.standout import STANDOUT_MARGIN, part_shapes
 from handlegrasp.region import MIN_INTERIOR_SHARE, WIDENING, slim_stretch
 from handlegrasp.synth import make_object
@@ -154,18 +154,3 @@ def test_the_free_stretch_leaves_out_the_roots_in_the_wall() -> None:
     assert set(clear) <= set(free)
     assert len(free_faces(unit, parts, [1, 2], np.ones(3, dtype=bool))) == 0  # no body
 
-
-def test_a_handle_in_pieces_is_named_by_its_largest_candidate_piece() -> None:
-    areas = np.array([5.0, 0.2, 0.7, 0.1, 0.7])
-    assert named_piece([1, 2, 3], areas, candidates=[0, 1, 2, 3]) == 2
-    assert named_piece([3, 1, 2], areas, candidates=[0, 1, 3]) == 1  # 2 did not compete
-    assert named_piece([1, 4, 2], areas, candidates=[1, 2, 4]) == 2  # a tie: the lower index
-    assert named_piece([3], areas, candidates=[]) == 3
-    unit, parts, _ = _mug_in_pieces()
-    strips = unit.area_faces
-    larger = 1 if strips[parts[1]].sum() > strips[parts[2]].sum() else 2
-    areas = np.array([strips[f].sum() for f in parts])
-    shapes = part_shapes(unit, parts)
-    for chosen in (1, 2):  # whichever strip the network preferred
-        pieces = handle_pieces(unit, parts, chosen, shapes.stands_out())
-        assert named_piece(pieces, areas, [0, 1, 2]) == larger

@@ -2,11 +2,9 @@
 
 A handle that stands out of a body (:mod:`handlegrasp.handle.standout`) is sometimes cut into
 strips: a pitcher's strap into its outer face, its inner face and its top end. Each strip stands
-out too, and they touch. They are one handle: :func:`handle_pieces` collects them,
-:func:`named_piece` names the handle by its largest piece (so which strip the network happened
-to prefer, a coin flip between near-identical codes, does not decide which part is called the
-handle), and :func:`free_faces` keeps the faces of the pieces that stand free of the body,
-where the hand closes (not the roots in the wall).
+out too, and they touch. They are one handle: :func:`handle_pieces` collects them (the handle
+keeps the name of the piece the choice picked), and :func:`free_faces` keeps the faces of the
+pieces that stand free of the body, where the hand closes (not the roots in the wall).
 """
 
 from __future__ import annotations
@@ -22,7 +20,7 @@ from handlegrasp.handle.standout import STANDOUT_MARGIN, _hull, _used
 if TYPE_CHECKING:
     import trimesh
 
-__all__ = ["handle_pieces", "named_piece", "free_faces"]
+__all__ = ["handle_pieces", "free_faces"]
 
 
 def handle_pieces(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray], handle: int,
@@ -67,23 +65,6 @@ def handle_pieces(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray], handl
                 group.add(j)
                 frontier.append(j)
     return [handle] + sorted(group - {handle})
-
-
-def named_piece(pieces: Sequence[int], areas: np.ndarray, candidates: Sequence[int]) -> int:
-    """The piece that names a handle in pieces: the largest by area among the pieces that are
-    candidates (ties: the lowest index); ``pieces[0]`` when none of the others is one.
-
-    Parameters
-    ----------
-    pieces : sequence of int
-        The handle's pieces, the chosen part first (:func:`handle_pieces`).
-    areas : (S,) float
-        Every part's area.
-    candidates : sequence of int
-        The parts that took part in the choice.
-    """
-    allowed = [p for p in pieces if p in set(candidates)] or [pieces[0]]
-    return min(allowed, key=lambda p: (-float(areas[p]), p))
 
 
 def free_faces(unit: trimesh.Trimesh, part_faces: Sequence[np.ndarray], grip: Sequence[int],
