@@ -6,7 +6,10 @@ from the trial's seed (:func:`benchmarks.views.render_view`, with its noise mode
 never drawn, so no table pixel reaches the planner), and the planner sees only what the view
 gives:
 
-- ``handle``, ``handle-hull`` and ``random``: the open surface triangulated on the depth grid
+- ``handle``: the depth view itself (:class:`handlegrasp.depth.DepthView`), as ``plan_grasp``
+  takes it: contacts on the observed surface or on the unseen side of its parts' fitted
+  superquadrics (:mod:`handlegrasp.view_completion`);
+- ``handle-hull`` and ``random``: the open surface triangulated on the depth grid
   (:func:`handlegrasp.view_surface.grid_mesh`), so every contact lies on the observed surface;
 - the hull baselines (``hull-random``, ``hull-best``): the convex hull of the visible points.
 
@@ -23,15 +26,18 @@ import numpy as np
 import trimesh
 
 from benchmarks.errors import BenchError
+from handlegrasp.depth import DepthView
 from handlegrasp.errors import choices
 
 __all__ = ["VIEW_MODES", "SINGLE_SUFFIX", "views_of", "planner_label", "planning_mesh",
-           "HULL_PLANNERS", "side_by_side"]
+           "HULL_PLANNERS", "VIEW_PLANNERS", "side_by_side"]
 
 VIEW_MODES = ("full", "single", "both")
 SINGLE_SUFFIX = "@single"
 #: planners that get the convex hull of the visible points instead of the open view surface
 HULL_PLANNERS = ("hull-random", "hull-best")
+#: planners that get the depth view itself (``plan_grasp`` reconstructs and completes it)
+VIEW_PLANNERS = ("handle",)
 
 
 def views_of(mode: str) -> tuple[str, ...]:
@@ -46,10 +52,11 @@ def planner_label(planner: str, view: str) -> str:
     return planner if view == "full" else planner + SINGLE_SUFFIX
 
 
-def planning_mesh(mesh: trimesh.Trimesh, planner: str, seed: int) -> tuple[trimesh.Trimesh,
-                                                                             dict[str, Any]]:
+def planning_mesh(mesh: trimesh.Trimesh, planner: str, seed: int
+                  ) -> tuple[trimesh.Trimesh | DepthView, dict[str, Any]]:
     """What ``planner`` sees of ``mesh`` (metres, +z up) in a single view drawn from the
-    trial's ``seed``, and facts for the record (pixels seen, camera position)."""
+    trial's ``seed`` (a mesh, or for :data:`VIEW_PLANNERS` the depth view), and facts for the
+    record (pixels seen, camera position)."""
     from handlegrasp.view_surface import grid_mesh
 
     from .views import render_view
@@ -61,6 +68,9 @@ def planning_mesh(mesh: trimesh.Trimesh, planner: str, seed: int) -> tuple[trime
         hull = trimesh.convex.convex_hull(view.point_cloud().points)
         info["surface"] = "convex hull of the visible points"
         return hull, info
+    if planner in VIEW_PLANNERS:
+        info["surface"] = "the depth view (plan_grasp's grid surface and fitted unseen side)"
+        return view, info
     surface = grid_mesh(view)
     info["surface"] = f"open depth-grid surface, {len(surface.faces)} faces"
     return surface, info

@@ -115,12 +115,22 @@ def plan_grasp(
     PlanError
         No part could be fitted, or no part admitted a force-closure grasp; says what was tried.
     """
-    from handlegrasp import forceclosure as fc
     from handlegrasp.view_surface import single_view_input
 
     view = single_view_input(mesh_or_path)  # a point cloud or depth view: plan on its surface
     if view is not None:
-        return view.finish(plan_grasp(view.mesh, fingers, mu, seed, gravity, config, **opts))
+        return view.finish(_plan(view.mesh, fingers, mu, seed, gravity, config, opts,
+                                 camera=view.camera))
+    return _plan(mesh_or_path, fingers, mu, seed, gravity, config, opts)
+
+
+def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity: object,
+          config: PlanConfig | None, opts: dict, camera: np.ndarray | None = None) -> GraspPlan:
+    """:func:`plan_grasp` on a mesh; with ``camera`` (3,), the mesh is one view's open surface
+    seen from there, and contacts may also go on its parts' fitted unseen side
+    (:mod:`handlegrasp.view_completion`)."""
+    from handlegrasp import forceclosure as fc
+
     config, g_world = _check_args(fingers, mu, gravity, config, opts)
     edges = config.edges
     rng = np.random.default_rng(seed)
@@ -143,16 +153,26 @@ def plan_grasp(
     order = found.part_order()
     # the handle's interior first (away from its seams with the rest), then the whole part
     inner = interior_faces(unit, part_faces[handle], radius / size)
-    regions = [(p, part_faces[p]) for p in order]
+    regions = [(p, part_faces[p], "") for p in order]
     if inner is not None and len(inner) < len(part_faces[handle]):
-        regions.insert(0, (handle, inner))
+        regions.insert(0, (handle, inner, ", away from its seams"))
+    surface, completion = unit, None
+    if camera is not None:  # one view: each part's fitted unseen side joins its observed faces
+        from handlegrasp.view_completion import complete_view
+
+        with clock.stage("complete"):
+            completion = complete_view(unit, part_faces, found.fitted,
+                                       frame.to_local(np.asarray(camera)[None])[0] / size,
+                                       radius / size if radius > 0 else None)
+        surface = completion.mesh
+        regions = [(p, completion.region(p, faces), where) for p, faces, where in regions]
     tried: list[str] = []
     grasp, grasp_part = None, handle
     with clock.stage("grasp"):
-        for part, faces in regions:
+        for part, faces, where in regions:
             try:
                 grasp = fc.synthesize(
-                    unit, faces, int(fingers), float(mu), rng, gravity=g_local,
+                    surface, faces, int(fingers), float(mu), rng, gravity=g_local,
                     center=np.zeros(3), edges=edges,
                     fingertip_radius=radius / size if radius > 0 else None,
                     **({} if config.budget is None else {"budget": config.budget}),
@@ -161,7 +181,8 @@ def plan_grasp(
                 grasp_part = part
                 break
             except GraspError as exc:
-                where = "" if len(faces) == len(part_faces[part]) else ", away from its seams"
+                if completion is not None:
+                    where += f", {len(completion.fitted_faces(part))} of them fitted"
                 tried.append(f"part {part} ({len(faces)} faces{where}): {exc}")
     if grasp is None:
         raise PlanError(f"no {fingers}-finger force-closure grasp (mu {mu}) on any of the "
@@ -171,6 +192,13 @@ def plan_grasp(
                      + "; ".join(t for t in tried if t.startswith(f"part {handle} ")))
     if found.no_handle is not None:
         notes.append(f"no handle: {found.no_handle}; the grasp is on the body, part {grasp_part}")
+    observed = None
+    if completion is not None:
+        observed = completion.observed[np.asarray(grasp.faces)]
+        notes.append(f"single view: {int(observed.sum())} of {len(observed)} contacts on the "
+                     f"observed surface, {int((~observed).sum())} on the fitted superquadric's "
+                     f"unseen side ({len(completion.fitted_faces(grasp_part))} fitted faces on "
+                     f"part {grasp_part})")
     contacts_unit, normals_unit = (np.asarray(v, dtype=float) for v in grasp)
     contacts = frame.to_world(contacts_unit * size)
     normals = frame.directions_to_world(normals_unit)
@@ -198,7 +226,7 @@ def plan_grasp(
                      fingertip_radius_source=radius_source, body=found.body, gravity=g_world,
                      handle_found=found.no_handle is None, no_handle_reason=found.no_handle,
                      input_path=str(mesh_or_path) if isinstance(mesh_or_path, str | PathLike)
-                     else None, handle_method=found.method, config=config)
+                     else None, handle_method=found.method, config=config, observed=observed)
 
 
 def _fingertip(given: float | None, mesh: Any, notes: list[str]) -> tuple[float, str]:

@@ -206,24 +206,38 @@ class ViewInput:
     """
 
     mesh: trimesh.Trimesh
+    camera: np.ndarray
     notes: list[str] = field(default_factory=list)
     input_path: str | None = None
     seconds: float = 0.0
 
+    def __post_init__(self) -> None:
+        camera = np.asarray(self.camera, dtype=float)
+        if camera.shape != (3,) or not np.isfinite(camera).all():
+            raise InputError(f"ViewInput.camera must be a finite (3,) position, got {camera!r}")
+        object.__setattr__(self, "camera", camera)
+
     def finish(self, plan: Any) -> Any:
-        """``plan`` (a GraspPlan on :attr:`mesh`) with the view's notes, its input path, the
-        reconstruction time (``timings["view"]``, added to ``total``) and every contact marked
-        as on the observed surface."""
+        """``plan`` (a GraspPlan on :attr:`mesh`, its ``observed`` flags set by the contact
+        search) with the view's notes, its input path and the reconstruction time
+        (``timings["view"]``, added to ``total``); a plan that found no handle says that the
+        handle may be out of sight."""
         timings = dict(plan.timings)
         timings["view"] = self.seconds
         timings["total"] = timings.get("total", 0.0) + self.seconds
-        return replace(plan, notes=self.notes + list(plan.notes), input_path=self.input_path,
-                       observed=np.ones(len(plan.contacts), dtype=bool), timings=timings)
+        notes = self.notes + list(plan.notes)
+        if not plan.handle_found:
+            notes.append("single view: no handle is visible from this camera (it may be hidden "
+                         f"behind the body): {plan.no_handle_reason}; the grasp is on what was "
+                         f"seen of the body, part {plan.grasp_part}")
+        return replace(plan, notes=notes, input_path=self.input_path, timings=timings)
 
 
-def reconstruct(source: ViewSource | str | PathLike[str]) -> tuple[trimesh.Trimesh, list[str]]:
+def reconstruct(source: ViewSource | str | PathLike[str]
+                ) -> tuple[trimesh.Trimesh, list[str], np.ndarray]:
     """The open mesh of a view (DepthView, PointCloud, (N, 3) or (N, 6) array, or a
-    point-cloud / depth ``.npz`` file) and notes on how it was made."""
+    point-cloud / depth ``.npz`` file), notes on how it was made, and the (3,) camera position
+    it was seen from (a cloud without one: the origin)."""
     if isinstance(source, str | PathLike):
         path = Path(source)
         source = load_depth(path) if path.suffix.lower() == ".npz" else load_point_cloud(path)
@@ -239,17 +253,18 @@ def reconstruct(source: ViewSource | str | PathLike[str]) -> tuple[trimesh.Trime
         return mesh, [f"single view: a {source.depth.shape[1]}x{source.depth.shape[0]} depth "
                       f"image, {int(source.valid.sum()):,} valid pixels{every} triangulated on "
                       f"their grid ({len(mesh.vertices):,} points, {len(mesh.faces):,} faces, "
-                      "open); every contact is on the observed surface, the unseen side is "
-                      "unknown"]
+                      "open); contacts lie on it or on the unseen side of its parts' fitted "
+                      "superquadrics (GraspPlan.observed says which)"], source.camera
     mesh = cloud_mesh(source)
     thinned = "" if len(source) <= MAX_VIEW_POINTS else f" thinned to ~{MAX_VIEW_POINTS:,}"
     notes = [f"single view: a cloud of {len(source):,} points{thinned}, triangulated as seen "
              f"from its camera ({len(mesh.vertices):,} points, {len(mesh.faces):,} faces, open); "
-             "every contact is on the observed surface, the unseen side is unknown"]
+             "contacts lie on it or on the unseen side of its parts' fitted superquadrics "
+             "(GraspPlan.observed says which)"]
     if source.camera is None:
         notes.append("the cloud has no camera position: it was taken as seen from the origin "
                      "(depth sensors give clouds in their own frame)")
-    return mesh, notes
+    return mesh, notes, source.viewpoint
 
 
 def single_view_input(source: object) -> ViewInput | None:
@@ -267,5 +282,5 @@ def single_view_input(source: object) -> ViewInput | None:
         path = str(source)
     elif not isinstance(source, PointCloud | DepthView | np.ndarray):
         return None
-    mesh, notes = reconstruct(source)  # type: ignore[arg-type]
-    return ViewInput(mesh, notes, path, time.perf_counter() - start)
+    mesh, notes, camera = reconstruct(source)  # type: ignore[arg-type]
+    return ViewInput(mesh, camera, notes, path, time.perf_counter() - start)

@@ -40,6 +40,8 @@ class HandlePlanner(Planner):
             "force_closure": {k: (float(v) if k == "epsilon" else bool(v))
                               for k, v in plan.force_closure.items()},
         }
+        if not isinstance(mesh, trimesh.Trimesh):  # a single view: which contacts were seen
+            info["observed"] = [bool(v) for v in plan.observed]
         if plan.notes:
             info["notes"] = list(plan.notes)
         return PlannedGrasp(plan.contacts, plan.normals,

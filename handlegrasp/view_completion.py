@@ -1,0 +1,187 @@
+"""The unseen side of a single view, guessed from the parts' fitted superquadrics.
+
+A depth camera sees one side of an object, so every observed normal faces the camera, and a
+pinch across a handle seen from one side needs a finger on the side the camera did not see. The
+superquadric fitted to each part of the observed surface is a guess at that side. This module
+keeps the pieces of each part's superquadric that the view says nothing against: those the
+camera could not have seen, behind the observed surface along the camera's rays, facing away
+from the camera or occluded well behind it. A fitted face that would have been seen (its ray
+from the camera meets no observed point: it lies in space the camera saw empty) or that lies in
+front of or on the observed surface (the observation is there) is dropped.
+
+:func:`complete_view` returns one mesh, the observed faces first (their indices unchanged) and
+then the kept fitted faces, with a per-face flag ``observed``; the contact search then runs on
+a part's observed faces plus its fitted ones, and its reach checks see the whole completed
+surface (a fingertip behind a handle must not go into the body's unseen side).
+
+A ray meets the observed surface where the nearest observed vertices in direction (within
+:data:`RAY_WIDTH` times the view's median angular spacing) lie; the nearest of those along the
+ray is the observed depth.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import trimesh
+
+from handlegrasp.errors import InputError
+
+__all__ = ["ViewCompletion", "complete_view", "hidden_faces", "SQ_RESOLUTION", "RAY_WIDTH",
+           "RAY_NEIGHBOURS", "BEHIND_MARGIN", "OCCLUDED_MARGIN"]
+
+#: Rings of the superquadric meshes (``Superquadric.to_mesh``): 2 R (R - 1) vertices, 4 R (R - 1)
+#: faces per part; 16 keeps a facet under a tenth of the part's size.
+SQ_RESOLUTION = 16
+#: A ray meets the observed surface where an observed vertex lies within this many median
+#: angular spacings of the view's vertices (small holes, dropped pixels, are bridged).
+RAY_WIDTH = 2.5
+#: Observed vertices looked at per ray (the nearest in direction).
+RAY_NEIGHBOURS = 6
+#: A fitted face facing away from the camera must lie this far (fingertip radii, or a share of
+#: the object's size without one) behind the observed surface on its ray.
+BEHIND_MARGIN = 0.25
+#: A fitted face facing the camera is unseen only this far (fingertip radii) behind the
+#: observed surface: an occluded front (a handle's end behind the body), not the fit's copy of
+#: the observed side a little behind it.
+OCCLUDED_MARGIN = 2.0
+#: The length the margins are measured in when no fingertip radius is given, as a share of the
+#: observed surface's bounding-box diagonal.
+DEFAULT_LENGTH = 0.03
+
+
+@dataclass(frozen=True, eq=False)
+class ViewCompletion:
+    """The observed surface and the fitted faces of its parts that the camera could not see.
+
+    Attributes
+    ----------
+    mesh : trimesh.Trimesh
+        Observed faces first (indices as in the observed mesh), then the kept fitted faces,
+        all wound outward.
+    observed : (F,) bool
+        Per face of ``mesh``: True for an observed face, False for a fitted one.
+    part : (F,) int
+        Per face, the part it belongs to (a fitted face: the part whose superquadric it is).
+    observed_faces : int
+        How many of ``mesh``'s faces are observed (the first ones).
+    """
+
+    mesh: trimesh.Trimesh
+    observed: np.ndarray
+    part: np.ndarray
+    observed_faces: int
+
+    def __post_init__(self) -> None:
+        n = len(self.mesh.faces)
+        for name in ("observed", "part"):
+            if np.shape(getattr(self, name)) != (n,):
+                raise InputError(f"ViewCompletion.{name} must be ({n},), one per face, got "
+                                 f"{np.shape(getattr(self, name))}")
+        if not np.array_equal(self.observed, np.arange(n) < self.observed_faces):
+            raise InputError("ViewCompletion: the observed faces must come first")
+
+    def fitted_faces(self, part: int) -> np.ndarray:
+        """(k,) int: the kept fitted faces of ``part``'s superquadric (indices into ``mesh``)."""
+        return np.flatnonzero(~self.observed & (self.part == part))
+
+    def region(self, part: int, faces: np.ndarray) -> np.ndarray:
+        """(m + k,) int: the observed ``faces`` of ``part`` and its fitted faces."""
+        return np.concatenate([np.asarray(faces, dtype=np.int64), self.fitted_faces(part)])
+
+
+def _ray_depths(points: np.ndarray, seen: np.ndarray, camera: np.ndarray) -> np.ndarray:
+    """(k,) float: the observed distance from ``camera`` along the ray through each of
+    ``points`` (k, 3), from the observed vertices ``seen`` (V, 3); inf where the ray meets no
+    observed vertex (the camera saw nothing there)."""
+    from scipy.spatial import cKDTree
+
+    rays = seen - camera
+    dist = np.linalg.norm(rays, axis=1)
+    dirs = rays / dist[:, None]
+    tree = cKDTree(dirs)
+    spacing = float(np.median(tree.query(dirs, k=2)[0][:, 1]))
+    p = points - camera
+    pd = p / np.maximum(np.linalg.norm(p, axis=1), 1e-300)[:, None]
+    k = min(RAY_NEIGHBOURS, len(seen))
+    near, idx = tree.query(pd, k=k)
+    near, idx = near.reshape(len(p), k), idx.reshape(len(p), k)
+    depth = np.where(near <= RAY_WIDTH * spacing, dist[np.minimum(idx, len(seen) - 1)], np.inf)
+    return depth.min(axis=1)
+
+
+def hidden_faces(candidate: trimesh.Trimesh, seen: np.ndarray, camera: np.ndarray,
+                 behind: float, occluded: float) -> np.ndarray:
+    """(F,) bool: the faces of ``candidate`` (a closed mesh, outward faces) the camera at
+    ``camera`` (3,) could not have seen, given the observed vertices ``seen`` (V, 3).
+
+    A face is hidden when its centre lies on a ray that meets the observed surface and lies
+    ``behind`` (facing away from the camera) or ``occluded`` (facing it) further along the ray
+    than the observed surface.
+    """
+    centres = np.asarray(candidate.triangles_center, dtype=float)
+    normals = np.asarray(candidate.face_normals, dtype=float)
+    ray = centres - camera
+    dist = np.linalg.norm(ray, axis=1)
+    away = np.einsum("ij,ij->i", normals, ray) > 0
+    depth = _ray_depths(centres, seen, camera)
+    return np.isfinite(depth) & (dist > depth + np.where(away, behind, occluded))
+
+
+def complete_view(observed: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
+                  fitted: Sequence[Any], camera: np.ndarray,
+                  length: float | None = None) -> ViewCompletion:
+    """The observed surface with each fitted part's unseen side (see the module docstring).
+
+    Parameters
+    ----------
+    observed : trimesh.Trimesh
+        The view's open surface (faces wound towards the camera).
+    part_faces : list of (m_i,) int
+        Faces of each part of ``observed``.
+    fitted : list of Superquadric or None
+        Each part's superquadric in ``observed``'s coordinates (None: the part adds nothing).
+    camera : (3,) float
+        The camera's position in ``observed``'s coordinates.
+    length : float or None
+        The length the margins are measured in (the fingertip radius); None:
+        :data:`DEFAULT_LENGTH` of ``observed``'s bounding-box diagonal.
+
+    Returns
+    -------
+    ViewCompletion
+    """
+    if len(part_faces) != len(fitted):
+        raise InputError(f"complete_view needs one superquadric (or None) per part: "
+                         f"{len(part_faces)} parts, {len(fitted)} fits")
+    cam = np.asarray(camera, dtype=float)
+    if cam.shape != (3,) or not np.isfinite(cam).all():
+        raise InputError(f"camera must be a finite (3,) position, got {camera!r}")
+    seen = np.asarray(observed.vertices, dtype=float)
+    if length is None or not length > 0:
+        length = DEFAULT_LENGTH * float(np.linalg.norm(np.ptp(seen, axis=0)))
+    vertices = [seen]
+    faces = [np.asarray(observed.faces, dtype=np.int64)]
+    owner = [np.full(len(observed.faces), -1, dtype=np.int64)]
+    for i, faces_i in enumerate(part_faces):
+        owner[0][np.asarray(faces_i, dtype=np.int64)] = i
+    offset = len(seen)
+    for i, sq in enumerate(fitted):
+        if sq is None:
+            continue
+        candidate = sq.to_mesh(SQ_RESOLUTION)
+        keep = hidden_faces(candidate, seen, cam, BEHIND_MARGIN * length,
+                            OCCLUDED_MARGIN * length)
+        if not keep.any():
+            continue
+        vertices.append(np.asarray(candidate.vertices, dtype=float))
+        faces.append(np.asarray(candidate.faces, dtype=np.int64)[keep] + offset)
+        owner.append(np.full(int(keep.sum()), i, dtype=np.int64))
+        offset += len(candidate.vertices)
+    mesh = trimesh.Trimesh(np.vstack(vertices), np.vstack(faces), process=False)
+    n_seen = len(observed.faces)
+    return ViewCompletion(mesh, np.arange(len(mesh.faces)) < n_seen, np.concatenate(owner),
+                          n_seen)
