@@ -247,17 +247,21 @@ def reconstruct(source: ViewSource | str | PathLike[str]
             raise InputError(f"a point cloud array must have shape (N, 3) or (N, 6) (points and "
                              f"normals), got {arr.shape}")
         source = PointCloud(arr[:, :3], arr[:, 3:] if arr.shape[1] == 6 else None)
+    from handlegrasp.view_denoise import smooth_cloud, smooth_depth
+
     if isinstance(source, DepthView):
-        mesh, step = grid_mesh(source), grid_stride(source)
+        mesh, step = grid_mesh(smooth_depth(source)), grid_stride(source)
         every = "" if step == 1 else f", every {step}th row and column kept,"
         return mesh, [f"single view: a {source.depth.shape[1]}x{source.depth.shape[0]} depth "
-                      f"image, {int(source.valid.sum()):,} valid pixels{every} triangulated on "
+                      f"image, {int(source.valid.sum()):,} valid pixels smoothed along their rays"
+                      f"{every} triangulated on "
                       f"their grid ({len(mesh.vertices):,} points, {len(mesh.faces):,} faces, "
                       "open); contacts lie on it or on the unseen side of its parts' fitted "
                       "superquadrics (GraspPlan.observed says which)"], source.camera
-    mesh = cloud_mesh(source)
+    mesh = cloud_mesh(smooth_cloud(source))
     thinned = "" if len(source) <= MAX_VIEW_POINTS else f" thinned to ~{MAX_VIEW_POINTS:,}"
-    notes = [f"single view: a cloud of {len(source):,} points{thinned}, triangulated as seen "
+    notes = [f"single view: a cloud of {len(source):,} points smoothed along their rays"
+             f"{thinned}, triangulated as seen "
              f"from its camera ({len(mesh.vertices):,} points, {len(mesh.faces):,} faces, open); "
              "contacts lie on it or on the unseen side of its parts' fitted superquadrics "
              "(GraspPlan.observed says which)"]
