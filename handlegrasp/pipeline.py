@@ -184,6 +184,27 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
                 if completion is not None:
                     where += f", {len(completion.fitted_faces(part))} of them fitted"
                 tried.append(f"part {part} ({len(faces)} faces{where}): {exc}")
+        if grasp is None and completion is not None:  # one view: the whole of it, fitted once
+            from handlegrasp.view_completion import whole_view
+
+            whole = whole_view(unit, part_faces, found.fitted, completion, config.fit_seed,
+                               config.fit_points)
+            if whole is not None:
+                surface, completion, grasp_part, faces = whole
+                try:
+                    grasp = fc.synthesize(
+                        surface, faces, int(fingers), float(mu), rng, gravity=g_local,
+                        center=np.zeros(3), edges=edges,
+                        fingertip_radius=radius / size if radius > 0 else None,
+                        **({} if config.budget is None else {"budget": config.budget}),
+                        config=config.synthesis,
+                    )
+                    notes.append(f"single view: no grasp closed on any part with its own fit; "
+                                 f"the grasp is on the whole view and one superquadric fitted "
+                                 f"to all of it (recorded as part {grasp_part}, the largest)")
+                except GraspError as exc:
+                    tried.append(f"the whole view ({len(faces)} faces, one superquadric fitted "
+                                 f"to all of it): {exc}")
     if grasp is None:
         raise PlanError(f"no {fingers}-finger force-closure grasp (mu {mu}) on any of the "
                         f"{len(order)} candidate parts; tried " + "; ".join(tried))

@@ -14,9 +14,9 @@ then the kept fitted faces, with a per-face flag ``observed``; the contact searc
 a part's observed faces plus its fitted ones, and its reach checks see the whole completed
 surface (a fingertip behind a handle must not go into the body's unseen side).
 
-A ray meets the observed surface where the nearest observed vertices in direction (within
-:data:`RAY_WIDTH` times the view's median angular spacing) lie; the nearest of those along the
-ray is the observed depth.
+A ray meets the observed surface where the observed vertex nearest to it in direction lies
+within :data:`RAY_WIDTH` times the view's median angular spacing; the observed depth is where
+the ray crosses that vertex's tangent plane.
 """
 
 from __future__ import annotations
@@ -30,8 +30,8 @@ import trimesh
 
 from handlegrasp.errors import InputError
 
-__all__ = ["ViewCompletion", "complete_view", "hidden_faces", "SQ_RESOLUTION", "RAY_WIDTH",
-           "RAY_NEIGHBOURS", "BEHIND_MARGIN", "OCCLUDED_MARGIN"]
+__all__ = ["ViewCompletion", "complete_view", "hidden_faces", "whole_view", "SQ_RESOLUTION", "RAY_WIDTH",
+           "GRAZING_COS", "BEHIND_MARGIN", "OCCLUDED_MARGIN"]
 
 #: Rings of the superquadric meshes (``Superquadric.to_mesh``): 2 R (R - 1) vertices, 4 R (R - 1)
 #: faces per part; 16 keeps a facet under a tenth of the part's size.
@@ -39,8 +39,8 @@ SQ_RESOLUTION = 16
 #: A ray meets the observed surface where an observed vertex lies within this many median
 #: angular spacings of the view's vertices (small holes, dropped pixels, are bridged).
 RAY_WIDTH = 2.5
-#: Observed vertices looked at per ray (the nearest in direction).
-RAY_NEIGHBOURS = 6
+#: A ray within acos of this of the observed tangent plane takes the vertex's own distance.
+GRAZING_COS = 0.2
 #: A fitted face facing away from the camera must lie this far (fingertip radii, or a share of
 #: the object's size without one) behind the observed surface on its ray.
 BEHIND_MARGIN = 0.25
@@ -68,12 +68,18 @@ class ViewCompletion:
         Per face, the part it belongs to (a fitted face: the part whose superquadric it is).
     observed_faces : int
         How many of ``mesh``'s faces are observed (the first ones).
+    camera : (3,) float
+        The camera's position.
+    length : float
+        The length the margins were measured in.
     """
 
     mesh: trimesh.Trimesh
     observed: np.ndarray
     part: np.ndarray
     observed_faces: int
+    camera: np.ndarray
+    length: float
 
     def __post_init__(self) -> None:
         n = len(self.mesh.faces)
@@ -93,10 +99,13 @@ class ViewCompletion:
         return np.concatenate([np.asarray(faces, dtype=np.int64), self.fitted_faces(part)])
 
 
-def _ray_depths(points: np.ndarray, seen: np.ndarray, camera: np.ndarray) -> np.ndarray:
+def _ray_depths(points: np.ndarray, seen: np.ndarray, seen_normals: np.ndarray,
+                camera: np.ndarray) -> np.ndarray:
     """(k,) float: the observed distance from ``camera`` along the ray through each of
-    ``points`` (k, 3), from the observed vertices ``seen`` (V, 3); inf where the ray meets no
-    observed vertex (the camera saw nothing there)."""
+    ``points`` (k, 3): where the ray meets the tangent plane of the observed vertex nearest to
+    it in direction (``seen`` (V, 3), unit ``seen_normals`` (V, 3)), or that vertex's own
+    distance where the ray grazes the plane; inf where no observed vertex lies within
+    :data:`RAY_WIDTH` spacings of the ray (the camera saw nothing there)."""
     from scipy.spatial import cKDTree
 
     rays = seen - camera
@@ -106,17 +115,21 @@ def _ray_depths(points: np.ndarray, seen: np.ndarray, camera: np.ndarray) -> np.
     spacing = float(np.median(tree.query(dirs, k=2)[0][:, 1]))
     p = points - camera
     pd = p / np.maximum(np.linalg.norm(p, axis=1), 1e-300)[:, None]
-    k = min(RAY_NEIGHBOURS, len(seen))
-    near, idx = tree.query(pd, k=k)
-    near, idx = near.reshape(len(p), k), idx.reshape(len(p), k)
-    depth = np.where(near <= RAY_WIDTH * spacing, dist[np.minimum(idx, len(seen) - 1)], np.inf)
-    return depth.min(axis=1)
+    near, idx = tree.query(pd, k=1)
+    idx = np.minimum(idx, len(seen) - 1)
+    n = seen_normals[idx]
+    facing = np.einsum("ij,ij->i", pd, n)
+    steep = np.abs(facing) < GRAZING_COS
+    plane = np.einsum("ij,ij->i", rays[idx], n) / np.where(steep, 1.0, facing)
+    depth = np.where(steep, dist[idx], plane)
+    return np.where(near <= RAY_WIDTH * spacing, depth, np.inf)
 
 
-def hidden_faces(candidate: trimesh.Trimesh, seen: np.ndarray, camera: np.ndarray,
-                 behind: float, occluded: float) -> np.ndarray:
+def hidden_faces(candidate: trimesh.Trimesh, seen: np.ndarray, seen_normals: np.ndarray,
+                 camera: np.ndarray, behind: float, occluded: float) -> np.ndarray:
     """(F,) bool: the faces of ``candidate`` (a closed mesh, outward faces) the camera at
-    ``camera`` (3,) could not have seen, given the observed vertices ``seen`` (V, 3).
+    ``camera`` (3,) could not have seen, given the observed vertices ``seen`` (V, 3) and their
+    unit normals (V, 3).
 
     A face is hidden when its centre lies on a ray that meets the observed surface and lies
     ``behind`` (facing away from the camera) or ``occluded`` (facing it) further along the ray
@@ -127,7 +140,7 @@ def hidden_faces(candidate: trimesh.Trimesh, seen: np.ndarray, camera: np.ndarra
     ray = centres - camera
     dist = np.linalg.norm(ray, axis=1)
     away = np.einsum("ij,ij->i", normals, ray) > 0
-    depth = _ray_depths(centres, seen, camera)
+    depth = _ray_depths(centres, seen, seen_normals, camera)
     return np.isfinite(depth) & (dist > depth + np.where(away, behind, occluded))
 
 
@@ -161,6 +174,7 @@ def complete_view(observed: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
     if cam.shape != (3,) or not np.isfinite(cam).all():
         raise InputError(f"camera must be a finite (3,) position, got {camera!r}")
     seen = np.asarray(observed.vertices, dtype=float)
+    seen_normals = np.asarray(observed.vertex_normals, dtype=float)
     if length is None or not length > 0:
         length = DEFAULT_LENGTH * float(np.linalg.norm(np.ptp(seen, axis=0)))
     vertices = [seen]
@@ -173,7 +187,7 @@ def complete_view(observed: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
         if sq is None:
             continue
         candidate = sq.to_mesh(SQ_RESOLUTION)
-        keep = hidden_faces(candidate, seen, cam, BEHIND_MARGIN * length,
+        keep = hidden_faces(candidate, seen, seen_normals, cam, BEHIND_MARGIN * length,
                             OCCLUDED_MARGIN * length)
         if not keep.any():
             continue
@@ -184,4 +198,42 @@ def complete_view(observed: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
     mesh = trimesh.Trimesh(np.vstack(vertices), np.vstack(faces), process=False)
     n_seen = len(observed.faces)
     return ViewCompletion(mesh, np.arange(len(mesh.faces)) < n_seen, np.concatenate(owner),
-                          n_seen)
+                          n_seen, cam, float(length))
+
+
+def whole_view(observed: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
+               fitted: Sequence[Any], completion: ViewCompletion, seed: int,
+               points: int) -> tuple[trimesh.Trimesh, ViewCompletion, int, np.ndarray] | None:
+    """The last resort of a view's plan: one superquadric fitted to the whole observed surface
+    (a box seen from a corner whose flat sides have no fit of their own), its unseen side
+    added to ``completion``'s surface.
+
+    Returns
+    -------
+    (mesh, completion, part, faces) or None
+        The completed surface, its :class:`ViewCompletion` (the whole fit's faces owned by
+        ``part``, the largest part), and the faces to grasp: every observed face and the whole
+        fit's kept faces. None when the fit fails or keeps nothing.
+    """
+    from handlegrasp.errors import FitError
+    from handlegrasp.superquadric import fit
+    from handlegrasp.superquadric.parts import sample_part
+
+    rng = np.random.default_rng(seed)
+    try:
+        sq = fit(sample_part(np.asarray(observed.triangles), points, rng), rng=rng)
+    except FitError:
+        return None
+    areas = [float(np.asarray(observed.area_faces)[f].sum()) for f in part_faces]
+    largest = int(np.argmax(areas))
+    cam = np.asarray(completion.camera, dtype=float)
+    whole_parts = list(part_faces) + [np.zeros(0, dtype=np.int64)]
+    done = complete_view(observed, whole_parts, [*fitted, sq], cam, completion.length)
+    extra = done.fitted_faces(len(part_faces))
+    if len(extra) == 0:
+        return None
+    part = done.part.copy()
+    part[extra] = largest
+    done = ViewCompletion(done.mesh, done.observed, part, done.observed_faces, cam,
+                          completion.length)
+    return done.mesh, done, largest, np.concatenate([np.arange(done.observed_faces), extra])

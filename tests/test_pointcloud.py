@@ -170,13 +170,13 @@ def test_cli_plans_from_cloud_files_and_depth(tmp_path, capsys) -> None:
     trimesh.PointCloud(cloud).export(tmp_path / "cap.ply")
     assert main(["grasp", str(tmp_path / "cap.ply"), "--json", "-"]) == 0
     plan = json.loads(capsys.readouterr().out)
-    assert plan["observed"] == [True] * 4
+    assert len(plan["observed"]) == 4   # a ball's cap: fingers on it and on its fitted back
     assert any(n.startswith("single view: a cloud of") for n in plan["notes"])
     assert any("seen from the origin" in n for n in plan["notes"])
     _ball_view().to_npz(tmp_path / "ball.npz")
     assert main(["grasp", "--depth", str(tmp_path / "ball.npz"), "--json", "-"]) == 0
     plan = json.loads(capsys.readouterr().out)
-    assert plan["input_path"] == str(tmp_path / "ball.npz") and plan["observed"] == [True] * 4
+    assert plan["input_path"] == str(tmp_path / "ball.npz") and len(plan["observed"]) == 4
     assert any(n.startswith("single view: a 32x24 depth image, ") for n in plan["notes"])
     view = _view()
     np.savez(tmp_path / "bad.npz", depth=view.depth.T, K=view.K,

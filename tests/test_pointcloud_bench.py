@@ -22,6 +22,7 @@ from benchmarks.views import (
     sample_camera,
 )
 from handlegrasp.depth import DepthView
+from handlegrasp.view_surface import grid_mesh
 
 # The sampled noise's standard deviation matches the model's to this share (10,000 pixels:
 # the standard error of a standard deviation is 1/sqrt(2n) = 0.7%).
@@ -71,12 +72,16 @@ def test_noise_grows_with_depth_and_drops_grazing_pixels() -> None:
 
 def test_single_view_is_drawn_from_the_trial_seed() -> None:
     mesh = _object()
-    a, info_a = planning_mesh(mesh, "handle", seed=7)
-    b, _ = planning_mesh(mesh, "handle", seed=7)
-    c, _ = planning_mesh(mesh, "handle", seed=8)
+    a, info_a = planning_mesh(mesh, "handle-hull", seed=7)
+    b, _ = planning_mesh(mesh, "handle-hull", seed=7)
+    c, _ = planning_mesh(mesh, "handle-hull", seed=8)
     np.testing.assert_array_equal(a.vertices, b.vertices)
-    assert info_a["camera"] != planning_mesh(mesh, "handle", seed=8)[1]["camera"]
+    assert info_a["camera"] != planning_mesh(mesh, "handle-hull", seed=8)[1]["camera"]
     assert not a.is_watertight and len(c.faces) > 0
+    # the handle planner gets the depth view itself (plan_grasp completes it), the same one
+    view, info_v = planning_mesh(mesh, "handle", seed=7)
+    assert isinstance(view, DepthView) and info_v["camera"] == info_a["camera"]
+    np.testing.assert_array_equal(grid_mesh(view).vertices, a.vertices)
     hull, info = planning_mesh(mesh, "hull-best", seed=7)
     assert hull.is_watertight and info["surface"] == "convex hull of the visible points"
     assert hull.volume < mesh.volume * 1.01   # the hull of what was seen, within the object
