@@ -168,17 +168,18 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
         regions = [(p, completion.region(p, faces), where) for p, faces, where in regions]
     tried: list[str] = []
     grasp, grasp_part = None, handle
+
+    def synth(mesh: Any, faces: np.ndarray) -> Any:
+        return fc.synthesize(mesh, faces, int(fingers), float(mu), rng, gravity=g_local,
+                             center=np.zeros(3), edges=edges,
+                             fingertip_radius=radius / size if radius > 0 else None,
+                             **({} if config.budget is None else {"budget": config.budget}),
+                             config=config.synthesis)
+
     with clock.stage("grasp"):
         for part, faces, where in regions:
             try:
-                grasp = fc.synthesize(
-                    surface, faces, int(fingers), float(mu), rng, gravity=g_local,
-                    center=np.zeros(3), edges=edges,
-                    fingertip_radius=radius / size if radius > 0 else None,
-                    **({} if config.budget is None else {"budget": config.budget}),
-                    config=config.synthesis,
-                )
-                grasp_part = part
+                grasp, grasp_part = synth(surface, faces), part
                 break
             except GraspError as exc:
                 if completion is not None:
@@ -190,15 +191,9 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
             whole = whole_view(unit, part_faces, found.fitted, completion, config.fit_seed,
                                config.fit_points)
             if whole is not None:
-                surface, completion, grasp_part, faces = whole
+                completion, whole_part, faces = whole
                 try:
-                    grasp = fc.synthesize(
-                        surface, faces, int(fingers), float(mu), rng, gravity=g_local,
-                        center=np.zeros(3), edges=edges,
-                        fingertip_radius=radius / size if radius > 0 else None,
-                        **({} if config.budget is None else {"budget": config.budget}),
-                        config=config.synthesis,
-                    )
+                    grasp, grasp_part = synth(completion.mesh, faces), whole_part
                     notes.append(f"single view: no grasp closed on any part with its own fit; "
                                  f"the grasp is on the whole view and one superquadric fitted "
                                  f"to all of it (recorded as part {grasp_part}, the largest)")

@@ -30,8 +30,8 @@ import trimesh
 
 from handlegrasp.errors import InputError
 
-__all__ = ["ViewCompletion", "complete_view", "hidden_faces", "whole_view", "SQ_RESOLUTION", "RAY_WIDTH",
-           "GRAZING_COS", "BEHIND_MARGIN", "OCCLUDED_MARGIN"]
+__all__ = ["ViewCompletion", "complete_view", "hidden_faces", "whole_view", "SQ_RESOLUTION",
+           "RAY_WIDTH", "GRAZING_COS", "BEHIND_MARGIN", "OCCLUDED_MARGIN"]
 
 #: Rings of the superquadric meshes (``Superquadric.to_mesh``): 2 R (R - 1) vertices, 4 R (R - 1)
 #: faces per part; 16 keeps a facet under a tenth of the part's size.
@@ -203,16 +203,16 @@ def complete_view(observed: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
 
 def whole_view(observed: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
                fitted: Sequence[Any], completion: ViewCompletion, seed: int,
-               points: int) -> tuple[trimesh.Trimesh, ViewCompletion, int, np.ndarray] | None:
+               points: int) -> tuple[ViewCompletion, int, np.ndarray] | None:
     """The last resort of a view's plan: one superquadric fitted to the whole observed surface
     (a box seen from a corner whose flat sides have no fit of their own), its unseen side
     added to ``completion``'s surface.
 
     Returns
     -------
-    (mesh, completion, part, faces) or None
-        The completed surface, its :class:`ViewCompletion` (the whole fit's faces owned by
-        ``part``, the largest part), and the faces to grasp: every observed face and the whole
+    (completion, part, faces) or None
+        The :class:`ViewCompletion` with the whole fit's kept faces too (owned by ``part``, the
+        largest part), that part, and the faces to grasp: every observed face and the whole
         fit's kept faces. None when the fit fails or keeps nothing.
     """
     from handlegrasp.errors import FitError
@@ -236,4 +236,4 @@ def whole_view(observed: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
     part[extra] = largest
     done = ViewCompletion(done.mesh, done.observed, part, done.observed_faces, cam,
                           completion.length)
-    return done.mesh, done, largest, np.concatenate([np.arange(done.observed_faces), extra])
+    return done, largest, np.concatenate([np.arange(done.observed_faces), extra])
