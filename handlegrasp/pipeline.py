@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Sequence
+from dataclasses import replace
 from os import PathLike
 from typing import Any
 
@@ -25,7 +26,7 @@ from handlegrasp.errors import GraspError, InputError, PlanError
 from handlegrasp.gravity import unit_gravity
 from handlegrasp.mesh import MeshSource
 from handlegrasp.plan import GraspPlan, Part
-from handlegrasp.region import interior_faces
+from handlegrasp.region import interior_faces, seams
 from handlegrasp.timing import Clock
 
 __all__ = ["plan_grasp", "OPTIONS"]
@@ -116,6 +117,7 @@ def plan_grasp(
         No part could be fitted, or no part admitted a force-closure grasp; says what was tried.
     """
     from handlegrasp import forceclosure as fc
+    from handlegrasp.synthesis import SynthesisConfig
     from handlegrasp.view_surface import single_view_input
 
     view = single_view_input(mesh_or_path)  # a point cloud or depth view: plan on its surface
@@ -141,8 +143,11 @@ def plan_grasp(
                   for i, why in enumerate(found.fit_errors or []) if why]
     radius, radius_source = _fingertip(config.fingertip_radius, found.mesh, notes)
     order = found.part_order()
-    # the handle's interior first (away from its seams with the rest), then the whole part
-    inner = interior_faces(unit, part_faces[handle], radius / size)
+    synthesis = SynthesisConfig() if config.synthesis is None else config.synthesis
+    # a loop (attached at both ends) is held over its whole length, bends included, for the
+    # widest grip; a bar's interior (away from its seam with the rest) goes first
+    loop = found.no_handle is None and seams(unit, part_faces[handle]) >= 2
+    inner = None if loop else interior_faces(unit, part_faces[handle], radius / size)
     regions = [(p, part_faces[p]) for p in order]
     if inner is not None and len(inner) < len(part_faces[handle]):
         regions.insert(0, (handle, inner))
@@ -150,13 +155,15 @@ def plan_grasp(
     grasp, grasp_part = None, handle
     with clock.stage("grasp"):
         for part, faces in regions:
+            tuning = (replace(synthesis, end_margin=synthesis.loop_end_margin)
+                      if loop and part == handle else synthesis)
             try:
                 grasp = fc.synthesize(
                     unit, faces, int(fingers), float(mu), rng, gravity=g_local,
                     center=np.zeros(3), edges=edges,
                     fingertip_radius=radius / size if radius > 0 else None,
                     **({} if config.budget is None else {"budget": config.budget}),
-                    config=config.synthesis,
+                    config=tuning,
                 )
                 grasp_part = part
                 break
@@ -171,6 +178,8 @@ def plan_grasp(
                      + "; ".join(t for t in tried if t.startswith(f"part {handle} ")))
     if found.no_handle is not None:
         notes.append(f"no handle: {found.no_handle}; the grasp is on the body, part {grasp_part}")
+    strategy = ("body" if found.no_handle is not None else "other-part" if grasp_part != handle
+                else "loop" if loop else "bar")
     contacts_unit, normals_unit = (np.asarray(v, dtype=float) for v in grasp)
     contacts = frame.to_world(contacts_unit * size)
     normals = frame.directions_to_world(normals_unit)
@@ -197,6 +206,7 @@ def plan_grasp(
                      frame=frame, fingertip_radius=radius,
                      fingertip_radius_source=radius_source, body=found.body, gravity=g_world,
                      handle_found=found.no_handle is None, no_handle_reason=found.no_handle,
+                     strategy=strategy,
                      input_path=str(mesh_or_path) if isinstance(mesh_or_path, str | PathLike)
                      else None, handle_method=found.method, config=config)
 

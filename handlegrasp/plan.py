@@ -9,8 +9,8 @@ any part is a handle, ``no_handle_reason`` why not (None when one is); when none
 keeps its meaning, the part chosen to grasp. ``config`` is the plan's
 :class:`~handlegrasp.config.PlanConfig` (every setting that made it; None when not recorded).
 ``observed`` says per contact whether it lies on the observed surface (all True for a mesh,
-and for a single view's reconstructed surface).
-Keys of earlier versions keep their meaning.
+and for a single view's reconstructed surface). ``strategy`` says how the grasp fits the
+handle (:data:`STRATEGIES`). Keys of earlier versions keep their meaning.
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ import numpy as np
 from handlegrasp.errors import InputError
 from handlegrasp.grasp import Grasp
 
-__all__ = ["Part", "GraspPlan", "PLAN_SCHEMA", "UNITS"]
+__all__ = ["Part", "GraspPlan", "PLAN_SCHEMA", "UNITS", "STRATEGIES"]
 
 #: Name and version of the plan's JSON layout: bumped when a key changes meaning or goes away
 #: (version 1 had no ``schema`` key).
@@ -33,6 +33,15 @@ UNITS = {
     "area": "the input mesh's units squared",
     "angle": "radians",
     "time": "seconds",
+}
+#: How a grasp fits the part it is on (``GraspPlan.strategy``), chosen from the handle's geometry.
+STRATEGIES = {
+    "bar": "a handle attached at one end (a shaft, a pan's handle): contacts on its interior, "
+           "away from its seam with the rest first",
+    "loop": "a handle attached at both ends (a mug's, a bucket's): contacts over its whole "
+            "length, bends included, for the widest grip",
+    "body": "no part is a handle (a ball, a box): the best grasp on the body",
+    "other-part": "no grasp closed on the handle: the contacts are on another part",
 }
 _SUPERQUADRIC_MEANING = (
     "a1, a2, a3: half-sizes along the part's axes (length); e1, e2: shape exponents (e1 along "
@@ -173,6 +182,8 @@ class GraspPlan:
     observed : (n,) bool
         Per contact, whether it lies on the observed surface (the input mesh, or the surface a
         single view saw) rather than on a fitted model of an unseen side; default all True.
+    strategy : str or None
+        How the grasp fits the handle, one of :data:`STRATEGIES` (None: not recorded).
     """
 
     contacts: np.ndarray
@@ -197,8 +208,12 @@ class GraspPlan:
     no_handle_reason: str | None = None
     config: Any = None
     observed: np.ndarray | None = None
+    strategy: str | None = None
 
     def __post_init__(self) -> None:
+        if self.strategy is not None and self.strategy not in STRATEGIES:
+            raise InputError(f"strategy must be one of {sorted(STRATEGIES)} or None, got "
+                             f"{self.strategy!r}")
         grasp = Grasp(self.contacts, self.normals)  # the one grasp validator; unit normals
         object.__setattr__(self, "contacts", grasp.contacts)
         object.__setattr__(self, "normals", grasp.normals)
@@ -271,4 +286,5 @@ class GraspPlan:
             "body": None if self.body is None else self.body.to_dict(),
             "handle_method": self.handle_method,
             "config": None if self.config is None else self.config.to_dict(),
+            "strategy": self.strategy,
         }

@@ -17,11 +17,15 @@ import numpy as np
 if TYPE_CHECKING:
     import trimesh
 
-__all__ = ["MIN_INTERIOR_SHARE", "interior_faces"]
+__all__ = ["MIN_INTERIOR_SHARE", "MIN_SEAM_SHARE", "interior_faces", "seams"]
 
 # Below half the part's area left, the seams are most of the part (a short stub, a part cut
 # into strips): the interior is no longer the grip, so the whole part is used.
 MIN_INTERIOR_SHARE = 0.5
+
+# A seam shorter than this share of the part's whole border is a sliver of the cut, not a place
+# where the part is attached.
+MIN_SEAM_SHARE = 0.1
 
 
 def interior_faces(mesh: trimesh.Trimesh, faces: np.ndarray, margin: float) -> np.ndarray | None:
@@ -61,3 +65,55 @@ def interior_faces(mesh: trimesh.Trimesh, faces: np.ndarray, margin: float) -> n
     if area[keep].sum() < MIN_INTERIOR_SHARE * area[faces].sum():
         return None
     return keep
+
+
+def seams(mesh: trimesh.Trimesh, faces: np.ndarray, min_share: float = MIN_SEAM_SHARE) -> int:
+    """How many separate seams join a part to the rest of the object.
+
+    A handle attached at one end (a hammer's shaft, a pan's handle) has one; a loop or arch
+    attached at both ends (a mug's or a bucket's handle) has two. A seam is a connected set of
+    the edges between a face of the part and a face outside it. Only the part's largest
+    connected piece (by area) counts, so crumbs the segmentation left elsewhere add no seam;
+    seams shorter than ``min_share`` of that piece's border are not counted.
+
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh
+        The whole object.
+    faces : (m,) int
+        The part's face indices.
+    min_share : float
+        Least share of the border's length a seam must have.
+
+    Returns
+    -------
+    int
+        0 when the part is the whole object (or no edge is shared with the rest).
+    """
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    faces = np.unique(np.asarray(faces, dtype=np.int64))
+    inside = np.zeros(len(mesh.faces), dtype=bool)
+    inside[faces] = True
+    pairs = np.asarray(mesh.face_adjacency)  # (e, 2) faces sharing an edge
+    within = pairs[inside[pairs[:, 0]] & inside[pairs[:, 1]]]
+    if len(faces):  # the part's largest connected piece by area
+        local = np.searchsorted(faces, within)
+        graph = coo_matrix((np.ones(len(local)), (local[:, 0], local[:, 1])),
+                           shape=(len(faces), len(faces)))
+        _, piece = connected_components(graph, directed=False)
+        area = np.bincount(piece, weights=np.asarray(mesh.area_faces)[faces])
+        inside[faces[piece != np.argmax(area)]] = False
+    cut = inside[pairs[:, 0]] != inside[pairs[:, 1]]
+    if not cut.any():
+        return 0
+    edges = np.asarray(mesh.face_adjacency_edges)[cut]  # (c, 2) vertex ids of the cut edges
+    lengths = np.linalg.norm(np.diff(np.asarray(mesh.vertices)[edges], axis=1)[:, 0], axis=1)
+    ids, local = np.unique(edges, return_inverse=True)
+    local = local.reshape(-1, 2)
+    graph = coo_matrix((np.ones(len(local)), (local[:, 0], local[:, 1])),
+                       shape=(len(ids), len(ids)))
+    _, label = connected_components(graph, directed=False)
+    per_seam = np.bincount(label[local[:, 0]], weights=lengths)
+    return int(np.count_nonzero(per_seam >= min_share * per_seam.sum()))

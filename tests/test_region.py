@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import trimesh
 
-from handlegrasp.region import MIN_INTERIOR_SHARE, interior_faces
+from handlegrasp.region import MIN_INTERIOR_SHARE, interior_faces, seams
 from handlegrasp.synth import make_object
 
 
@@ -34,3 +34,47 @@ def test_no_interior_without_a_seam_a_margin_or_enough_area() -> None:
     assert interior_faces(obj.mesh, everything, 0.004) is None  # the whole object: no seam
     assert interior_faces(obj.mesh, obj.part_faces(1), 0.0) is None
     assert interior_faces(obj.mesh, obj.part_faces(1), 1.0) is None  # the margin eats it all
+
+
+def _box_with_handle(both_ends: bool) -> tuple[trimesh.Trimesh, np.ndarray]:
+    """A box body with a bar fused to its side: touching it at one end, or bent into a loop
+    that touches it at both (a boolean union, so the seams are real shared edges)."""
+    body = trimesh.creation.box((0.08, 0.08, 0.10))
+    parts = [trimesh.creation.box((0.02, 0.015, 0.015)) for _ in range(3 if both_ends else 1)]
+    if both_ends:  # two arms out from the wall, joined by an upright outside it
+        parts[0].apply_translation((0.05, 0.0, 0.03))
+        parts[1].apply_translation((0.05, 0.0, -0.03))
+        parts[2] = trimesh.creation.box((0.015, 0.015, 0.075))
+        parts[2].apply_translation((0.0675, 0.0, 0.0))
+    else:  # one arm, sticking out
+        parts[0] = trimesh.creation.box((0.06, 0.015, 0.015))
+        parts[0].apply_translation((0.069, 0.0, 0.0))
+    mesh = trimesh.boolean.union([body, *parts], engine="manifold")
+    handle = np.flatnonzero(mesh.triangles_center[:, 0] > 0.04 + 1e-6)
+    return mesh, handle
+
+
+def test_a_loop_has_two_seams_and_a_bar_one() -> None:
+    loop, loop_faces = _box_with_handle(both_ends=True)
+    bar, bar_faces = _box_with_handle(both_ends=False)
+    assert seams(loop, loop_faces) == 2
+    assert seams(bar, bar_faces) == 1
+    assert seams(bar, np.arange(len(bar.faces))) == 0  # the whole object joins nothing
+
+
+def test_the_synthetic_templates_seams_match_their_handles_shape() -> None:
+    for kind, expected in (("mug", 2), ("bucket", 2), ("hammer", 1), ("spoon", 1)):
+        obj = make_object(kind, 3, seed=0)
+        assert seams(obj.mesh, np.flatnonzero(obj.face_labels == obj.handle)) == expected, kind
+
+
+def test_a_crumb_of_the_part_elsewhere_adds_no_seam() -> None:
+    obj = make_object("mug", 3, seed=0)
+    faces = np.flatnonzero(obj.face_labels == obj.handle)
+    # one face of the body, on the far side from the handle, joins the part: a crumb of a seam
+    rest = np.flatnonzero(obj.face_labels != obj.handle)
+    far = rest[np.argmax(np.linalg.norm(obj.mesh.triangles_center[rest]
+                                        - obj.mesh.triangles_center[faces].mean(axis=0), axis=1))]
+    with_crumb = np.append(faces, far)
+    assert seams(obj.mesh, with_crumb, min_share=0.0) == 2
+    assert seams(obj.mesh, with_crumb) == 2

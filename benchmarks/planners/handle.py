@@ -37,6 +37,7 @@ class HandlePlanner(Planner):
         info: dict[str, Any] = {
             "handle": int(plan.handle), "grasp_part": int(plan.grasp_part),
             "parts": len(plan.parts), "handle_faces": int(len(handle.faces)),
+            "strategy": plan.strategy,
             "force_closure": {k: (float(v) if k == "epsilon" else bool(v))
                               for k, v in plan.force_closure.items()},
         }
