@@ -187,6 +187,14 @@ def render_report(summary: dict[str, Any]) -> str:
     out += _grid(summary["corpora"], planners, "corpus", key="held_on_handle")
     out += ["", "## Objects with and without a handle", ""]
     out += _grid(summary["handled"], planners, "objects")
+    if summary.get("strategies"):
+        out += ["", "## Per grasp strategy", "",
+                "How the plan fits the handle (`GraspPlan.strategy`: `bar`, attached at one end; "
+                "`loop`, attached at both; `body`, no handle; `other-part`, no grasp closed on "
+                "the handle), for the planners that say.", ""]
+        out += _grid(summary["strategies"],
+                     [p for p in planners if any(p in b for b in summary["strategies"].values())],
+                     "strategy")
     out += ["", "## Per category", ""] + _grid(summary["categories"], planners, "category")
     out += ["", "## Handle contacts (objects with true handle labels)", "",
             "| planner | mean fraction of contacts on the handle | trials with every contact "

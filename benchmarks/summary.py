@@ -144,7 +144,8 @@ def object_masses(records: Iterable[dict[str, Any]]) -> dict[str, dict[str, Any]
 
 def summarize(records: Sequence[dict[str, Any]], planners: Sequence[str]) -> dict[str, Any]:
     """The ``planners``, ``corpora``, ``categories``, ``handled``, ``stages``, ``masses``,
-    ``targets``,
+    ``targets``, ``strategies`` (``{strategy: {planner: rates}}`` over the trials whose plan
+    says how it fits the handle, ``plan_info["strategy"]``; absent when none does),
     ``fallbacks`` (``{corpus/name: trials on the single-hull fallback}``) and
     ``fallbacks_total`` blocks of ``summary.json`` (planners in the given order; unknown ones
     appended)."""
@@ -166,6 +167,12 @@ def summarize(records: Sequence[dict[str, Any]], planners: Sequence[str]) -> dic
     for (handled, name), group in _group(records, "has_handle", "planner").items():
         label = {True: "with handle", False: "without handle"}.get(handled, "unknown")
         out["handled"].setdefault(label, {})[name] = rate_block(group)
+    strategies = [r for r in records if (r.get("plan_info") or {}).get("strategy")]
+    for (name,), group in sorted(_group(strategies, "planner").items(),
+                                 key=lambda kv: order.index(kv[0][0])):
+        for strategy in sorted({r["plan_info"]["strategy"] for r in group}):
+            out.setdefault("strategies", {}).setdefault(strategy, {})[name] = rate_block(
+                [r for r in group if r["plan_info"]["strategy"] == strategy])
     out["masses"] = object_masses(records)
     out["targets"] = check_targets(out["planners"])
     out["fallbacks"] = fallback_counts(records)

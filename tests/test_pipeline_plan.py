@@ -3,6 +3,7 @@ contacts lie on the handle in the input's coordinates, odd objects and bad argum
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import numpy as np
@@ -273,3 +274,17 @@ def test_a_part_without_a_superquadric_is_named_in_the_notes(monkeypatch) -> Non
     assert plan.handle != side
     assert any(note.startswith(f"part {side} (2 faces) has no superquadric") and
                plan.parts[side].fit_error in note for note in plan.notes)
+
+
+def test_the_strategy_follows_the_handles_shape(mug_plan) -> None:
+    assert mug_plan.strategy == "loop"  # a mug's handle joins the body at both ends
+    assert json.loads(json.dumps(mug_plan.to_dict()))["strategy"] == "loop"
+    hammer = plan_grasp(make_object("hammer", 40).mesh, seed=0)
+    assert hammer.strategy == "bar"
+    ball = plan_grasp(trimesh.creation.icosphere(3, radius=0.05), seed=0)
+    assert ball.strategy == "body"
+
+
+def test_an_unknown_strategy_is_refused(mug_plan) -> None:
+    with pytest.raises(InputError, match="strategy must be one of"):
+        dataclasses.replace(mug_plan, strategy="wrap")
