@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Sequence
+from dataclasses import replace
 from os import PathLike
 from typing import Any
 
@@ -25,7 +26,7 @@ from handlegrasp.errors import GraspError, InputError, PlanError
 from handlegrasp.gravity import unit_gravity
 from handlegrasp.mesh import MeshSource
 from handlegrasp.plan import GraspPlan, Part
-from handlegrasp.region import interior_faces, slim_stretch
+from handlegrasp.region import interior_faces, seams, slim_stretch
 from handlegrasp.timing import Clock
 
 __all__ = ["plan_grasp", "OPTIONS"]
@@ -116,7 +117,8 @@ def plan_grasp(
         separate bodies (two mugs, a mug and a hammer) is planned on its largest by surface
         area; ``plan.body`` and a note in ``plan.notes`` say so (:mod:`handlegrasp.bodies`).
         When no part is a handle (a ball, a box, an apple), ``plan.handle_found`` is False,
-        ``plan.no_handle_reason`` and a note say why, and the grasp is on the body's best part.
+        ``plan.no_handle_reason`` and a note say why, and the grasp is sought anywhere on the
+        body first, then part by part (``plan.strategy`` says which rule placed the contacts).
 
     Raises
     ------
@@ -143,6 +145,7 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
     seen from there, and contacts may also go on its parts' fitted unseen side
     (:mod:`handlegrasp.view_completion`)."""
     from handlegrasp import forceclosure as fc
+    from handlegrasp.synthesis import SynthesisConfig
 
     config, g_world = _check_args(fingers, mu, gravity, config, opts)
     edges = config.edges
@@ -167,12 +170,16 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
     # on the handle, from the surest faces to the whole part: on an object with a body, the
     # stretch of the handle (with the pieces the segmentation cut it into) that stands free of
     # the body; else its slim stretch (not where the object widens into a head); then the
-    # whole part; each first on its interior (away from its seams with the rest)
+    # whole part; each first on its interior (away from its seams with the rest). A loop
+    # (attached at both ends) lets its pinches run to the ends of its axis, its bends
+    synthesis = SynthesisConfig() if config.synthesis is None else config.synthesis
     margin = radius / size
     pieces = found.pieces
     grip = _free_grip(found)
     if grip is None:
         grip = slim_stretch(unit, part_faces[handle], margin)
+    loop = found.no_handle is None and seams(
+        unit, np.concatenate([part_faces[p] for p in pieces])) >= 2
     regions = []
     for faces, what in ((grip, ", its grip stretch"), (part_faces[handle], "")):
         if faces is not None:
@@ -181,6 +188,9 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
                         ((inner, ", away from its seams"), (faces, ""))
                         if f is not None and (f is faces or len(f) < len(faces))]
     regions += [(p, part_faces[p], "") for p in order[1:]]
+    body = found.no_handle is not None and len(part_faces) > 1
+    if body:  # no part is a handle: the best grasp anywhere on the body, then part by part
+        regions.insert(0, (handle, np.arange(len(unit.faces)), ", the whole body"))
     surface, completion = unit, None
     if camera is not None:  # one view: each part's fitted unseen side joins its observed faces
         from handlegrasp.view_completion import complete_view
@@ -190,21 +200,26 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
                                        frame.to_local(np.asarray(camera)[None])[0] / size,
                                        radius / size if radius > 0 else None)
         surface = completion.mesh
-        regions = [(p, completion.region(p, faces), where) for p, faces, where in regions]
+        regions = [(p, np.concatenate([faces] + [completion.fitted_faces(q)
+                                                 for q in range(len(part_faces))])
+                    if where == ", the whole body" else completion.region(p, faces), where)
+                   for p, faces, where in regions]
     tried: list[str] = []
     grasp, grasp_part = None, handle
 
-    def synth(mesh: Any, faces: np.ndarray) -> Any:
+    def synth(mesh: Any, faces: np.ndarray, part: int) -> Any:
+        tuning = (replace(synthesis, end_margin=synthesis.loop_end_margin)
+                  if loop and part == handle else synthesis)
         return fc.synthesize(mesh, faces, int(fingers), float(mu), rng, gravity=g_local,
                              center=np.zeros(3), edges=edges,
                              fingertip_radius=radius / size if radius > 0 else None,
                              **({} if config.budget is None else {"budget": config.budget}),
-                             config=config.synthesis)
+                             config=tuning)
 
     with clock.stage("grasp"):
         for part, faces, where in regions:
             try:
-                grasp, grasp_part = synth(surface, faces), part
+                grasp, grasp_part = synth(surface, faces, part), part
                 if len(pieces) > 1 and len(np.setdiff1d(grasp.faces, part_faces[handle])):
                     notes.append(f"the handle (part {handle}) was cut into pieces that stand "
                                  f"out of the body together (parts {pieces}); the contacts "
@@ -222,7 +237,7 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
             if whole is not None:
                 completion, whole_part, faces = whole
                 try:
-                    grasp, grasp_part = synth(completion.mesh, faces), whole_part
+                    grasp, grasp_part = synth(completion.mesh, faces, whole_part), whole_part
                     notes.append(f"single view: no grasp closed on any part with its own fit; "
                                  f"the grasp is on the whole view and one superquadric fitted "
                                  f"to all of it (recorded as part {grasp_part}, the largest)")
@@ -236,7 +251,12 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
         notes.append(f"no grasp closed on the handle (part {handle}); used part {grasp_part}: "
                      + "; ".join(t for t in tried if t.startswith(f"part {handle} ")))
     if found.no_handle is not None:
-        notes.append(f"no handle: {found.no_handle}; the grasp is on the body, part {grasp_part}")
+        seen = np.asarray(grasp.faces)[np.asarray(grasp.faces) < len(unit.faces)]
+        anywhere = body and len(np.setdiff1d(seen, part_faces[grasp_part]))
+        notes.append(f"no handle: {found.no_handle}; the grasp is on the body, "
+                     + ("anywhere on it" if anywhere else f"part {grasp_part}"))
+    strategy = ("body" if found.no_handle is not None else "other-part" if grasp_part != handle
+                else "loop" if loop else "bar")
     observed = None
     if completion is not None:
         observed = completion.observed[np.asarray(grasp.faces)]
@@ -270,6 +290,7 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
                      frame=frame, fingertip_radius=radius,
                      fingertip_radius_source=radius_source, body=found.body, gravity=g_world,
                      handle_found=found.no_handle is None, no_handle_reason=found.no_handle,
+                     strategy=strategy,
                      input_path=str(mesh_or_path) if isinstance(mesh_or_path, str | PathLike)
                      else None, handle_method=found.method, config=config, observed=observed)
 

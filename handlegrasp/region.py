@@ -17,11 +17,16 @@ import numpy as np
 if TYPE_CHECKING:
     import trimesh
 
-__all__ = ["MIN_INTERIOR_SHARE", "WIDENING", "SLABS", "interior_faces", "slim_stretch"]
+__all__ = ["MIN_INTERIOR_SHARE", "MIN_SEAM_SHARE", "WIDENING", "SLABS", "interior_faces", "seams",
+           "slim_stretch"]
 
 # Below half the part's area left, the seams are most of the part (a short stub, a part cut
 # into strips): the interior is no longer the grip, so the whole part is used.
 MIN_INTERIOR_SHARE = 0.5
+
+# A seam shorter than this share of the part's whole border is a sliver of the cut, not a place
+# where the part is attached.
+MIN_SEAM_SHARE = 0.1
 # A tool's head or blade is two to four times as wide as its handle (a hammer's head, a
 # wrench's jaws, a spatula's blade); a handle's own taper stays well under half again as wide.
 WIDENING = 1.5
@@ -144,3 +149,55 @@ def _weighted_median(values: np.ndarray, weights: np.ndarray) -> float:
     order = np.argsort(values[ok])
     cumulative = np.cumsum(weights[ok][order])
     return float(values[ok][order][np.searchsorted(cumulative, 0.5 * cumulative[-1])])
+
+
+def seams(mesh: trimesh.Trimesh, faces: np.ndarray, min_share: float = MIN_SEAM_SHARE) -> int:
+    """How many separate seams join a part to the rest of the object.
+
+    A handle attached at one end (a hammer's shaft, a pan's handle) has one; a loop or arch
+    attached at both ends (a mug's or a bucket's handle) has two. A seam is a connected set of
+    the edges between a face of the part and a face outside it. Only the part's largest
+    connected piece (by area) counts, so crumbs the segmentation left elsewhere add no seam;
+    seams shorter than ``min_share`` of that piece's border are not counted.
+
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh
+        The whole object.
+    faces : (m,) int
+        The part's face indices.
+    min_share : float
+        Least share of the border's length a seam must have.
+
+    Returns
+    -------
+    int
+        0 when the part is the whole object (or no edge is shared with the rest).
+    """
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    faces = np.unique(np.asarray(faces, dtype=np.int64))
+    inside = np.zeros(len(mesh.faces), dtype=bool)
+    inside[faces] = True
+    pairs = np.asarray(mesh.face_adjacency)  # (e, 2) faces sharing an edge
+    within = pairs[inside[pairs[:, 0]] & inside[pairs[:, 1]]]
+    if len(faces):  # the part's largest connected piece by area
+        local = np.searchsorted(faces, within)
+        graph = coo_matrix((np.ones(len(local)), (local[:, 0], local[:, 1])),
+                           shape=(len(faces), len(faces)))
+        _, piece = connected_components(graph, directed=False)
+        area = np.bincount(piece, weights=np.asarray(mesh.area_faces)[faces])
+        inside[faces[piece != np.argmax(area)]] = False
+    cut = inside[pairs[:, 0]] != inside[pairs[:, 1]]
+    if not cut.any():
+        return 0
+    edges = np.asarray(mesh.face_adjacency_edges)[cut]  # (c, 2) vertex ids of the cut edges
+    lengths = np.linalg.norm(np.diff(np.asarray(mesh.vertices)[edges], axis=1)[:, 0], axis=1)
+    ids, local = np.unique(edges, return_inverse=True)
+    local = local.reshape(-1, 2)
+    graph = coo_matrix((np.ones(len(local)), (local[:, 0], local[:, 1])),
+                       shape=(len(ids), len(ids)))
+    _, label = connected_components(graph, directed=False)
+    per_seam = np.bincount(label[local[:, 0]], weights=lengths)
+    return int(np.count_nonzero(per_seam >= min_share * per_seam.sum()))
