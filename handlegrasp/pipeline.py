@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import time
 from collections.abc import Sequence
-from dataclasses import replace
 from os import PathLike
 from typing import Any
 
@@ -145,7 +144,6 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
     seen from there, and contacts may also go on its parts' fitted unseen side
     (:mod:`handlegrasp.view_completion`)."""
     from handlegrasp import forceclosure as fc
-    from handlegrasp.synthesis import SynthesisConfig
 
     config, g_world = _check_args(fingers, mu, gravity, config, opts)
     edges = config.edges
@@ -170,9 +168,8 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
     # on the handle, from the surest faces to the whole part: on an object with a body, the
     # stretch of the handle (with the pieces the segmentation cut it into) that stands free of
     # the body; else its slim stretch (not where the object widens into a head); then the
-    # whole part; each first on its interior (away from its seams with the rest). A loop
-    # (attached at both ends) lets its pinches run to the ends of its axis, its bends
-    synthesis = SynthesisConfig() if config.synthesis is None else config.synthesis
+    # whole part; each first on its interior (away from its seams with the rest). Whether the
+    # handle is a loop (attached at both ends) is recorded: GraspPlan.strategy
     margin = radius / size
     pieces = found.pieces
     grip = _free_grip(found)
@@ -189,8 +186,9 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
                         if f is not None and (f is faces or len(f) < len(faces))]
     regions += [(p, part_faces[p], "") for p in order[1:]]
     body = found.no_handle is not None and len(part_faces) > 1
+    everything = np.arange(len(unit.faces))
     if body:  # no part is a handle: the best grasp anywhere on the body, then part by part
-        regions.insert(0, (handle, np.arange(len(unit.faces)), ", the whole body"))
+        regions.insert(0, (handle, everything, ", the whole body"))
     surface, completion = unit, None
     if camera is not None:  # one view: each part's fitted unseen side joins its observed faces
         from handlegrasp.view_completion import complete_view
@@ -202,24 +200,22 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
         surface = completion.mesh
         regions = [(p, np.concatenate([faces] + [completion.fitted_faces(q)
                                                  for q in range(len(part_faces))])
-                    if where == ", the whole body" else completion.region(p, faces), where)
+                    if faces is everything else completion.region(p, faces), where)
                    for p, faces, where in regions]
     tried: list[str] = []
     grasp, grasp_part = None, handle
 
-    def synth(mesh: Any, faces: np.ndarray, part: int) -> Any:
-        tuning = (replace(synthesis, end_margin=synthesis.loop_end_margin)
-                  if loop and part == handle else synthesis)
+    def synth(mesh: Any, faces: np.ndarray) -> Any:
         return fc.synthesize(mesh, faces, int(fingers), float(mu), rng, gravity=g_local,
                              center=np.zeros(3), edges=edges,
                              fingertip_radius=radius / size if radius > 0 else None,
                              **({} if config.budget is None else {"budget": config.budget}),
-                             config=tuning)
+                             config=config.synthesis)
 
     with clock.stage("grasp"):
         for part, faces, where in regions:
             try:
-                grasp, grasp_part = synth(surface, faces, part), part
+                grasp, grasp_part = synth(surface, faces), part
                 if len(pieces) > 1 and len(np.setdiff1d(grasp.faces, part_faces[handle])):
                     notes.append(f"the handle (part {handle}) was cut into pieces that stand "
                                  f"out of the body together (parts {pieces}); the contacts "
@@ -237,7 +233,7 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
             if whole is not None:
                 completion, whole_part, faces = whole
                 try:
-                    grasp, grasp_part = synth(completion.mesh, faces, whole_part), whole_part
+                    grasp, grasp_part = synth(completion.mesh, faces), whole_part
                     notes.append(f"single view: no grasp closed on any part with its own fit; "
                                  f"the grasp is on the whole view and one superquadric fitted "
                                  f"to all of it (recorded as part {grasp_part}, the largest)")

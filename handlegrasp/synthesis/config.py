@@ -70,10 +70,6 @@ class SynthesisConfig:
         Contact samples drawn for the pinch search.
     end_margin : float
         Pinch contacts stay this fraction of the part's length away from both ends of its axis.
-    loop_end_margin : float
-        ``end_margin`` on a handle attached at both ends (a loop): the ends of its axis are its
-        bends, where a pinch pair gets the widest moment arm; the reach filter keeps the
-        fingertips clear of the body there.
     edge_margin : float
         Pinch contacts stay this fraction of the contact spacing (one fingertip radius) from the
         part's boundary and sharp edges, sampled every ``edge_step`` spacings.
@@ -129,7 +125,6 @@ class SynthesisConfig:
     flat_cloud: int = 1500
     pinch_pool: int = 500
     end_margin: float = 0.08
-    loop_end_margin: float = 0.0
     edge_margin: float = 0.5
     edge_step: float = 0.25
     sharp_angle: float = math.radians(60.0)
@@ -187,8 +182,7 @@ class SynthesisConfig:
 _RANGES = (
     ("min_spacing", 0.0, 1.0), ("under_angle", 0.0, math.pi), ("shake", 0.0, math.inf),
     ("torque", 0.0, math.inf), ("balance_max", 0.0, math.inf), ("score_slack", 0.0, 1.0),
-    ("end_margin", 0.0, 0.5), ("loop_end_margin", 0.0, 0.5),
-    ("edge_margin", 0.0, math.inf), ("edge_step", 1e-6, math.inf),
+    ("end_margin", 0.0, 0.5), ("edge_margin", 0.0, math.inf), ("edge_step", 1e-6, math.inf),
     ("sharp_angle", 0.0, math.pi), ("min_inside", 0.0, 1.0), ("tip_margin", 0.0, math.inf),
     ("flat_radius", 0.0, math.inf), ("flat_min", -1.0, 1.0), ("other_side", -1.0, 1.0),
     ("sheet_depth", 0.0, math.inf), ("reach_slack", 0.0, 1.0),
