@@ -23,6 +23,7 @@ from handlegrasp.handle.nohandle import (
     boundary_curves,
     genus,
     no_handle_reason,
+    separates,
 )
 from handlegrasp.synth import make_object
 
@@ -154,14 +155,35 @@ def test_a_part_fixed_at_both_ends_is_a_bridge() -> None:
     assert len(boundary_curves(tube, np.arange(len(tube.faces)))) == 0
     torus = trimesh.creation.torus(major_radius=1.0, minor_radius=0.3)
     assert genus(torus, np.arange(len(torus.faces))) == 1
-    # compact codes everywhere: only the side's two ends make it a handle
+    # an arc of a ring: fixed at both ends to the rest of the ring, which joins them
+    angle = np.arctan2(torus.triangles_center[:, 1], torus.triangles_center[:, 0])
+    arc = np.flatnonzero(np.abs(angle) < np.pi / 4)
+    ring = np.setdiff1d(np.arange(len(torus.faces)), arc)
+    assert len(boundary_curves(torus, arc)) == 2 and not separates(torus, arc)
+    # compact codes everywhere: only the arc's two ends make it a handle
     codes = np.stack([_code(1.0, 1.0, 1.0), _code(0.9, 1.0, 1.0)])
-    areas = np.array([2.0 * float(tube.area_faces[side].sum()), 1.0])  # the caps "the body"
-    parts = [caps, side]
-    assert no_handle_reason(tube, parts, areas, codes, [0, 1], 0) is None
+    areas = np.array([float(torus.area_faces[ring].sum()), float(torus.area_faces[arc].sum())])
+    assert no_handle_reason(torus, [ring, arc], areas, codes, [0, 1], 0) is None
     ball = trimesh.creation.icosphere(3)
     cap_parts = _cap_parts(ball, 0.5)
     assert no_handle_reason(ball, cap_parts, np.array([2.0, 1.0]), codes, [0, 1], 0) is not None
+
+
+def test_a_band_round_the_body_is_not_a_bridge() -> None:
+    # a tin's side between its lid and its base meets the rest along two curves, but the rest
+    # falls into two pieces without it: a stretch of body, like a bottle's shoulder ring
+    tube = trimesh.creation.cylinder(radius=0.5, height=2.0, sections=32)
+    side = np.flatnonzero(np.abs(tube.face_normals[:, 2]) < 0.5)
+    caps = np.flatnonzero(np.abs(tube.face_normals[:, 2]) >= 0.5)
+    assert separates(tube, side) and not separates(tube, caps[:1])
+    codes = np.stack([_code(1.0, 1.0, 1.0), _code(0.9, 1.0, 1.0)])
+    areas = np.array([2.0 * float(tube.area_faces[side].sum()), 1.0])
+    assert no_handle_reason(tube, [caps, side], areas, codes, [0, 1], 0) is not None
+    # an open rim is not an end: the side of an open tube meets its base along one curve only
+    base = np.flatnonzero(tube.face_normals[:, 2] <= -0.5)
+    open_tube = trimesh.Trimesh(tube.vertices, tube.faces[np.r_[side, base]])
+    below = np.flatnonzero(np.abs(open_tube.face_normals[:, 2]) < 0.5)
+    assert len(boundary_curves(open_tube, below)) == 2 and not separates(open_tube, below)
 
 
 def test_a_single_part_without_a_superquadric_makes_no_claim() -> None:

@@ -12,10 +12,12 @@ the body itself when it is slender. An object has one when at least one of its c
 - a **loop**: elongated and bent through at least ``LOOP_BEND`` (the code's bend half-angle): a
   mug's or a pot's handle, a bucket's arch, a watch's ring, whatever its size;
 - a **bridge**: a part other than the largest that meets the rest of the object along two or
-  more separate boundary curves, each at least ``BRIDGE_CURVE_SHARE`` of its boundary: an arch
-  or loop fixed at both ends, recognised from the surface itself where its superquadric did not
-  follow it (a bag's arch fitted by a short tapered lump). A knob, cap, neck or stem meets the
-  body along one curve;
+  more separate boundary curves, each at least ``BRIDGE_CURVE_SHARE`` of its boundary, and
+  joins the rest to itself: an arch or loop fixed at both ends, recognised from the surface
+  itself where its superquadric did not follow it (a bag's arch fitted by a short tapered
+  lump). A knob, cap, neck or stem meets the body along one curve; a band round the body (a
+  bottle's shoulder ring between its body and its neck) meets it along two, but the rest falls
+  into two pieces without it (:func:`separates`): it is a stretch of the body, not a grip;
 - a **hole**: any part, the largest or the only one too, with a hole through its surface
   (genus >= 1): a mug that segments into one part, an arch segmented together with the strip
   of body between its feet. A ball, a box or a fruit is a sphere with no hole through it.
@@ -35,7 +37,7 @@ import trimesh
 from handlegrasp.handle.geometry import part_dimensions
 
 __all__ = ["GRIP_ELONGATION", "MIN_GRIP_LENGTH", "LOOP_BEND", "BRIDGE_CURVE_SHARE",
-           "boundary_curves", "genus", "no_handle_reason"]
+           "boundary_curves", "genus", "separates", "no_handle_reason"]
 
 # Calibrated on synthetic objects only (``python -m benchmarks.nohandle``). The fitted parts of
 # the no-handle objects are at most 1.5 times as long as wide (short capsules, squeeze bottles,
@@ -57,6 +59,32 @@ _BEND = 7  # index of the bend half-angle in the part code
 _TINY = 1e-12
 
 
+def _curves(mesh: trimesh.Trimesh, faces: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The boundary curves of some faces: ``(e, 2)`` boundary edges (vertex ids), ``(e,)`` the
+    curve of each edge (0 = the longest), ``(c,)`` the curves' lengths, longest first."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    tri = np.asarray(mesh.faces)[np.asarray(faces, dtype=np.int64)]
+    edges = np.sort(np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]]), axis=1)
+    unique, count = np.unique(edges, axis=0, return_counts=True)
+    border = unique[count == 1]
+    if len(border) == 0:
+        return border, np.zeros(0, dtype=np.int64), np.zeros(0)
+    nodes, ends = np.unique(border, return_inverse=True)
+    ends = ends.reshape(-1, 2)
+    graph = coo_matrix((np.ones(len(border)), (ends[:, 0], ends[:, 1])),
+                       shape=(len(nodes), len(nodes)))
+    n_curves, label = connected_components(graph, directed=False)
+    vertices = np.asarray(mesh.vertices)
+    length = np.linalg.norm(vertices[border[:, 0]] - vertices[border[:, 1]], axis=1)
+    lengths = np.bincount(label[ends[:, 0]], weights=length, minlength=n_curves)
+    order = np.argsort(-lengths, kind="stable")
+    rank = np.empty(n_curves, dtype=np.int64)
+    rank[order] = np.arange(n_curves)
+    return border, rank[label[ends[:, 0]]], lengths[order]
+
+
 def boundary_curves(mesh: trimesh.Trimesh, faces: np.ndarray) -> np.ndarray:
     """Lengths of the separate closed curves bounding a set of faces.
 
@@ -72,23 +100,43 @@ def boundary_curves(mesh: trimesh.Trimesh, faces: np.ndarray) -> np.ndarray:
         One length per connected curve of boundary edges (edges of exactly one of the faces),
         longest first; ``(0,)`` for a closed part.
     """
+    return _curves(mesh, faces)[2]
+
+
+def separates(mesh: trimesh.Trimesh, faces: np.ndarray) -> bool:
+    """Whether taking some faces out splits the rest of the surface between their two longest
+    boundary curves: no connected piece of the rest touches both (a band round a bottle between
+    its body and its neck). An arch or loop fixed at both ends to one body joins that body to
+    itself, so one piece touches both curves; fewer than two curves, or a curve no other face
+    touches (an open rim), cannot separate anything.
+
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh
+    faces : (m,) int
+        Indices of the part's faces.
+    """
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import connected_components
 
-    tri = np.asarray(mesh.faces)[np.asarray(faces, dtype=np.int64)]
-    edges = np.sort(np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]]), axis=1)
-    unique, count = np.unique(edges, axis=0, return_counts=True)
-    border = unique[count == 1]
-    if len(border) == 0:
-        return np.zeros(0)
-    nodes, ends = np.unique(border, return_inverse=True)
-    ends = ends.reshape(-1, 2)
-    graph = coo_matrix((np.ones(len(border)), (ends[:, 0], ends[:, 1])),
-                       shape=(len(nodes), len(nodes)))
-    n_curves, label = connected_components(graph, directed=False)
-    vertices = np.asarray(mesh.vertices)
-    length = np.linalg.norm(vertices[border[:, 0]] - vertices[border[:, 1]], axis=1)
-    return np.sort(np.bincount(label[ends[:, 0]], weights=length, minlength=n_curves))[::-1]
+    border, curve, _ = _curves(mesh, faces)
+    if len(border) == 0 or curve.max() < 1:
+        return False
+    # pieces of the rest joined through shared vertices, not edges: simplified and scanned
+    # meshes have non-manifold edges that cut a body into many edge-connected pieces
+    rest = np.ones(len(mesh.faces), dtype=bool)
+    rest[np.asarray(faces, dtype=np.int64)] = False
+    tri = np.asarray(mesh.faces)[rest]
+    n_v = len(mesh.vertices)
+    rows = np.repeat(np.arange(len(tri)), 3) + n_v
+    graph = coo_matrix((np.ones(rows.size), (rows, tri.ravel())), shape=(n_v + len(tri),) * 2)
+    _, piece = connected_components(graph, directed=False)
+    used = np.zeros(n_v, dtype=bool)
+    used[tri.ravel()] = True
+    ends = [v[used[v]] for v in (np.unique(border[curve == c]) for c in (0, 1))]
+    if not (len(ends[0]) and len(ends[1])):
+        return False  # a curve no other face touches: an open rim, not an end
+    return not set(piece[ends[0]].tolist()) & set(piece[ends[1]].tolist())
 
 
 def genus(mesh: trimesh.Trimesh, faces: np.ndarray) -> int:
@@ -117,7 +165,8 @@ def genus(mesh: trimesh.Trimesh, faces: np.ndarray) -> int:
 
 def _bridges(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray], areas: np.ndarray,
              parts: Sequence[int]) -> bool:
-    """Whether a part of ``parts`` has a hole through it or (not the largest) two real ends."""
+    """Whether a part of ``parts`` has a hole through it or (not the largest) two real ends
+    that it joins to one another."""
     body = int(np.argmax(areas))
     for i in parts:
         if genus(mesh, part_faces[i]) >= 1:
@@ -125,7 +174,8 @@ def _bridges(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray], areas: np.
         if i == body:
             continue
         curves = boundary_curves(mesh, part_faces[i])
-        if len(curves) >= 2 and curves[1] >= BRIDGE_CURVE_SHARE * curves.sum():
+        if (len(curves) >= 2 and curves[1] >= BRIDGE_CURVE_SHARE * curves.sum()
+                and not separates(mesh, part_faces[i])):
             return True
     return False
 
