@@ -168,8 +168,10 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
     # on the handle, from the surest faces to the whole part: on an object with a body, the
     # stretch of the handle (with the pieces the segmentation cut it into) that stands free of
     # the body; else its slim stretch (not where the object widens into a head); then the
-    # whole part; each first on its interior (away from its seams with the rest). Whether the
-    # handle is a loop (attached at both ends) is recorded: GraspPlan.strategy
+    # whole part; a bar's each first on its interior (away from its seam with the rest). A loop
+    # (attached at both ends) keeps its seams' stretches: trimming both ends cut a mug handle's
+    # span for two pinches from ~5 to ~3 cm, and so the lever arm against the weight's moment
+    # (the synthesis's reach checks still keep every fingertip clear of the body)
     margin = radius / size
     pieces = found.pieces
     grip = _free_grip(found)
@@ -180,7 +182,7 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
     regions = []
     for faces, what in ((grip, ", its grip stretch"), (part_faces[handle], "")):
         if faces is not None:
-            inner = interior_faces(unit, faces, margin)
+            inner = None if loop else interior_faces(unit, faces, margin)
             regions += [(handle, f, what + where) for f, where in
                         ((inner, ", away from its seams"), (faces, ""))
                         if f is not None and (f is faces or len(f) < len(faces))]

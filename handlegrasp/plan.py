@@ -38,8 +38,8 @@ UNITS = {
 STRATEGIES = {
     "bar": "a handle attached at one end (a shaft, a pan's handle): its grip stretch and its "
            "interior (away from its seam) first",
-    "loop": "a handle attached at both ends (a mug's, a bucket's): placed as a bar is; loops are "
-            "told apart because they hold least (the bench's per-strategy table)",
+    "loop": "a handle attached at both ends (a mug's, a bucket's): its grip stretch, then the "
+            "whole part, up to its seams (its legs are where the pinches get their span)",
     "body": "no part is a handle (a ball, a box): the best grasp anywhere on the body, then "
             "part by part",
     "other-part": "no grasp closed on the handle: the contacts are on another part",
