@@ -156,8 +156,9 @@ def seams(mesh: trimesh.Trimesh, faces: np.ndarray, min_share: float = MIN_SEAM_
 
     A handle attached at one end (a hammer's shaft, a pan's handle) has one; a loop or arch
     attached at both ends (a mug's or a bucket's handle) has two. A seam is a connected set of
-    the edges between a face of the part and a face outside it. Only the part's largest
-    connected piece (by area) counts, so crumbs the segmentation left elsewhere add no seam;
+    the edges between a face of the part and a face outside it (the part's border edges whose
+    ends both lie on faces outside it). Only the part's largest connected piece (by area,
+    joined through shared vertices) counts, so crumbs the segmentation left elsewhere add no seam;
     seams shorter than ``min_share`` of that piece's border are not counted.
 
     Parameters
@@ -178,21 +179,34 @@ def seams(mesh: trimesh.Trimesh, faces: np.ndarray, min_share: float = MIN_SEAM_
     from scipy.sparse.csgraph import connected_components
 
     faces = np.unique(np.asarray(faces, dtype=np.int64))
-    inside = np.zeros(len(mesh.faces), dtype=bool)
-    inside[faces] = True
-    pairs = np.asarray(mesh.face_adjacency)  # (e, 2) faces sharing an edge
-    within = pairs[inside[pairs[:, 0]] & inside[pairs[:, 1]]]
-    if len(faces):  # the part's largest connected piece by area
-        local = np.searchsorted(faces, within)
-        graph = coo_matrix((np.ones(len(local)), (local[:, 0], local[:, 1])),
-                           shape=(len(faces), len(faces)))
-        _, piece = connected_components(graph, directed=False)
-        area = np.bincount(piece, weights=np.asarray(mesh.area_faces)[faces])
-        inside[faces[piece != np.argmax(area)]] = False
-    cut = inside[pairs[:, 0]] != inside[pairs[:, 1]]
-    if not cut.any():
+    if len(faces) == 0:
         return 0
-    edges = np.asarray(mesh.face_adjacency_edges)[cut]  # (c, 2) vertex ids of the cut edges
+    # pieces joined through shared vertices, not edges: simplified and scanned meshes have
+    # non-manifold edges that trimesh's face adjacency leaves out (the YCB mug's handle is 68%
+    # one edge-connected piece, and none of its seam edges is in the adjacency)
+    all_tri = np.asarray(mesh.faces)
+    tri = all_tri[faces]
+    n_v = len(mesh.vertices)
+    rows = np.repeat(np.arange(len(tri)), 3) + n_v
+    graph = coo_matrix((np.ones(rows.size), (rows, tri.ravel())), shape=(n_v + len(tri),) * 2)
+    _, label = connected_components(graph, directed=False)
+    piece = label[n_v:]
+    area = np.bincount(piece, weights=np.asarray(mesh.area_faces)[faces])
+    main = piece == np.argmax(area)
+    outside = np.ones(len(all_tri), dtype=bool)
+    outside[faces[main]] = False
+    if not outside.any():
+        return 0
+    touches_rest = np.zeros(n_v, dtype=bool)
+    touches_rest[all_tri[outside].ravel()] = True
+    # the piece's border edges (used by one of its faces) whose ends both touch the rest
+    tri = tri[main]
+    edges = np.sort(np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]]), axis=1)
+    unique, count = np.unique(edges, axis=0, return_counts=True)
+    border = unique[count == 1]
+    edges = border[touches_rest[border[:, 0]] & touches_rest[border[:, 1]]]
+    if len(edges) == 0:
+        return 0
     lengths = np.linalg.norm(np.diff(np.asarray(mesh.vertices)[edges], axis=1)[:, 0], axis=1)
     ids, local = np.unique(edges, return_inverse=True)
     local = local.reshape(-1, 2)

@@ -78,3 +78,22 @@ def test_a_crumb_of_the_part_elsewhere_adds_no_seam() -> None:
     with_crumb = np.append(faces, far)
     assert seams(obj.mesh, with_crumb, min_share=0.0) == 2
     assert seams(obj.mesh, with_crumb) == 2
+
+
+def test_seams_are_found_across_non_manifold_edges() -> None:
+    # a tin's side between its lid and base, with a fin on every edge of both seams: each seam
+    # edge then has three faces and trimesh's face adjacency leaves it out (simplified meshes
+    # such as the YCB mug's have many); the seams are still the two circles
+    tube = trimesh.creation.cylinder(radius=0.5, height=2.0, sections=32)
+    side = np.flatnonzero(np.abs(tube.face_normals[:, 2]) < 0.5)
+    rim = _border(tube, side)
+    edges = np.sort(tube.edges_unique, axis=1)
+    border = edges[np.isin(edges, rim).all(axis=1) & (np.abs(np.diff(
+        tube.vertices[edges][:, :, 2], axis=1)[:, 0]) < 1e-9)]
+    tips = tube.vertices[border].mean(axis=1) * np.array([1.6, 1.6, 1.0])
+    fins = np.column_stack([border, len(tube.vertices) + np.arange(len(border))])
+    finned = trimesh.Trimesh(np.vstack([tube.vertices, tips]), np.vstack([tube.faces, fins]),
+                             process=False)
+    assert len(border) == 64  # 32 edges on each circle
+    assert seams(tube, side) == 2
+    assert seams(finned, side) == 2
