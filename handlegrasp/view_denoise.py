@@ -73,30 +73,36 @@ def smooth_depth(view: DepthView) -> DepthView:
     return DepthView(np.where(valid, smoothed, 0.0), view.K, view.camera_to_world)
 
 
-def smooth_cloud(cloud: PointCloud) -> PointCloud:
+def smooth_cloud(cloud: PointCloud, subset: np.ndarray | None = None) -> PointCloud:
     """The cloud with each point moved along its ray from ``cloud.viewpoint`` onto the plane
     of its nearest neighbours on the same side of any depth edge (see the module docstring).
     A point whose ray grazes that plane (within 15 degrees), or with fewer than 3 such
     neighbours, stays. Normals, when given, are kept; the camera is the cloud's.
 
+    ``subset`` (M,) int: only those points are smoothed and returned, each still against its
+    neighbours in the whole cloud (the same points as smoothing all and taking the subset).
+
     Returns
     -------
     PointCloud
-        (N, 3) points in the same order.
+        (N, 3) points in the same order, or the (M, 3) points of ``subset``.
     """
     from scipy.spatial import cKDTree
 
-    points = np.asarray(cloud.points, dtype=float)
-    k = int(min(CLOUD_NEIGHBOURS, len(points)))
+    everything = np.asarray(cloud.points, dtype=float)
+    pick = np.arange(len(everything)) if subset is None else np.asarray(subset, dtype=np.int64)
+    points = everything[pick]
+    k = int(min(CLOUD_NEIGHBOURS, len(everything)))
     camera = cloud.viewpoint
     rays = points - camera
     dist = np.linalg.norm(rays, axis=1)
     dirs = rays / np.maximum(dist, 1e-300)[:, None]
-    _, idx = cKDTree(points).query(points, k=k)
-    near = np.abs(dist[idx] - dist[:, None]) <= EDGE_SHARE * dist[:, None]   # (N, k)
+    _, idx = cKDTree(everything).query(points, k=k)
+    all_dist = np.linalg.norm(everything - camera, axis=1)
+    near = np.abs(all_dist[idx] - dist[:, None]) <= EDGE_SHARE * dist[:, None]   # (M, k)
     w = near.astype(float)
     count = w.sum(axis=1)
-    nbrs = points[idx]                                                    # (N, k, 3)
+    nbrs = everything[idx]                                                # (M, k, 3)
     centre = (nbrs * w[:, :, None]).sum(axis=1) / np.maximum(count, 1.0)[:, None]
     centred = (nbrs - centre[:, None, :]) * w[:, :, None]
     _, vecs = np.linalg.eigh(np.einsum("nki,nkj->nij", centred, centred))
@@ -105,4 +111,5 @@ def smooth_cloud(cloud: PointCloud) -> PointCloud:
     ok = (count >= 3) & (np.abs(facing) >= np.sin(np.radians(15.0)))
     t = np.einsum("ij,ij->i", centre - camera, normal) / np.where(ok, facing, 1.0)
     moved = np.where(ok[:, None], camera + t[:, None] * dirs, points)
-    return PointCloud(moved, cloud.normals, cloud.camera)
+    normals = None if cloud.normals is None else np.asarray(cloud.normals)[pick]
+    return PointCloud(moved, normals, cloud.camera)

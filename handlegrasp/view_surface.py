@@ -30,7 +30,7 @@ from handlegrasp.depth import DepthView, load_depth
 from handlegrasp.errors import InputError
 from handlegrasp.pointcloud import PointCloud, is_point_cloud_file, load_point_cloud
 
-__all__ = ["grid_mesh", "grid_stride", "cloud_mesh", "thin", "reconstruct", "single_view_input",
+__all__ = ["grid_mesh", "grid_stride", "cloud_mesh", "thin", "view_subset", "reconstruct", "single_view_input",
            "ViewInput", "MAX_EDGE_FACTOR", "MAX_VIEW_ANGLE", "MAX_VIEW_POINTS"]
 
 #: A triangle with an edge longer than this many pixel footprints at its depth bridges a depth
@@ -105,9 +105,10 @@ def grid_mesh(view: DepthView, max_points: int = MAX_VIEW_POINTS) -> trimesh.Tri
 
 
 def thin(points: np.ndarray, max_points: int = MAX_VIEW_POINTS) -> np.ndarray:
-    """(M,) int: indices of a subset of ``points`` (N, 3) at least ``r`` apart, M about
-    ``max_points`` (all of them when N <= max_points). Greedy in index order, so the subset
-    depends only on the points' order and distances, never on their pose."""
+    """(M,) int: indices of a subset of ``points`` (N, d) at least ``r`` apart, M about
+    ``max_points`` (all of them when N <= max_points). Greedy in index order (a point is kept
+    when no point kept before it lies within ``r``), so the subset depends only on the points'
+    order and distances, never on their pose."""
     from scipy.spatial import cKDTree
 
     if len(points) <= max_points:
@@ -115,18 +116,36 @@ def thin(points: np.ndarray, max_points: int = MAX_VIEW_POINTS) -> np.ndarray:
     tree = cKDTree(points)
     spacing = float(np.median(tree.query(points, k=2)[0][:, 1]))
     radius = spacing * np.sqrt(len(points) / max_points)
+    pairs = tree.query_pairs(radius, output_type="ndarray")   # (P, 2), i < j in each row
+    pairs = pairs[np.argsort(pairs[:, 0], kind="stable")]
+    later = pairs[:, 1]
+    bounds = np.concatenate([[0], np.cumsum(np.bincount(pairs[:, 0], minlength=len(points)))])
     free = np.ones(len(points), dtype=bool)
     keep = []
-    for i, near in enumerate(tree.query_ball_point(points, radius)):
+    for i in range(len(points)):
         if free[i]:
             keep.append(i)
-            free[near] = False
+            free[later[bounds[i]:bounds[i + 1]]] = False
     return np.asarray(keep, dtype=np.int64)
 
 
-def cloud_mesh(cloud: PointCloud, max_points: int = MAX_VIEW_POINTS) -> trimesh.Trimesh:
+def view_subset(cloud: PointCloud, max_points: int = MAX_VIEW_POINTS) -> np.ndarray:
+    """(M,) int: the points of ``cloud`` a view is thinned to, :func:`thin` on their unit
+    rays from ``cloud.viewpoint``: evenly spread in the image, as a depth image's pixel stride
+    is, whatever the depth noise (it lies along the rays) or the smoothing (it moves points
+    along them). Raises :class:`InputError` when a point lies at the camera position."""
+    rays = np.asarray(cloud.points, dtype=float) - cloud.viewpoint
+    dist = np.linalg.norm(rays, axis=1)
+    if not dist.min() > 0:
+        raise InputError("a point of the cloud lies at the camera position; give the camera's "
+                         "true position (PointCloud(camera=...))")
+    return thin(rays / dist[:, None], max_points)
+
+
+def cloud_mesh(cloud: PointCloud, max_points: int | None = MAX_VIEW_POINTS
+               ) -> trimesh.Trimesh:
     """The cloud triangulated as seen from its camera (the origin when it has none), thinned
-    first to about ``max_points`` points (:func:`thin`).
+    first to about ``max_points`` points (:func:`view_subset`; None: not thinned).
 
     Returns
     -------
@@ -138,7 +157,8 @@ def cloud_mesh(cloud: PointCloud, max_points: int = MAX_VIEW_POINTS) -> trimesh.
     from scipy.spatial import Delaunay, cKDTree
 
     points = np.asarray(cloud.points, dtype=float)
-    points = points[thin(points, max_points)]
+    if max_points is not None:
+        points = points[view_subset(cloud, max_points)]
     rays = points - cloud.viewpoint
     dist = np.linalg.norm(rays, axis=1)
     if not dist.min() > 0:
@@ -258,7 +278,9 @@ def reconstruct(source: ViewSource | str | PathLike[str]
                       f"their grid ({len(mesh.vertices):,} points, {len(mesh.faces):,} faces, "
                       "open); contacts lie on it or on the unseen side of its parts' fitted "
                       "superquadrics (GraspPlan.observed says which)"], source.camera
-    mesh = cloud_mesh(smooth_cloud(source))
+    # thinned first (on the rays, which the smoothing does not move), then only the kept
+    # points smoothed, each against its neighbours in the whole cloud
+    mesh = cloud_mesh(smooth_cloud(source, view_subset(source)), max_points=None)
     thinned = "" if len(source) <= MAX_VIEW_POINTS else f" thinned to ~{MAX_VIEW_POINTS:,}"
     notes = [f"single view: a cloud of {len(source):,} points smoothed along their rays"
              f"{thinned}, triangulated as seen "
