@@ -110,7 +110,8 @@ class Analysis:
 def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *,
                 segment: dict | None = None, fit_points: int = FIT_POINTS,
                 weights: Any = None, load: dict | None = None,
-                clock: Clock | None = None, handle_method: str = DEFAULT_METHOD) -> Analysis:
+                clock: Clock | None = None, handle_method: str = DEFAULT_METHOD,
+                partial: bool = False) -> Analysis:
     """Load, frame, segment, fit and code the object, and choose its handle.
 
     A mesh that holds several separate bodies is taken apart on loading and only its largest
@@ -136,6 +137,10 @@ def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *
     handle_method
         Which rules choose the handle: a key of
         :data:`handlegrasp.methods.HANDLE_METHODS` (``"paper"``: the network alone).
+    partial
+        The mesh is one view's open surface (its parts seen from one side): the fits
+        (:func:`handlegrasp.parts.take_apart`) and the no-handle rule's bridges
+        (:func:`handlegrasp.handle.nohandle.no_handle_reason`) take that into account.
 
     Raises
     ------
@@ -156,7 +161,7 @@ def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *
                          f"{choices(HANDLE_METHODS)}")
     clock = clock or Clock()
     parts = take_apart(mesh_or_path, seed, segment=segment, fit_points=fit_points, load=load,
-                       clock=clock)
+                       clock=clock, partial=partial)
     mesh, frame, size, unit = parts.mesh, parts.frame, parts.size, parts.unit
     part_faces, areas, fitted = parts.part_faces, parts.areas, parts.fitted
     if not parts.usable:  # the whole object is one part: there is nothing to choose between
@@ -177,4 +182,5 @@ def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *
             pieces = handle_pieces(unit, part_faces, handle, shapes.stands_out())
     return Analysis(mesh, frame, size, unit, part_faces, areas, fitted, codes, scores, big,
                     handle, parts.fit_errors, parts.body, handle_method, shapes,
-                    no_handle_reason(unit, part_faces, areas, codes, big, handle), pieces)
+                    no_handle_reason(unit, part_faces, areas, codes, big, handle, partial),
+                    pieces)

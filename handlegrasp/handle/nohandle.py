@@ -57,7 +57,8 @@ _BEND = 7  # index of the bend half-angle in the part code
 _TINY = 1e-12
 
 
-def boundary_curves(mesh: trimesh.Trimesh, faces: np.ndarray) -> np.ndarray:
+def boundary_curves(mesh: trimesh.Trimesh, faces: np.ndarray,
+                    shared: bool = False) -> np.ndarray:
     """Lengths of the separate closed curves bounding a set of faces.
 
     Parameters
@@ -65,6 +66,10 @@ def boundary_curves(mesh: trimesh.Trimesh, faces: np.ndarray) -> np.ndarray:
     mesh : trimesh.Trimesh
     faces : (m,) int
         Indices of the part's faces.
+    shared : bool
+        Only the boundary edges another face of ``mesh`` shares (the part's seams with the
+        rest): on an open mesh, the mesh's own border (where a single view stopped seeing)
+        bounds no part. The same curves as without on a closed mesh.
 
     Returns
     -------
@@ -79,6 +84,10 @@ def boundary_curves(mesh: trimesh.Trimesh, faces: np.ndarray) -> np.ndarray:
     edges = np.sort(np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]]), axis=1)
     unique, count = np.unique(edges, axis=0, return_counts=True)
     border = unique[count == 1]
+    if shared and len(border):
+        inner = np.sort(np.asarray(mesh.face_adjacency_edges), axis=1)
+        n = int(max(border.max(), inner.max(initial=0))) + 1
+        border = border[np.isin(border[:, 0] * n + border[:, 1], inner[:, 0] * n + inner[:, 1])]
     if len(border) == 0:
         return np.zeros(0)
     nodes, ends = np.unique(border, return_inverse=True)
@@ -116,15 +125,16 @@ def genus(mesh: trimesh.Trimesh, faces: np.ndarray) -> int:
 
 
 def _bridges(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray], areas: np.ndarray,
-             parts: Sequence[int]) -> bool:
-    """Whether a part of ``parts`` has a hole through it or (not the largest) two real ends."""
+             parts: Sequence[int], partial: bool = False) -> bool:
+    """Whether a part of ``parts`` has a hole through it or (not the largest) two real ends
+    (``partial``: a single view's open surface, whose border the ends are not)."""
     body = int(np.argmax(areas))
     for i in parts:
         if genus(mesh, part_faces[i]) >= 1:
             return True
         if i == body:
             continue
-        curves = boundary_curves(mesh, part_faces[i])
+        curves = boundary_curves(mesh, part_faces[i], shared=partial)
         if len(curves) >= 2 and curves[1] >= BRIDGE_CURVE_SHARE * curves.sum():
             return True
     return False
@@ -132,7 +142,7 @@ def _bridges(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray], areas: np.
 
 def no_handle_reason(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
                      areas: np.ndarray, codes: np.ndarray, candidates: Sequence[int],
-                     handle: int) -> str | None:
+                     handle: int, partial: bool = False) -> str | None:
     """Why the object has no handle, or None when it has one (module docstring).
 
     Parameters
@@ -150,6 +160,10 @@ def no_handle_reason(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
         The parts that took part in the choice.
     handle : int
         The chosen part.
+    partial : bool
+        ``mesh`` is one view's open surface: a bridge's two ends are its seams with the rest
+        (:func:`boundary_curves` with ``shared``); the edge of what the camera saw runs round
+        every part seen and would join them into one curve.
 
     Returns
     -------
@@ -169,7 +183,7 @@ def no_handle_reason(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
     elongated = elongation >= GRIP_ELONGATION
     if np.any(elongated & ((length >= MIN_GRIP_LENGTH) | (bend >= LOOP_BEND))):
         return None
-    if _bridges(mesh, part_faces, a, parts):
+    if _bridges(mesh, part_faces, a, parts, partial):
         return None
     if len(part_faces) == 1:
         return (f"the object is one part with no elongated grip and no hole through it (it is "
