@@ -164,7 +164,10 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
         notes += [f"part {i} ({len(part_faces[i])} faces) has no superquadric, so it could not "
                   f"be chosen as the handle: {why}"
                   for i, why in enumerate(found.fit_errors or []) if why]
-    radius, radius_source = _fingertip(config.fingertip_radius, found.mesh, notes)
+    # a view's extent is measured in its object frame, so its plan does not depend on the pose
+    # (a mesh's, on its bounding box as loaded: the harness's rule, kept as it was)
+    extent = None if camera is None else float(np.ptp(unit.vertices, axis=0).max()) * size
+    radius, radius_source = _fingertip(config.fingertip_radius, found.mesh, notes, extent)
     order = found.part_order()
     # on the handle, from the surest faces to the whole part: on an object with a body, the
     # stretch of the handle (with the pieces the segmentation cut it into) that stands free of
@@ -224,7 +227,7 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
                 break
             except GraspError as exc:
                 if completion is not None:
-                    where += f", {len(completion.fitted_faces(part))} of them fitted"
+                    where += f", {int((~completion.observed[faces]).sum())} of them fitted"
                 tried.append(f"part {part} ({len(faces)} faces{where}): {exc}")
         if grasp is None and completion is not None:  # one view: the whole of it, fitted once
             from handlegrasp.view_completion import whole_view
@@ -292,13 +295,15 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
                      else None, handle_method=found.method, config=config, observed=observed)
 
 
-def _fingertip(given: float | None, mesh: Any, notes: list[str]) -> tuple[float, str]:
-    """The fingertip radius to plan for (mesh units) and where it came from."""
+def _fingertip(given: float | None, mesh: Any, notes: list[str],
+               extent: float | None = None) -> tuple[float, str]:
+    """The fingertip radius to plan for (mesh units) and where it came from; ``extent``: the
+    object's largest extent (None: of ``mesh``'s axis-aligned bounding box)."""
     from handlegrasp.fingertip import fingertip_radius
 
     if given is not None:
         return float(given), "given"
-    extent = float(np.max(mesh.extents))
+    extent = float(np.max(mesh.extents)) if extent is None else extent
     radius = fingertip_radius(extent)
     if extent > METRES_HINT_EXTENT:
         notes.append(f"the default fingertip radius ({radius:g}) takes the mesh to be in metres, "
