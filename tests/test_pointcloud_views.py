@@ -120,10 +120,13 @@ def _moved(plan_a, plan_b, matrix: np.ndarray, size: float) -> None:
     assert plan_b.handle == plan_a.handle and plan_b.grasp_part == plan_a.grasp_part
 
 
-@pytest.mark.xfail(strict=True, reason="issue 15, open: since the view is smoothed and "
-                   "contacts may lie on the fitted unseen side, the segmentation of the moved "
-                   "view moves faces between parts under rounding (the surfaces agree to 2e-15), "
-                   "so the fits, their unseen faces and the grasp differ")
+@pytest.mark.xfail(strict=True, reason="issue 15, open: the segmentation of the moved "
+                   "view moves faces between parts under rounding (the normalised surfaces "
+                   "agree to 2e-15), so the fits, their unseen faces and the grasp differ. "
+                   "Rounding the normalised view to a 2**-32 grid makes this test and the "
+                   "cloud's pass, but moves the tie-breaks of exact renders (the box seen from "
+                   "a corner then puts all four contacts on the fitted side); the default "
+                   "fingertip radius no longer depends on the pose (object-frame extent)")
 def test_depth_view_moved_with_its_camera_gives_the_same_grasp(mug_view) -> None:
     m = trimesh.transformations.rotation_matrix(2.0, [0.3, -1, 0.5], point=[0.1, 0, 0])
     m[:3, 3] += [0.5, -0.2, 1.0]
@@ -159,7 +162,8 @@ def test_cloud_moved_with_its_camera_gives_the_same_surface(mug_view) -> None:
 @pytest.mark.xfail(strict=True, reason="issue 15, open: the segmentation of this jittered "
                    "surface moves 1-2 of ~1300 faces between parts under the rounding a "
                    "rotation brings (the surface and its frame agree to 1e-6), and the contact "
-                   "search then lands elsewhere; the depth grid's plan above is invariant")
+                   "search then lands elsewhere (see the depth view's test above: a 2**-32 "
+                   "grid on the normalised view makes both pass, at the box test's expense)")
 def test_cloud_moved_with_its_camera_gives_the_same_grasp(mug_view) -> None:
     cloud = _jittered_cloud(mug_view)
     a, b = plan_grasp(cloud, seed=1), plan_grasp(cloud.transformed(CLOUD_MOTION), seed=1)
