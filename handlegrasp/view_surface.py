@@ -30,8 +30,9 @@ from handlegrasp.depth import DepthView, load_depth
 from handlegrasp.errors import InputError
 from handlegrasp.pointcloud import PointCloud, is_point_cloud_file, load_point_cloud
 
-__all__ = ["grid_mesh", "grid_stride", "cloud_mesh", "thin", "view_subset", "reconstruct", "single_view_input",
-           "ViewInput", "MAX_EDGE_FACTOR", "MAX_VIEW_ANGLE", "MAX_VIEW_POINTS"]
+__all__ = ["grid_mesh", "grid_stride", "cloud_mesh", "thin", "view_subset", "reconstruct",
+           "single_view_input", "ViewInput", "MAX_EDGE_FACTOR", "MAX_VIEW_ANGLE",
+           "MAX_VIEW_POINTS"]
 
 #: A triangle with an edge longer than this many pixel footprints at its depth bridges a depth
 #: discontinuity. A grid triangle's edges are 1 and sqrt(2) footprints on a surface facing the
