@@ -138,9 +138,9 @@ def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *
         Which rules choose the handle: a key of
         :data:`handlegrasp.methods.HANDLE_METHODS` (``"paper"``: the network alone).
     partial
-        The mesh is one view's open surface (its parts seen from one side): the fits
-        (:func:`handlegrasp.parts.take_apart`) and the no-handle rule's bridges
-        (:func:`handlegrasp.handle.nohandle.no_handle_reason`) take that into account.
+        The mesh is one view's open surface (its parts seen from one side): the no-handle
+        rule's bridges (:func:`handlegrasp.handle.nohandle.no_handle_reason`) take that into
+        account.
 
     Raises
     ------
@@ -161,7 +161,7 @@ def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *
                          f"{choices(HANDLE_METHODS)}")
     clock = clock or Clock()
     parts = take_apart(mesh_or_path, seed, segment=segment, fit_points=fit_points, load=load,
-                       clock=clock, partial=partial)
+                       clock=clock)
     mesh, frame, size, unit = parts.mesh, parts.frame, parts.size, parts.unit
     part_faces, areas, fitted = parts.part_faces, parts.areas, parts.fitted
     if not parts.usable:  # the whole object is one part: there is nothing to choose between

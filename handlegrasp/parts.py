@@ -92,8 +92,7 @@ class Parts:
 
 def take_apart(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *,
                segment: dict | None = None, fit_points: int = FIT_POINTS,
-               load: dict | None = None, clock: Clock | None = None,
-               partial: bool = False) -> Parts:
+               load: dict | None = None, clock: Clock | None = None) -> Parts:
     """Load, frame, segment and fit the object (stages ``load``, ``frame``, ``segment``,
     ``fit`` of ``clock``).
 
@@ -113,9 +112,6 @@ def take_apart(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *,
     load
         Keyword arguments for :func:`handlegrasp.mesh.load_mesh` (``max_faces``,
         ``max_bytes``).
-    partial
-        The mesh is one view's open surface: its parts are seen from one side
-        (:func:`handlegrasp.superquadric.parts.fit_parts_explained`).
 
     Raises
     ------
@@ -139,7 +135,7 @@ def take_apart(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *,
         part_faces = [np.flatnonzero(labels == i) for i in range(int(labels.max()) + 1)]
         areas = np.array([float(unit.area_faces[f].sum()) for f in part_faces])
     with clock.stage("fit"):
-        explained = fit_parts_explained(unit, part_faces, rng, int(fit_points), partial)
+        explained = fit_parts_explained(unit, part_faces, rng, int(fit_points))
     parts = Parts(mesh, body, frame, size, unit, part_faces, areas,
                   [sq for sq, _ in explained], [why for _, why in explained])
     if not parts.usable and len(part_faces) > 1:

@@ -1,6 +1,5 @@
-"""A single view's parts on known answers: a strip of a cylinder seen from one side gets a
-superquadric of the cylinder's radius, a part's seams on an open surface are its two ends, and a
-cloud thinned then smoothed is the cloud smoothed then thinned."""
+"""A single view's parts on known answers: a part's seams on an open surface are its two ends,
+and a cloud thinned then smoothed is the cloud smoothed then thinned."""
 
 from __future__ import annotations
 
@@ -9,31 +8,8 @@ import trimesh
 
 from handlegrasp.handle.nohandle import boundary_curves
 from handlegrasp.pointcloud import PointCloud
-from handlegrasp.superquadric.parts import fit_parts_explained
 from handlegrasp.view_denoise import smooth_cloud
 from handlegrasp.view_surface import thin
-
-# The strip's fitted radii: within this share of the cylinder's.
-RADIUS_RTOL = 0.05
-
-
-def _cylinder_strip(degrees: float) -> trimesh.Trimesh:
-    """The side of a cylinder (radius 0.05, length 1 along z) where its outward normal lies
-    within degrees / 2 of +y: what a camera on the +y axis sees of it, less the grazing rim."""
-    cyl = trimesh.creation.cylinder(radius=0.05, height=1.0, sections=96)
-    n = cyl.face_normals
-    keep = (n[:, 1] > np.cos(np.radians(degrees / 2))) & (np.abs(n[:, 2]) < 0.5)
-    return trimesh.Trimesh(cyl.vertices, cyl.faces[keep], process=False)
-
-
-def test_a_third_of_a_cylinder_fits_its_radius_when_seen_from_one_side() -> None:
-    strip = _cylinder_strip(120.0)
-    faces = [np.arange(len(strip.faces))]
-    (closed_fit, why), = fit_parts_explained(strip, faces, np.random.default_rng(0))
-    assert closed_fit is None and "spans" in why        # the radial fit swells behind the strip
-    (sq, why), = fit_parts_explained(strip, faces, np.random.default_rng(0), partial=True)
-    assert why is None
-    np.testing.assert_allclose(sorted(sq.params[:3])[:2], 0.05, rtol=RADIUS_RTOL)
 
 
 def _grid(n: int = 12) -> trimesh.Trimesh:

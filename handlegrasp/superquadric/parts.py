@@ -14,7 +14,7 @@ import numpy as np
 
 from handlegrasp.errors import FitError
 from handlegrasp.sampling import sample_triangles, triangle_areas
-from handlegrasp.superquadric.fit import FitConfig, fit
+from handlegrasp.superquadric.fit import fit
 from handlegrasp.superquadric.model import Superquadric
 
 if TYPE_CHECKING:
@@ -27,11 +27,6 @@ FIT_POINTS = 1500  # points sampled on each part's surface for the superquadric 
 # them (an open shell, one wall of a scan, fitted by a huge superquadric): it is dropped, so
 # its sizes neither enter the choice nor rescale every other part's code.
 MAX_MODEL_SPAN = 2.0
-#: The cost a part seen from one side only (``partial``) is fitted again with when its radial
-#: fit spans too much: the paper's (Solina & Bajcsy 1990), whose factor sqrt(a1 a2 a3) makes
-#: the smallest superquadric through the points the cheapest. Made for range data: the radial
-#: distance leaves the unseen side free to swell far behind the points.
-PARTIAL_COST = "solina"
 _SPAN_SAMPLES = 256
 
 
@@ -70,13 +65,9 @@ def fit_parts(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray], rng: np.r
 
 
 def fit_parts_explained(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
-                        rng: np.random.Generator, n_points: int = FIT_POINTS,
-                        partial: bool = False) -> list[tuple[Superquadric | None, str | None]]:
+                        rng: np.random.Generator,
+                        n_points: int = FIT_POINTS) -> list[tuple[Superquadric | None, str | None]]:
     """:func:`fit_parts` with the reason for each missing superquadric.
-
-    ``partial``: the parts are seen from one side only (a single view); a fit that fails the
-    span test is fitted again to the same points with :data:`PARTIAL_COST` (seeded from 0, so
-    ``rng``'s draws are those of :func:`fit_parts`) and kept when that one passes.
 
     Returns
     -------
@@ -94,23 +85,13 @@ def fit_parts_explained(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
             fitted.append((None, f"the fit failed: {exc}"))
             continue
         model_span = _span(sq.sample_surface(_SPAN_SAMPLES, np.random.default_rng(0)))
-        if model_span > MAX_MODEL_SPAN * _span(points) and partial:
-            try:
-                small = fit(points, rng=np.random.default_rng(0),
-                            config=FitConfig(cost=PARTIAL_COST))
-                span = _span(small.sample_surface(_SPAN_SAMPLES, np.random.default_rng(0)))
-                if span <= MAX_MODEL_SPAN * _span(points):
-                    sq, model_span = small, span
-            except FitError:
-                pass
         if model_span <= MAX_MODEL_SPAN * _span(points):
             fitted.append((sq, None))
         else:
             ratio = model_span / max(_span(points), np.finfo(float).tiny)
-            also = f" (and with the {PARTIAL_COST} cost)" if partial else ""
-            fitted.append((None, f"the fitted surface spans {ratio:.3g} times its part's points"
-                                 f"{also}, more than {MAX_MODEL_SPAN:g}: no model of them (a "
-                                 "flat or open part)"))
+            fitted.append((None, f"the fitted surface spans {ratio:.3g} times its part's points, "
+                                 f"more than {MAX_MODEL_SPAN:g}: no model of them (a flat or "
+                                 "open part)"))
     return fitted
 
 
