@@ -59,9 +59,11 @@ _BEND = 7  # index of the bend half-angle in the part code
 _TINY = 1e-12
 
 
-def _curves(mesh: trimesh.Trimesh, faces: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _curves(mesh: trimesh.Trimesh, faces: np.ndarray,
+            shared: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The boundary curves of some faces: ``(e, 2)`` boundary edges (vertex ids), ``(e,)`` the
-    curve of each edge (0 = the longest), ``(c,)`` the curves' lengths, longest first."""
+    curve of each edge (0 = the longest), ``(c,)`` the curves' lengths, longest first
+    (``shared``: :func:`boundary_curves`)."""
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import connected_components
 
@@ -69,6 +71,10 @@ def _curves(mesh: trimesh.Trimesh, faces: np.ndarray) -> tuple[np.ndarray, np.nd
     edges = np.sort(np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]]), axis=1)
     unique, count = np.unique(edges, axis=0, return_counts=True)
     border = unique[count == 1]
+    if shared and len(border):
+        inner = np.sort(np.asarray(mesh.face_adjacency_edges), axis=1)
+        n = int(max(border.max(), inner.max(initial=0))) + 1
+        border = border[np.isin(border[:, 0] * n + border[:, 1], inner[:, 0] * n + inner[:, 1])]
     if len(border) == 0:
         return border, np.zeros(0, dtype=np.int64), np.zeros(0)
     nodes, ends = np.unique(border, return_inverse=True)
@@ -85,7 +91,8 @@ def _curves(mesh: trimesh.Trimesh, faces: np.ndarray) -> tuple[np.ndarray, np.nd
     return border, rank[label[ends[:, 0]]], lengths[order]
 
 
-def boundary_curves(mesh: trimesh.Trimesh, faces: np.ndarray) -> np.ndarray:
+def boundary_curves(mesh: trimesh.Trimesh, faces: np.ndarray,
+                    shared: bool = False) -> np.ndarray:
     """Lengths of the separate closed curves bounding a set of faces.
 
     Parameters
@@ -93,6 +100,10 @@ def boundary_curves(mesh: trimesh.Trimesh, faces: np.ndarray) -> np.ndarray:
     mesh : trimesh.Trimesh
     faces : (m,) int
         Indices of the part's faces.
+    shared : bool
+        Only the boundary edges another face of ``mesh`` shares (the part's seams with the
+        rest): on an open mesh, the mesh's own border (where a single view stopped seeing)
+        bounds no part. The same curves as without on a closed mesh.
 
     Returns
     -------
@@ -100,10 +111,10 @@ def boundary_curves(mesh: trimesh.Trimesh, faces: np.ndarray) -> np.ndarray:
         One length per connected curve of boundary edges (edges of exactly one of the faces),
         longest first; ``(0,)`` for a closed part.
     """
-    return _curves(mesh, faces)[2]
+    return _curves(mesh, faces, shared)[2]
 
 
-def separates(mesh: trimesh.Trimesh, faces: np.ndarray) -> bool:
+def separates(mesh: trimesh.Trimesh, faces: np.ndarray, shared: bool = False) -> bool:
     """Whether taking some faces out splits the rest of the surface between their two longest
     boundary curves: no connected piece of the rest touches both (a band round a bottle between
     its body and its neck). An arch or loop fixed at both ends to one body joins that body to
@@ -115,11 +126,13 @@ def separates(mesh: trimesh.Trimesh, faces: np.ndarray) -> bool:
     mesh : trimesh.Trimesh
     faces : (m,) int
         Indices of the part's faces.
+    shared : bool
+        Curves of the boundary edges another face shares only (:func:`boundary_curves`).
     """
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import connected_components
 
-    border, curve, _ = _curves(mesh, faces)
+    border, curve, _ = _curves(mesh, faces, shared)
     if len(border) == 0 or curve.max() < 1:
         return False
     # pieces of the rest joined through shared vertices, not edges: simplified and scanned
@@ -164,25 +177,26 @@ def genus(mesh: trimesh.Trimesh, faces: np.ndarray) -> int:
 
 
 def _bridges(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray], areas: np.ndarray,
-             parts: Sequence[int]) -> bool:
+             parts: Sequence[int], partial: bool = False) -> bool:
     """Whether a part of ``parts`` has a hole through it or (not the largest) two real ends
-    that it joins to one another."""
+    that it joins to one another (``partial``: a single view's open surface, whose border the
+    ends are not)."""
     body = int(np.argmax(areas))
     for i in parts:
         if genus(mesh, part_faces[i]) >= 1:
             return True
         if i == body:
             continue
-        curves = boundary_curves(mesh, part_faces[i])
+        curves = boundary_curves(mesh, part_faces[i], shared=partial)
         if (len(curves) >= 2 and curves[1] >= BRIDGE_CURVE_SHARE * curves.sum()
-                and not separates(mesh, part_faces[i])):
+                and not separates(mesh, part_faces[i], shared=partial)):
             return True
     return False
 
 
 def no_handle_reason(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
                      areas: np.ndarray, codes: np.ndarray, candidates: Sequence[int],
-                     handle: int) -> str | None:
+                     handle: int, partial: bool = False) -> str | None:
     """Why the object has no handle, or None when it has one (module docstring).
 
     Parameters
@@ -200,6 +214,10 @@ def no_handle_reason(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
         The parts that took part in the choice.
     handle : int
         The chosen part.
+    partial : bool
+        ``mesh`` is one view's open surface: a bridge's two ends are its seams with the rest
+        (:func:`boundary_curves` with ``shared``); the edge of what the camera saw runs round
+        every part seen and would join them into one curve.
 
     Returns
     -------
@@ -219,7 +237,7 @@ def no_handle_reason(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
     elongated = elongation >= GRIP_ELONGATION
     if np.any(elongated & ((length >= MIN_GRIP_LENGTH) | (bend >= LOOP_BEND))):
         return None
-    if _bridges(mesh, part_faces, a, parts):
+    if _bridges(mesh, part_faces, a, parts, partial):
         return None
     if len(part_faces) == 1:
         return (f"the object is one part with no elongated grip and no hole through it (it is "
