@@ -165,7 +165,8 @@ def test_a_part_fixed_at_both_ends_is_a_bridge() -> None:
 
 
 def test_a_single_part_without_a_superquadric_makes_no_claim() -> None:
-    sheet = trimesh.creation.box((0.2, 0.05, 0.0001))  # no fit survives
+    # a sheet too thin for a 3-D spread of points: no fit (a 0.1 mm one is fitted by a slab)
+    sheet = trimesh.creation.box((0.2, 0.05, 1e-8))
     plan = plan_grasp(sheet, seed=0)
     assert plan.parts[0].superquadric is None and plan.handle_found
 

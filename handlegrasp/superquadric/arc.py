@@ -47,7 +47,8 @@ def _angles(u: np.ndarray, v: np.ndarray, cx: float, cy: float) -> tuple[np.ndar
     return np.angle(np.exp(1j * (np.arctan2(rel[:, 1], rel[:, 0]) - mid))), mid
 
 
-def arc_start(p: np.ndarray, axes: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+def arc_start(p: np.ndarray, axes: np.ndarray,
+              plane: tuple[int, int, int] = (0, 1, 2)) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
     """A bent-tube start along the circular arc of the points' centreline.
 
     Local z is the tangent at the middle of the arc, local x points to the circle's centre (so
@@ -66,7 +67,7 @@ def arc_start(p: np.ndarray, axes: np.ndarray) -> tuple[np.ndarray, np.ndarray, 
     (rot (3, 3), position (3,), shape (9,) = a1, a2, a3, e1, e2, kx, ky, u, v) or None when
     the points do not lie on an arc (no finite circle).
     """
-    e0, e1, n = axes[:, 0], axes[:, 1], axes[:, 2]
+    e0, e1, n = axes[:, plane[0]], axes[:, plane[1]], axes[:, plane[2]]
     u, v, w = p @ e0, p @ e1, p @ n
     first = _circle(u, v)
     if first is None:

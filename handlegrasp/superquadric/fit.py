@@ -16,7 +16,9 @@ analytic, vectorised Jacobian (:mod:`residual`) and a batched, bounded LM (:mod:
    prefers a blob tapered to a dome through an open U- or C-shaped tube's points (a mug
    handle cut from its cup) to the bent tube, whose circular bend fits a flattened U only
    approximately, while most of the blob's surface is far from every point.
-4. Refine the winner on a larger subsample (``FitConfig.refine_points``).
+4. Refine the winner on a larger subsample (``FitConfig.refine_points``), by the radial
+   distance times the cosine between the ray and the surface normal (``"normal"``,
+   :mod:`residual`): the radial distance to a thin part's face is many times the distance.
 
 Accuracy is measured on all points and on the true surface by ``benchmarks/superquadric.py``.
 The residual is the radial distance with a soft-L1 loss (:mod:`residual`), chosen over the
@@ -63,6 +65,7 @@ SELECTIONS = ("two-way", "cost")
 # below this fraction of that one's: a tube beats a blob through its points by 2-5x, while
 # between two poor fits (plain least squares on outliers) the two-way distance is noise too.
 SELECT_MARGIN = 0.8
+ARC_PLANES = ((0, 1, 2), (0, 2, 1), (1, 2, 0))
 
 
 @dataclass(frozen=True)
@@ -71,7 +74,8 @@ class FitConfig:
 
     Attributes
     ----------
-    cost : ``"radial"`` (default) or ``"solina"`` (the paper's)
+    cost : ``"radial"`` (default), ``"normal"`` (see ``refine_cost``) or ``"solina"`` (the
+        paper's), of the multi-start
     robust : soft-L1 scale as a fraction of the points' RMS radius; None for plain L2
     e_seeds : (e1, e2) starting exponents, each tried with every axis choice
     axis_choices : which principal axes (0 = largest variance) to try as the local z axis
@@ -89,6 +93,13 @@ class FitConfig:
     select_points : points of the two-way comparison
     refine_points : points of the final refinement (None: all)
     refine_iter : LM iterations of the refinement
+    refine_cost : residual of the refinement (None: ``cost``); ``"normal"`` (default) is the
+        radial distance times the cosine between the ray and the surface normal, the
+        first-order distance to the surface: the radial distance of a point on a thin part
+        (a wall cut from a cup: a thin bent slab) meets its face at a grazing angle and is many
+        times its distance, so the radial optimum is a fat blob through the points. The
+        multi-start keeps the radial cost: its global pull on the shape recovers partly
+        unseen parts better (benchmarks/superquadric.py, "missing 30%")
     ftol : a start stops when an accepted step lowers its cost by less than this fraction
     """
 
@@ -106,10 +117,14 @@ class FitConfig:
     ftol: float = 1e-4
     axes: str = "both"
     arc: bool = True
+    refine_cost: str | None = "normal"
 
     def __post_init__(self) -> None:
         if self.cost not in COSTS:
             raise FitError(f"cost must be {choices(COSTS)}, got {self.cost!r}")
+        if self.refine_cost is not None and self.refine_cost not in COSTS:
+            raise FitError(f"refine_cost must be {choices(COSTS)} or None, got "
+                           f"{self.refine_cost!r}")
         unknown = sorted(set(self.bend_seeds) - set(BEND_SEEDS))
         if unknown or not self.bend_seeds:
             raise FitError(f"bend_seeds must be some of {choices(BEND_SEEDS)}, got {unknown}")
@@ -128,7 +143,7 @@ class FitResult:
     """A fitted superquadric with diagnostics."""
 
     superquadric: Superquadric
-    rms: float  # RMS residual on all points: the points' units (radial cost) or Solina's
+    rms: float  # RMS final residual on all points: the points' units, or Solina's
     start: int  # index of the winning start (axis choice major, then e seed, then bend seed)
     iterations: int  # LM iterations of the refinement
     seconds: float  # wall time of the whole fit
@@ -156,12 +171,18 @@ def _subsample(p: np.ndarray, n: int | None, gen: np.random.Generator) -> np.nda
     return p[gen.choice(len(p), n, replace=False)]
 
 
-def _starts(p: np.ndarray, axes: np.ndarray, config: FitConfig) -> Candidates:
-    """Initial candidates: axis choice x e seed x bend seed, sizes and bend from the points.
+def _starts(p: np.ndarray, axes: np.ndarray, config: FitConfig) -> tuple[Candidates, np.ndarray]:
+    """Initial candidates: axis choice x e seed x bend seed, sizes and bend from the points;
+    then the arc starts (:mod:`arc`), per principal plane (:data:`ARC_PLANES`) x e seed.
 
     For each choice of local frame, the points' mid-line ``x(z), y(z) ~ c0 + c1 z + c2 z^2``
     is fitted by least squares (bending ``(u, v) ~ 2 c2``, as ``X = u z^2/2 + ...``); the
     sizes are half the 1-99 percentile spread about it.
+
+    Returns
+    -------
+    candidates : Candidates, S of them
+    family : (S,) int -- -1 for the straight starts, the index into ARC_PLANES for the arcs
     """
     sets = []
     if config.axes in ("both", "moments"):
@@ -196,41 +217,43 @@ def _starts(p: np.ndarray, axes: np.ndarray, config: FitConfig) -> Candidates:
                 shapes.append([*size[ai], e1, e2, 0.0, 0.0, *bends[b][ai]])
                 idx.append(ai)
     rots, trans = list(rot[np.array(idx)]), list(np.einsum("aij,aj->ai", rot, centre)[idx])
-    arc = arc_start(p, axes) if config.arc else None
-    if arc is not None:
+    family = [-1] * len(shapes)
+    for fam, plane in enumerate(ARC_PLANES if config.arc else ()):
+        arc = arc_start(p, axes, plane)
+        if arc is None:
+            continue
         for e1, e2 in config.e_seeds:
             shapes.append(np.r_[arc[2][:3], e1, e2, arc[2][5:]])
             rots.append(arc[0])
             trans.append(arc[1])
-    return Candidates(project(np.array(shapes), _SIZE_BOUNDS), np.array(rots), np.array(trans))
+            family.append(fam)
+    cands = Candidates(project(np.array(shapes), _SIZE_BOUNDS), np.array(rots), np.array(trans))
+    return cands, np.array(family, dtype=int)
 
 
-def _n_straight(config: FitConfig) -> int:
-    """How many of :func:`_starts`' candidates come before the arc's (which come last)."""
-    sets = 2 if config.axes == "both" else 1
-    return sets * len(config.axis_choices) * len(config.e_seeds) * len(config.bend_seeds)
-
-
-def _survivors(costs: np.ndarray, is_arc: np.ndarray, keep: int) -> np.ndarray:
-    """Indices of the ``keep`` cheapest candidates, best first, with the cheapest arc start
-    in place of the last when none is among them (an arc's one-way cost can be the higher
-    while it is the better model, see :mod:`select`).
+def _survivors(costs: np.ndarray, family: np.ndarray, keep: int) -> np.ndarray:
+    """Indices of the ``keep`` cheapest candidates, best first, then the cheapest start of
+    each arc plane (``family >= 0``) not among them: an arc's one-way cost can be the higher
+    while it is the better model (see :mod:`select`), and the arcs of the three principal
+    planes model different parts (a handle's tube, a wall cut from a cup: a thin bent slab).
 
     Parameters
     ----------
     costs : (S,) float (non-finite: never chosen first)
-    is_arc : (S,) bool
+    family : (S,) int, -1 for the straight starts, else the arc's plane
+    keep : how many of the cheapest are kept
 
     Returns
     -------
-    (min(keep, S),) int
+    (k,) int, k <= keep + the number of arc planes
     """
     order = np.argsort(np.where(np.isfinite(costs), costs, np.inf), kind="stable")
-    chosen = order[:keep]
-    arcs = order[is_arc[order]]
-    if arcs.size and not np.any(is_arc[chosen]) and keep > 1:
-        chosen = np.r_[chosen[:-1], arcs[0]]
-    return chosen
+    chosen = list(order[:keep])
+    if keep > 1:
+        for fam in np.unique(family[family >= 0]):
+            if not np.any(family[chosen] == fam):
+                chosen.append(order[family[order] == fam][0])
+    return np.array(chosen, dtype=int)
 
 
 def _choose(cands: Candidates, start_ids: np.ndarray, points: np.ndarray, config: FitConfig,
@@ -298,30 +321,30 @@ def fit_with_info(
     lm_opts = {"cost": cfg.cost, "f_scale": cfg.robust, "size_bounds": _SIZE_BOUNDS,
                "ftol": cfg.ftol}  # fmt: skip
 
-    cands = _starts(_subsample(pn, _START_POINTS, gen), axes, cfg)
+    cands, family = _starts(_subsample(pn, _START_POINTS, gen), axes, cfg)
     start_ids = np.arange(len(cands.shape))
-    n_straight = _n_straight(cfg)
     costs = np.zeros(len(start_ids))
     for n_pts, n_iter, keep in cfg.stages:
         cands, costs, _ = levenberg_marquardt(
             cands, _subsample(pn, n_pts, gen), max_iter=n_iter, **lm_opts
         )
-        order = _survivors(costs, start_ids >= n_straight, max(int(keep), 1))
+        order = _survivors(costs, family[start_ids], max(int(keep), 1))
         cands, start_ids, costs = cands.take(order), start_ids[order], costs[order]
     refine = _subsample(pn, cfg.refine_points, gen)
     cands, start_ids = _choose(cands, start_ids, refine, cfg, cfg.refine_keep)
     top, costs, iters = levenberg_marquardt(
-        cands, refine, max_iter=cfg.refine_iter, **lm_opts
+        cands, refine, max_iter=cfg.refine_iter, **{**lm_opts, "cost": cfg.refine_cost or cfg.cost}
     )  # fmt: skip
     if len(costs) > 1:
         pick = (_choose(top, start_ids, refine, cfg, 1)[1] if cfg.select == "two-way"
                 else start_ids[[int(np.argmin(np.where(np.isfinite(costs), costs, np.inf)))]])
         best = np.flatnonzero(start_ids == pick[0])[:1]
         top, iters, start_ids = top.take(best), iters[best], start_ids[best]
-    r, _ = residuals(top.shape, top.rot, top.trans, pn, cost=cfg.cost, jacobian=False)
+    final_cost = cfg.refine_cost or cfg.cost
+    r, _ = residuals(top.shape, top.rot, top.trans, pn, cost=final_cost, jacobian=False)
     if not (np.all(np.isfinite(top.shape)) and np.all(np.isfinite(top.trans))):
         raise FitError("the fit did not converge to finite parameters (points too degenerate?)")
-    rms = float(np.sqrt(np.mean(r * r))) * (scale if cfg.cost == "radial" else 1.0)
+    rms = float(np.sqrt(np.mean(r * r))) * (scale if final_cost != "solina" else 1.0)
     sq = _to_superquadric(top, 0, centre, scale)
     return FitResult(sq, rms, int(start_ids[0]), int(iters[0]), time.perf_counter() - t0, cfg)
 

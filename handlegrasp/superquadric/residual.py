@@ -25,7 +25,7 @@ from handlegrasp.tolerances import DIVISION_FLOOR, STRAIGHT_CURVATURE
 
 __all__ = ["COSTS", "N_JAC", "residuals"]
 
-COSTS = ("radial", "solina")
+COSTS = ("radial", "solina", "normal")
 N_JAC = 15
 _TINY = 1e-12  # relative floor on |x|/a, |y|/a, |z|/a before taking logs
 _K_EPS = STRAIGHT_CURVATURE  # |k| below this is straight in atan2(k Z, w)/k
@@ -110,7 +110,18 @@ def residuals(
     wc = 1.0 - wb
 
     rho = np.sqrt(np.einsum("skn,skn->sn", p3, p3))
-    if cost == "radial":
+    # (e1/2) * d lnF / d(x, y, z): its dot product with p3 is 1 (F is homogeneous), so
+    # 1/(rho*|hxyz|) is the cosine between the ray and the surface normal
+    num = np.empty((s_count, 3, n))
+    np.multiply(wb, wx, out=num[:, 0])
+    np.multiply(wb, wy, out=num[:, 1])
+    num[:, 2] = wc
+    hxyz = num / np.copysign(ratio * a, p3)
+    cosine = None
+    if cost == "normal":
+        hn = np.sqrt(np.einsum("skn,skn->sn", hxyz, hxyz))
+        cosine = np.clip(1.0 / np.maximum(rho * hn, DIVISION_FLOOR), 0.0, 1.0)
+    if cost in ("radial", "normal"):
         g = np.exp(-0.5 * e1 * lf)  # F**(-e1/2)
         r = rho * (1.0 - g)
     elif cost == "solina":
@@ -120,20 +131,14 @@ def residuals(
     else:
         raise ValueError(f"cost must be one of {COSTS}, got {cost!r}")
     if not jacobian:
-        return r, None
+        return (r if cosine is None else r * cosine), None
 
-    # (e1/2) * d lnF / d(x, y, z), and the same / d(a1, a2, a3)
-    num = np.empty((s_count, 3, n))
-    np.multiply(wb, wx, out=num[:, 0])
-    np.multiply(wb, wy, out=num[:, 1])
-    num[:, 2] = wc
-    hxyz = num / np.copysign(ratio * a, p3)
     ha = num / -a
     dl_e1 = -(wb * lb + wc * lc) / e1
     dl_e2 = (wb / e1) * (la - wx * lxy[:, 0] - wy * lxy[:, 1])
 
     jac = np.empty((s_count, N_JAC, n))
-    if cost == "radial":
+    if cost in ("radial", "normal"):
         c = rho * g
         grad = p3 * ((1.0 - g) / np.maximum(rho, DIVISION_FLOOR))[:, None] + c[:, None] * hxyz
         np.multiply(c[:, None], ha, out=jac[:, 0:3])
@@ -189,4 +194,6 @@ def residuals(
         out=jac[:, 9:12],
     )
     np.negative(g_big, out=jac[:, 12:15])
+    if cosine is not None:  # the cosine is held fixed: a reweighting, refreshed every step
+        return r * cosine, jac * cosine[:, None, :]
     return r, jac
