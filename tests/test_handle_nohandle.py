@@ -164,6 +164,7 @@ def test_a_part_fixed_at_both_ends_is_a_bridge() -> None:
     assert no_handle_reason(ball, cap_parts, np.array([2.0, 1.0]), codes, [0, 1], 0) is not None
 
 
+@pytest.mark.filterwarnings("ignore:invalid value:RuntimeWarning")  # the sheet has no volume
 def test_a_single_part_without_a_superquadric_makes_no_claim() -> None:
     # a sheet too thin for a 3-D spread of points: no fit (a 0.1 mm one is fitted by a slab)
     sheet = trimesh.creation.box((0.2, 0.05, 1e-8))

@@ -8,17 +8,20 @@ analytic, vectorised Jacobian (:mod:`residual`) and a batched, bounded LM (:mod:
    of the points' moments and of their estimated normals (:mod:`axes`; the normals' axes do
    not turn when one side of the part is unseen, the moments' do), times a few (e1, e2)
    seeds; sizes from the spread of the points about a parabola fitted to their mid-line,
-   whose curvature seeds the bend; and a tube along the circular arc of the points'
-   centreline (:mod:`arc`; handles bend beyond a parabola's reach). All starts iterate
-   together on a small subsample for a few steps; the best survive each stage
-   (``FitConfig.stages``), the best arc start among them whatever its rank.
+   whose curvature seeds the bend; and tubes along the circular arc of the points'
+   centreline in each principal plane (:mod:`arc`; handles bend beyond a parabola's reach,
+   and a wall cut from a cup is a thin bent slab). All starts iterate together on a small
+   subsample for a few steps; the cheapest survive each stage (``FitConfig.stages``), with
+   the cheapest of every family (each frame, each arc plane) whatever its rank.
 3. Choose among the survivors by a two-way distance (:mod:`select`): the one-way cost alone
    prefers a blob tapered to a dome through an open U- or C-shaped tube's points (a mug
-   handle cut from its cup) to the bent tube, whose circular bend fits a flattened U only
-   approximately, while most of the blob's surface is far from every point.
-4. Refine the winner on a larger subsample (``FitConfig.refine_points``), by the radial
-   distance times the cosine between the ray and the surface normal (``"normal"``,
-   :mod:`residual`): the radial distance to a thin part's face is many times the distance.
+   handle cut from its cup), or a fat blob through a wall's, while most of the blob's
+   surface is far from every point.
+4. Refine the best few on a larger subsample (``FitConfig.refine_points``) and choose again
+   by the two-way distance. The arcs (in 2.) and the refinement use the radial distance times
+   the cosine between the ray and the surface normal (``"normal"``, :mod:`residual`): the
+   radial distance to a thin part's face meets it at a grazing angle and is many times the
+   distance to it, so the radial cost's optimum through a thin part's points is a fat blob.
 
 Accuracy is measured on all points and on the true surface by ``benchmarks/superquadric.py``.
 The residual is the radial distance with a soft-L1 loss (:mod:`residual`), chosen over the
@@ -61,10 +64,9 @@ _START_POINTS = 500  # points used for the moment and mid-line estimates of the 
 AXIS_SOURCES = ("both", "moments", "normals")
 BEND_SEEDS = ("parabola", "straight", "flip")
 SELECTIONS = ("two-way", "cost")
-# Another candidate replaces the one with the lowest cost only when its two-way distance is
-# below this fraction of that one's: a tube beats a blob through its points by 2-5x, while
-# between two poor fits (plain least squares on outliers) the two-way distance is noise too.
-SELECT_MARGIN = 0.8
+# The arc starts' principal planes (the arc's plane, then the axis across it): a handle's tube
+# bends in the plane of its two largest axes, a wall cut from a cup (a thin bent slab) in the
+# plane of its chord and its thickness, whichever of its height and its chord is the longer.
 ARC_PLANES = ((0, 1, 2), (0, 2, 1), (1, 2, 0))
 
 
@@ -74,19 +76,23 @@ class FitConfig:
 
     Attributes
     ----------
-    cost : ``"radial"`` (default), ``"normal"`` (see ``refine_cost``) or ``"solina"`` (the
-        paper's), of the multi-start
+    cost : residual of the multi-start's straight starts: ``"radial"`` (default),
+        ``"normal"`` (see ``refine_cost``) or ``"solina"`` (the paper's)
     robust : soft-L1 scale as a fraction of the points' RMS radius; None for plain L2
     e_seeds : (e1, e2) starting exponents, each tried with every axis choice
     axis_choices : which principal axes (0 = largest variance) to try as the local z axis
     axes : principal axes of the points' ``"moments"``, of their estimated ``"normals"``
         (robust to an unseen side), or ``"both"`` (twice the starts)
-    arc : also start along a circular arc (strong bends: handles), once per e seed
+    arc : also start along a circular arc, per principal plane (:data:`ARC_PLANES`: a
+        handle's tube, a wall cut from a cup) and e seed
     bend_seeds : per start, ``"parabola"`` (mid-line curvature), ``"straight"``, ``"flip"``
-    stages : (points, LM iterations, starts kept) of each multi-start stage; the best arc
-        start (``arc``) is kept too, whatever its rank
-    refine_keep : how many of the last stage's survivors are refined (the best by cost, and
-        the best arc start in place of the last when it is not among them)
+    stages : (points, LM iterations, straight starts kept) of each multi-start stage; with
+        more than one kept, the cheapest start of every family (each frame of the straight
+        starts, each arc plane) is kept too, whatever its rank
+    arc_cost : residual of the arc starts in the multi-start (None: ``cost``); ``"normal"``
+        (default, see ``refine_cost``) keeps a thin bent slab thin
+    refine_keep : how many of the last stage's survivors are refined, the best by
+        ``select`` (then the best of them by ``select`` after the refinement)
     select : how the refined candidates are chosen: ``"two-way"`` (default; the two-way
         Chamfer distance of :mod:`select`, so a surface far from every point loses) or
         ``"cost"`` (the fit's own one-way cost)
@@ -98,7 +104,7 @@ class FitConfig:
         first-order distance to the surface: the radial distance of a point on a thin part
         (a wall cut from a cup: a thin bent slab) meets its face at a grazing angle and is many
         times its distance, so the radial optimum is a fat blob through the points. The
-        multi-start keeps the radial cost: its global pull on the shape recovers partly
+        straight starts keep the radial cost: its global pull on the shape recovers partly
         unseen parts better (benchmarks/superquadric.py, "missing 30%")
     ftol : a start stops when an accepted step lowers its cost by less than this fraction
     """
@@ -109,7 +115,7 @@ class FitConfig:
     axis_choices: tuple[int, ...] = (0, 1, 2)
     bend_seeds: tuple[str, ...] = ("parabola",)
     stages: tuple[tuple[int, int, int], ...] = ((128, 5, 2),)
-    refine_keep: int = 1
+    refine_keep: int = 3
     select: str = "two-way"
     select_points: int = 300
     refine_points: int | None = 600
@@ -118,13 +124,15 @@ class FitConfig:
     axes: str = "both"
     arc: bool = True
     refine_cost: str | None = "normal"
+    arc_cost: str | None = "normal"
 
     def __post_init__(self) -> None:
         if self.cost not in COSTS:
             raise FitError(f"cost must be {choices(COSTS)}, got {self.cost!r}")
-        if self.refine_cost is not None and self.refine_cost not in COSTS:
-            raise FitError(f"refine_cost must be {choices(COSTS)} or None, got "
-                           f"{self.refine_cost!r}")
+        for name in ("refine_cost", "arc_cost"):
+            if getattr(self, name) not in (*COSTS, None):
+                raise FitError(f"{name} must be {choices(COSTS)} or None, got "
+                               f"{getattr(self, name)!r}")
         unknown = sorted(set(self.bend_seeds) - set(BEND_SEEDS))
         if unknown or not self.bend_seeds:
             raise FitError(f"bend_seeds must be some of {choices(BEND_SEEDS)}, got {unknown}")
@@ -217,7 +225,7 @@ def _starts(p: np.ndarray, axes: np.ndarray, config: FitConfig) -> tuple[Candida
                 shapes.append([*size[ai], e1, e2, 0.0, 0.0, *bends[b][ai]])
                 idx.append(ai)
     rots, trans = list(rot[np.array(idx)]), list(np.einsum("aij,aj->ai", rot, centre)[idx])
-    family = [-1] * len(shapes)
+    family = [-1 - ai for ai in idx]
     for fam, plane in enumerate(ARC_PLANES if config.arc else ()):
         arc = arc_start(p, axes, plane)
         if arc is None:
@@ -232,25 +240,28 @@ def _starts(p: np.ndarray, axes: np.ndarray, config: FitConfig) -> tuple[Candida
 
 
 def _survivors(costs: np.ndarray, family: np.ndarray, keep: int) -> np.ndarray:
-    """Indices of the ``keep`` cheapest candidates, best first, then the cheapest start of
-    each arc plane (``family >= 0``) not among them: an arc's one-way cost can be the higher
-    while it is the better model (see :mod:`select`), and the arcs of the three principal
-    planes model different parts (a handle's tube, a wall cut from a cup: a thin bent slab).
+    """Indices of the ``keep`` cheapest straight starts (``family < 0``), best first, then
+    (``keep > 1``) the cheapest start of every family not among them.
+
+    A family is a start's frame (each straight axis choice, each arc plane): the one-way cost
+    prefers fat shapes through a part's points (see :mod:`select`), so the best of every
+    model of the part is compared by the two-way distance, not only the cheapest; and the arc
+    starts' cost (``FitConfig.arc_cost``) need not be the straight ones'.
 
     Parameters
     ----------
     costs : (S,) float (non-finite: never chosen first)
-    family : (S,) int, -1 for the straight starts, else the arc's plane
-    keep : how many of the cheapest are kept
+    family : (S,) int -- ``-1 - frame`` for the straight starts, the arc plane for the arcs
+    keep : how many of the cheapest straight starts are kept
 
     Returns
     -------
-    (k,) int, k <= keep + the number of arc planes
+    (k,) int, k <= keep + the number of families
     """
     order = np.argsort(np.where(np.isfinite(costs), costs, np.inf), kind="stable")
-    chosen = list(order[:keep])
+    chosen = list(order[family[order] < 0][:keep])
     if keep > 1:
-        for fam in np.unique(family[family >= 0]):
+        for fam in np.unique(family):
             if not np.any(family[chosen] == fam):
                 chosen.append(order[family[order] == fam][0])
     return np.array(chosen, dtype=int)
@@ -259,13 +270,11 @@ def _survivors(costs: np.ndarray, family: np.ndarray, keep: int) -> np.ndarray:
 def _choose(cands: Candidates, start_ids: np.ndarray, points: np.ndarray, config: FitConfig,
             keep: int) -> tuple[Candidates, np.ndarray]:
     """The ``keep`` best of the candidates (in their order, best by cost first) by
-    ``config.select``: their two-way distance to ``points`` (n, 3) (the first one's
-    favoured by :data:`SELECT_MARGIN`), or their order."""
+    ``config.select``: their two-way distance to ``points`` (n, 3), or their order."""
     if len(start_ids) <= keep:
         return cands, start_ids
     if config.select == "two-way":
         score = two_way(cands.shape, cands.rot, cands.trans, points[: config.select_points])
-        score[1:] /= SELECT_MARGIN  # the fit's own choice stands unless clearly beaten
         order = np.argsort(np.where(np.isfinite(score), score, np.inf), kind="stable")[:keep]
     else:
         order = np.arange(keep)
@@ -324,10 +333,19 @@ def fit_with_info(
     cands, family = _starts(_subsample(pn, _START_POINTS, gen), axes, cfg)
     start_ids = np.arange(len(cands.shape))
     costs = np.zeros(len(start_ids))
+    arc_cost = cfg.arc_cost or cfg.cost
     for n_pts, n_iter, keep in cfg.stages:
-        cands, costs, _ = levenberg_marquardt(
-            cands, _subsample(pn, n_pts, gen), max_iter=n_iter, **lm_opts
-        )
+        sub = _subsample(pn, n_pts, gen)
+        if arc_cost == cfg.cost:
+            cands, costs, _ = levenberg_marquardt(cands, sub, max_iter=n_iter, **lm_opts)
+        else:
+            costs = np.empty(len(start_ids))
+            for group, name in ((family[start_ids] < 0, cfg.cost), (family[start_ids] >= 0, arc_cost)):
+                idx = np.flatnonzero(group)
+                if idx.size:
+                    out, costs[idx], _ = levenberg_marquardt(
+                        cands.take(idx), sub, max_iter=n_iter, **{**lm_opts, "cost": name})
+                    cands.put(idx, out)
         order = _survivors(costs, family[start_ids], max(int(keep), 1))
         cands, start_ids, costs = cands.take(order), start_ids[order], costs[order]
     refine = _subsample(pn, cfg.refine_points, gen)

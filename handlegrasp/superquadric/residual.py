@@ -11,7 +11,13 @@ Residuals (``cost``):
 
 * ``"radial"``: ``|x| * (1 - F**(-e1/2))``, the distance from the canonical point to the
   surface along the ray through the centre (Jaklič, Leonardis & Solina 2000, §2.4; Gross &
-  Boult 1988). In units of length, roughly Euclidean.
+  Boult 1988). In units of length, roughly Euclidean where the ray meets the surface
+  square on; many times the distance where it meets it at a grazing angle (the faces of a
+  thin part).
+* ``"normal"``: the radial residual times the cosine between the ray and the surface normal
+  there, ``1/(|x| |grad((e1/2) ln F)|)`` (F is homogeneous, so the normal is the same along
+  the ray): the first-order distance to the surface, in the canonical frame. The cosine is
+  held fixed in the Jacobian (a weight, refreshed at every step of the fit).
 * ``"solina"``: ``sqrt(a1*a2*a3) * (F**e1 - 1)``, the paper's cost (Solina & Bajcsy 1990).
 
 ``F`` is evaluated in the log domain, so points far out (outliers) never overflow.
