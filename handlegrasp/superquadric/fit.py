@@ -12,11 +12,12 @@ analytic, vectorised Jacobian (:mod:`residual`) and a batched, bounded LM (:mod:
    centreline in each principal plane (:mod:`arc`; handles bend beyond a parabola's reach,
    and a wall cut from a cup is a thin bent slab). All starts iterate together on a small
    subsample for a few steps; the cheapest survive each stage (``FitConfig.stages``), with
-   the cheapest of every family (each frame, each arc plane) whatever its rank.
+   the cheapest arc of each plane whatever its rank.
 3. Choose among the survivors by a two-way distance (:mod:`select`): the one-way cost alone
    prefers a blob tapered to a dome through an open U- or C-shaped tube's points (a mug
    handle cut from its cup), or a fat blob through a wall's, while most of the blob's
-   surface is far from every point.
+   surface is far from every point. The straight starts' survivors are the cheapest by the
+   radial cost, so those fat blobs are not favoured (no margin for the cheapest).
 4. Refine the best few on a larger subsample (``FitConfig.refine_points``) and choose again
    by the two-way distance. The arcs (in 2.) and the refinement use the radial distance times
    the cosine between the ray and the surface normal (``"normal"``, :mod:`residual`): the
@@ -87,8 +88,8 @@ class FitConfig:
         handle's tube, a wall cut from a cup) and e seed
     bend_seeds : per start, ``"parabola"`` (mid-line curvature), ``"straight"``, ``"flip"``
     stages : (points, LM iterations, straight starts kept) of each multi-start stage; with
-        more than one kept, the cheapest start of every family (each frame of the straight
-        starts, each arc plane) is kept too, whatever its rank
+        more than one kept, the cheapest arc start of each plane is kept too, whatever its
+        rank
     arc_cost : residual of the arc starts in the multi-start (None: ``cost``); ``"normal"``
         (default, see ``refine_cost``) keeps a thin bent slab thin
     refine_keep : how many of the last stage's survivors are refined, the best by
@@ -225,7 +226,7 @@ def _starts(p: np.ndarray, axes: np.ndarray, config: FitConfig) -> tuple[Candida
                 shapes.append([*size[ai], e1, e2, 0.0, 0.0, *bends[b][ai]])
                 idx.append(ai)
     rots, trans = list(rot[np.array(idx)]), list(np.einsum("aij,aj->ai", rot, centre)[idx])
-    family = [-1 - ai for ai in idx]
+    family = [-1] * len(shapes)
     for fam, plane in enumerate(ARC_PLANES if config.arc else ()):
         arc = arc_start(p, axes, plane)
         if arc is None:
@@ -241,29 +242,28 @@ def _starts(p: np.ndarray, axes: np.ndarray, config: FitConfig) -> tuple[Candida
 
 def _survivors(costs: np.ndarray, family: np.ndarray, keep: int) -> np.ndarray:
     """Indices of the ``keep`` cheapest straight starts (``family < 0``), best first, then
-    (``keep > 1``) the cheapest start of every family not among them.
+    (``keep > 1``) the cheapest start of each arc plane (``family >= 0``).
 
-    A family is a start's frame (each straight axis choice, each arc plane): the one-way cost
-    prefers fat shapes through a part's points (see :mod:`select`), so the best of every
-    model of the part is compared by the two-way distance, not only the cheapest; and the arc
-    starts' cost (``FitConfig.arc_cost``) need not be the straight ones'.
+    An arc's one-way cost can be the higher while it is the better model (see :mod:`select`),
+    the arcs of the three planes model different parts (a handle's tube, a wall cut from a
+    cup: a thin bent slab), and their cost (``FitConfig.arc_cost``) need not be the straight
+    starts' one, so the best of each is compared by the two-way distance.
 
     Parameters
     ----------
     costs : (S,) float (non-finite: never chosen first)
-    family : (S,) int -- ``-1 - frame`` for the straight starts, the arc plane for the arcs
+    family : (S,) int -- -1 for the straight starts, the arc's plane (ARC_PLANES) for the arcs
     keep : how many of the cheapest straight starts are kept
 
     Returns
     -------
-    (k,) int, k <= keep + the number of families
+    (k,) int, k <= keep + len(ARC_PLANES)
     """
     order = np.argsort(np.where(np.isfinite(costs), costs, np.inf), kind="stable")
     chosen = list(order[family[order] < 0][:keep])
     if keep > 1:
-        for fam in np.unique(family):
-            if not np.any(family[chosen] == fam):
-                chosen.append(order[family[order] == fam][0])
+        for fam in np.unique(family[family >= 0]):
+            chosen.append(order[family[order] == fam][0])
     return np.array(chosen, dtype=int)
 
 
