@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from handlegrasp.superquadric.model import MAX_BEND_ANGLE
 from handlegrasp.tolerances import DIVISION_FLOOR
 
 __all__ = ["arc_start", "ARC_BINS", "MIN_BIN_POINTS"]
@@ -65,7 +66,8 @@ def arc_start(p: np.ndarray, axes: np.ndarray,
     Returns
     -------
     (rot (3, 3), position (3,), shape (9,) = a1, a2, a3, e1, e2, kx, ky, u, v) or None when
-    the points do not lie on an arc (no finite circle).
+    the points do not lie on an arc: no finite circle, or they surround its centre further
+    than a superquadric bends (``MAX_BEND_ANGLE`` either side: a closed section, a blob).
     """
     e0, e1, n = axes[:, plane[0]], axes[:, plane[1]], axes[:, plane[2]]
     u, v, w = p @ e0, p @ e1, p @ n
@@ -84,6 +86,8 @@ def arc_start(p: np.ndarray, axes: np.ndarray,
     cx, cy, radius = circle if circle is not None else first
     ang, mid = _angles(u, v, cx, cy)
     half = float(np.percentile(np.abs(ang), _SPAN_PERCENTILE))
+    if half > MAX_BEND_ANGLE:  # the points surround the centre: a closed section, no bend
+        return None
     # offsets from the point's own bin centroid: radially in the plane and across it
     slot = np.cumsum(full) - 1  # bin -> index among the full bins
     ok = full[which]

@@ -116,7 +116,7 @@ class FitConfig:
     axis_choices: tuple[int, ...] = (0, 1, 2)
     bend_seeds: tuple[str, ...] = ("parabola",)
     stages: tuple[tuple[int, int, int], ...] = ((128, 5, 2),)
-    refine_keep: int = 3
+    refine_keep: int = 1
     select: str = "two-way"
     select_points: int = 300
     refine_points: int | None = 600
@@ -338,6 +338,9 @@ def fit_with_info(
         sub = _subsample(pn, n_pts, gen)
         if arc_cost == cfg.cost:
             cands, costs, _ = levenberg_marquardt(cands, sub, max_iter=n_iter, **lm_opts)
+        elif (cfg.cost, arc_cost) == ("radial", "normal"):  # one batch
+            cands, costs, _ = levenberg_marquardt(cands, sub, max_iter=n_iter, **lm_opts,
+                                                  normal=family[start_ids] >= 0)
         else:
             costs = np.empty(len(start_ids))
             for group, name in ((family[start_ids] < 0, cfg.cost), (family[start_ids] >= 0, arc_cost)):

@@ -95,6 +95,7 @@ def levenberg_marquardt(
     ftol: float = 1e-6,
     atol: float = ATOL,
     lambda0: float = 1e-2,
+    normal: np.ndarray | None = None,
 ) -> tuple[Candidates, np.ndarray, np.ndarray]:
     """Iterate every candidate to convergence (or ``max_iter`` residual evaluations).
 
@@ -107,6 +108,8 @@ def levenberg_marquardt(
     ftol : a candidate stops when an accepted step lowers its cost by less than this fraction
     atol : ... or when its cost per point is below this (exact data: the cost keeps falling
         by large fractions long after the surface has converged)
+    normal : (S,) bool or None -- with ``cost="radial"``, the candidates fitted by the
+        ``"normal"`` residual instead (see :func:`residuals`)
 
     Returns
     -------
@@ -115,7 +118,7 @@ def levenberg_marquardt(
     iterations : (S,) int
     """
     n_cand = len(cands.shape)
-    r, jac = residuals(cands.shape, cands.rot, cands.trans, points, cost=cost)
+    r, jac = residuals(cands.shape, cands.rot, cands.trans, points, cost=cost, normal=normal)
     cur_cost, sw = _robust(r, f_scale)
     lam = np.full(n_cand, lambda0)
     iters = np.zeros(n_cand, dtype=int)
@@ -136,7 +139,8 @@ def levenberg_marquardt(
         lhs = jtj + (lam[idx, None] * diag)[:, :, None] * eye
         delta = -np.linalg.solve(lhs, grad)[..., 0]
         trial = _step(cands if everyone else cands.take(idx), delta, size_bounds)
-        r_t, jac_t = residuals(trial.shape, trial.rot, trial.trans, points, cost=cost)
+        r_t, jac_t = residuals(trial.shape, trial.rot, trial.trans, points, cost=cost,
+                               normal=None if normal is None else normal[idx])
         cost_t, sw_t = _robust(r_t, f_scale)
         ok = np.isfinite(cost_t) & (cost_t < cur_cost[idx])
         iters[idx] += 1

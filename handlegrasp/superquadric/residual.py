@@ -56,6 +56,7 @@ def residuals(
     *,
     cost: str = "radial",
     jacobian: bool = True,
+    normal: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray | None]:
     """Residual of every point for every candidate, and optionally the Jacobian.
 
@@ -66,7 +67,9 @@ def residuals(
     rot : (S, 3, 3) float
     trans : (S, 3) float
     points : (n, 3) float
-    cost : ``"radial"`` or ``"solina"``
+    cost : ``"radial"``, ``"normal"`` or ``"solina"``
+    normal : (S,) bool or None -- with ``cost="radial"``, the candidates whose residual is
+        the ``"normal"`` one (one batch of both kinds)
 
     Returns
     -------
@@ -124,9 +127,11 @@ def residuals(
     num[:, 2] = wc
     hxyz = num / np.copysign(ratio * a, p3)
     cosine = None
-    if cost == "normal":
+    if cost == "normal" or (cost == "radial" and normal is not None and np.any(normal)):
         hn = np.sqrt(np.einsum("skn,skn->sn", hxyz, hxyz))
         cosine = np.clip(1.0 / np.maximum(rho * hn, DIVISION_FLOOR), 0.0, 1.0)
+        if cost == "radial":
+            cosine[~np.asarray(normal, dtype=bool)] = 1.0
     if cost in ("radial", "normal"):
         g = np.exp(-0.5 * e1 * lf)  # F**(-e1/2)
         r = rho * (1.0 - g)
