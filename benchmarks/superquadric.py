@@ -51,9 +51,10 @@ CASES = ("clean", "noise 0.5%", "noise 1%", "outliers 10%", "missing 30%")
 HANDLE_CASE = "handles, noise 0.5%"  # separate shapes: strongly bent tubes (random_handle)
 CONFIGS = {
     "radial + soft-L1 (default)": FitConfig(),
-    "Solina, plain L2 (paper)": FitConfig(cost="solina", robust=None, refine_cost=None),
+    "Solina, plain L2 (paper)": FitConfig(cost="solina", robust=None, arc_cost=None,
+                                          refine_cost=None),
     "Solina + soft-L1": FitConfig(cost="solina", robust=0.04,  # Solina r ~ 2x distance here
-                                  refine_cost=None),
+                                  arc_cost=None, refine_cost=None),
 }
 TARGET = {"case": "noise 0.5%", "median": 0.01, "p90": 0.02, "ms": 20.0}
 

@@ -118,12 +118,14 @@ def test_plan_json_names_its_numbers_and_says_its_schema(mug) -> None:
     assert no_gravity["gravity"] is None
 
 
+@pytest.mark.filterwarnings("ignore:invalid value:RuntimeWarning")  # the sheet has no volume
 def test_plan_json_says_why_a_part_has_no_superquadric(tmp_path) -> None:
     import trimesh
 
     path = tmp_path / "sheet.stl"
-    trimesh.creation.box((0.2, 0.05, 0.0001)).export(path)  # 0.1 mm thick: no fit survives
+    # too thin for a 3-D spread of points: no fit (a 0.1 mm sheet is fitted by a thin slab)
+    trimesh.creation.box((0.2, 0.05, 1e-8)).export(path)
     data = grasp_json(str(path))
     (part,) = data["parts"]
-    assert part["superquadric"] is None and "spans" in part["fit_error"]
+    assert part["superquadric"] is None and "coplanar" in part["fit_error"]
     assert data["input_path"] == str(path)

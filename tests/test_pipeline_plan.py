@@ -163,12 +163,14 @@ def test_a_flat_plate_gets_a_plan_or_a_clear_error() -> None:
         assert plan.force_closure["hull"]
 
 
+@pytest.mark.filterwarnings("ignore:invalid value:RuntimeWarning")  # the sheet has no volume
 def test_a_single_part_that_no_superquadric_fits_is_still_the_handle() -> None:
-    # 0.1 mm thick: the fit is rejected, but with one part there is nothing to choose between
-    sheet = trimesh.creation.box((0.2, 0.05, 0.0001))
+    # too thin to fit (coplanar points; a 0.1 mm sheet is fitted by a thin slab), but with one
+    # part there is nothing to choose between
+    sheet = trimesh.creation.box((0.2, 0.05, 1e-8))
     plan = plan_grasp(sheet, seed=0)
     assert len(plan.parts) == 1 and plan.parts[0].superquadric is None
-    assert "spans" in plan.parts[0].fit_error  # the reason is carried into the part
+    assert "coplanar" in plan.parts[0].fit_error  # the reason is carried into the part
     assert plan.handle == plan.grasp_part == 0
     assert plan.force_closure["sufficient"] and plan.force_closure["hull"]
 
