@@ -1,8 +1,8 @@
 """A strongly bent start for the fit: a tube along a circular arc (mug handles).
 
 A mug handle bends by up to ~200 degrees, beyond what a parabola through the mid-line can
-seed (:func:`handlegrasp.superquadric.fit._starts`). The points are projected on the plane of
-the two largest principal axes and the tube's centreline is found there:
+seed (:func:`handlegrasp.superquadric.fit._starts`). The points are projected on a plane of
+two principal axes (the fit tries all three) and the tube's centreline is found there:
 
 1. a circle through all the points (Kasa's algebraic fit) gives the centre of the bend;
 2. the points are binned by their angle about it and each bin's centroid is a point of the
@@ -48,8 +48,8 @@ def _angles(u: np.ndarray, v: np.ndarray, cx: float, cy: float) -> tuple[np.ndar
     return np.angle(np.exp(1j * (np.arctan2(rel[:, 1], rel[:, 0]) - mid))), mid
 
 
-def arc_start(p: np.ndarray, axes: np.ndarray,
-              plane: tuple[int, int, int] = (0, 1, 2)) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+def arc_start(p: np.ndarray, axes: np.ndarray, plane: tuple[int, int, int] = (0, 1, 2),
+              ) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
     """A bent-tube start along the circular arc of the points' centreline.
 
     Local z is the tangent at the middle of the arc, local x points to the circle's centre (so
@@ -62,6 +62,9 @@ def arc_start(p: np.ndarray, axes: np.ndarray,
         Centred points.
     axes : (3, 3) float
         Principal axes (columns, largest variance first).
+    plane : the two axes (columns of ``axes``) spanning the arc's plane, then the one across
+        it: a handle bends in the plane of its two largest axes, a wall cut from a cup in the
+        plane of its chord and its thickness
 
     Returns
     -------

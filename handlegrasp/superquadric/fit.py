@@ -333,7 +333,7 @@ def fit_with_info(
     cands, family = _starts(_subsample(pn, _START_POINTS, gen), axes, cfg)
     start_ids = np.arange(len(cands.shape))
     costs = np.zeros(len(start_ids))
-    arc_cost = cfg.arc_cost or cfg.cost
+    arc_cost, final_cost = cfg.arc_cost or cfg.cost, cfg.refine_cost or cfg.cost
     for n_pts, n_iter, keep in cfg.stages:
         sub = _subsample(pn, n_pts, gen)
         if arc_cost == cfg.cost:
@@ -343,7 +343,8 @@ def fit_with_info(
                                                   normal=family[start_ids] >= 0)
         else:
             costs = np.empty(len(start_ids))
-            for group, name in ((family[start_ids] < 0, cfg.cost), (family[start_ids] >= 0, arc_cost)):
+            is_arc = family[start_ids] >= 0
+            for group, name in ((~is_arc, cfg.cost), (is_arc, arc_cost)):
                 idx = np.flatnonzero(group)
                 if idx.size:
                     out, costs[idx], _ = levenberg_marquardt(
@@ -354,14 +355,13 @@ def fit_with_info(
     refine = _subsample(pn, cfg.refine_points, gen)
     cands, start_ids = _choose(cands, start_ids, refine, cfg, cfg.refine_keep)
     top, costs, iters = levenberg_marquardt(
-        cands, refine, max_iter=cfg.refine_iter, **{**lm_opts, "cost": cfg.refine_cost or cfg.cost}
+        cands, refine, max_iter=cfg.refine_iter, **{**lm_opts, "cost": final_cost}
     )  # fmt: skip
     if len(costs) > 1:
         pick = (_choose(top, start_ids, refine, cfg, 1)[1] if cfg.select == "two-way"
                 else start_ids[[int(np.argmin(np.where(np.isfinite(costs), costs, np.inf)))]])
         best = np.flatnonzero(start_ids == pick[0])[:1]
         top, iters, start_ids = top.take(best), iters[best], start_ids[best]
-    final_cost = cfg.refine_cost or cfg.cost
     r, _ = residuals(top.shape, top.rot, top.trans, pn, cost=final_cost, jacobian=False)
     if not (np.all(np.isfinite(top.shape)) and np.all(np.isfinite(top.trans))):
         raise FitError("the fit did not converge to finite parameters (points too degenerate?)")
