@@ -22,6 +22,7 @@ from handlegrasp.frame import ObjectFrame
 from handlegrasp.mesh import MeshSource
 from handlegrasp.methods import DEFAULT_METHOD, HANDLE_METHODS
 from handlegrasp.parts import take_apart
+from handlegrasp.superquadric.fit import FitConfig
 from handlegrasp.superquadric.parts import FIT_POINTS
 from handlegrasp.timing import Clock
 
@@ -110,7 +111,8 @@ class Analysis:
 def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *,
                 segment: dict | None = None, fit_points: int = FIT_POINTS,
                 weights: Any = None, load: dict | None = None,
-                clock: Clock | None = None, handle_method: str = DEFAULT_METHOD) -> Analysis:
+                clock: Clock | None = None, handle_method: str = DEFAULT_METHOD,
+                fit_config: FitConfig | None = None) -> Analysis:
     """Load, frame, segment, fit and code the object, and choose its handle.
 
     A mesh that holds several separate bodies is taken apart on loading and only its largest
@@ -136,6 +138,9 @@ def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *
     handle_method
         Which rules choose the handle: a key of
         :data:`handlegrasp.methods.HANDLE_METHODS` (``"paper"``: the network alone).
+    fit_config
+        The parts' :class:`~handlegrasp.superquadric.FitConfig` (None: the default; a single
+        view's: :data:`handlegrasp.superquadric.parts.VIEW_FIT`).
 
     Raises
     ------
@@ -156,7 +161,7 @@ def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *
                          f"{choices(HANDLE_METHODS)}")
     clock = clock or Clock()
     parts = take_apart(mesh_or_path, seed, segment=segment, fit_points=fit_points, load=load,
-                       clock=clock)
+                       clock=clock, fit_config=fit_config)
     mesh, frame, size, unit = parts.mesh, parts.frame, parts.size, parts.unit
     part_faces, areas, fitted = parts.part_faces, parts.areas, parts.fitted
     if not parts.usable:  # the whole object is one part: there is nothing to choose between

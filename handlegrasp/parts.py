@@ -22,6 +22,7 @@ import trimesh
 from handlegrasp.errors import PlanError
 from handlegrasp.frame import ObjectFrame, normalised
 from handlegrasp.mesh import MeshSource, load_mesh
+from handlegrasp.superquadric.fit import FitConfig
 from handlegrasp.superquadric.parts import FIT_POINTS, MAX_MODEL_SPAN, fit_parts_explained
 from handlegrasp.timing import Clock
 
@@ -92,7 +93,8 @@ class Parts:
 
 def take_apart(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *,
                segment: dict | None = None, fit_points: int = FIT_POINTS,
-               load: dict | None = None, clock: Clock | None = None) -> Parts:
+               load: dict | None = None, clock: Clock | None = None,
+               fit_config: FitConfig | None = None) -> Parts:
     """Load, frame, segment and fit the object (stages ``load``, ``frame``, ``segment``,
     ``fit`` of ``clock``).
 
@@ -112,6 +114,8 @@ def take_apart(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *,
     load
         Keyword arguments for :func:`handlegrasp.mesh.load_mesh` (``max_faces``,
         ``max_bytes``).
+    fit_config
+        The parts' fit (None: the default; a single view's: :data:`VIEW_FIT`).
 
     Raises
     ------
@@ -135,7 +139,7 @@ def take_apart(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *,
         part_faces = [np.flatnonzero(labels == i) for i in range(int(labels.max()) + 1)]
         areas = np.array([float(unit.area_faces[f].sum()) for f in part_faces])
     with clock.stage("fit"):
-        explained = fit_parts_explained(unit, part_faces, rng, int(fit_points))
+        explained = fit_parts_explained(unit, part_faces, rng, int(fit_points), fit_config)
     parts = Parts(mesh, body, frame, size, unit, part_faces, areas,
                   [sq for sq, _ in explained], [why for _, why in explained])
     if not parts.usable and len(part_faces) > 1:

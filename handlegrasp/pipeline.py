@@ -150,9 +150,12 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
     rng = np.random.default_rng(seed)
     clock = Clock()
     total_start = time.perf_counter()
+    from handlegrasp.superquadric.parts import VIEW_FIT
+
     found = find_handle(mesh_or_path, config.fit_seed, segment=config.segment,
                         fit_points=config.fit_points, weights=config.weights, load=config.load,
-                        clock=clock, handle_method=config.handle_method)
+                        clock=clock, handle_method=config.handle_method,
+                        fit_config=VIEW_FIT if camera is not None else None)
     frame, size, unit, part_faces = found.frame, found.size, found.unit, found.part_faces
     handle, scores = found.handle, found.scores
     face_index = np.asarray(found.mesh.metadata.get("face_index", np.arange(len(unit.faces))))

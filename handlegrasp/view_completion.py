@@ -217,11 +217,12 @@ def whole_view(observed: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
     """
     from handlegrasp.errors import FitError
     from handlegrasp.superquadric import fit
-    from handlegrasp.superquadric.parts import sample_part
+    from handlegrasp.superquadric.parts import VIEW_FIT, sample_part
 
     rng = np.random.default_rng(seed)
     try:
-        sq = fit(sample_part(np.asarray(observed.triangles), points, rng), rng=rng)
+        sq = fit(sample_part(np.asarray(observed.triangles), points, rng), rng=rng,
+                 config=VIEW_FIT)
     except FitError:
         return None
     areas = [float(np.asarray(observed.area_faces)[f].sum()) for f in part_faces]

@@ -90,6 +90,7 @@ class FitConfig:
     stages : (points, LM iterations, straight starts kept) of each multi-start stage; with
         more than one kept, the cheapest arc start of each plane is kept too, whatever its
         rank
+    arc_planes : the principal planes of the arc starts (default :data:`ARC_PLANES`)
     arc_cost : residual of the arc starts in the multi-start (None: ``cost``); ``"normal"``
         (default, see ``refine_cost``) keeps a thin bent slab thin
     refine_keep : how many of the last stage's survivors are refined, the best by
@@ -97,6 +98,10 @@ class FitConfig:
     select : how the refined candidates are chosen: ``"two-way"`` (default; the two-way
         Chamfer distance of :mod:`select`, so a surface far from every point loses) or
         ``"cost"`` (the fit's own one-way cost)
+    select_margin : with ``"two-way"``, another candidate replaces the cheapest straight start
+        only when its distance is below this fraction of that one's (1: none; the radial cost
+        that ranks them prefers fat blobs through thin parts; a single view's fit keeps 0.8,
+        :data:`handlegrasp.superquadric.parts.VIEW_FIT`)
     select_points : points of the two-way comparison
     refine_points : points of the final refinement (None: all)
     refine_iter : LM iterations of the refinement
@@ -126,6 +131,8 @@ class FitConfig:
     arc: bool = True
     refine_cost: str | None = "normal"
     arc_cost: str | None = "normal"
+    arc_planes: tuple[tuple[int, int, int], ...] = ARC_PLANES
+    select_margin: float = 1.0
 
     def __post_init__(self) -> None:
         if self.cost not in COSTS:
@@ -141,6 +148,8 @@ class FitConfig:
             raise FitError(f"axes must be {choices(AXIS_SOURCES)}, got {self.axes!r}")
         if self.select not in SELECTIONS:
             raise FitError(f"select must be {choices(SELECTIONS)}, got {self.select!r}")
+        if not 0.0 < self.select_margin <= 1.0:
+            raise FitError(f"select_margin must be in (0, 1], got {self.select_margin}")
         if self.refine_keep < 1:
             raise FitError(f"refine_keep must be >= 1, got {self.refine_keep}")
         if not self.e_seeds or not self.axis_choices or not set(self.axis_choices) <= {0, 1, 2}:
@@ -227,7 +236,7 @@ def _starts(p: np.ndarray, axes: np.ndarray, config: FitConfig) -> tuple[Candida
                 idx.append(ai)
     rots, trans = list(rot[np.array(idx)]), list(np.einsum("aij,aj->ai", rot, centre)[idx])
     family = [-1] * len(shapes)
-    for fam, plane in enumerate(ARC_PLANES if config.arc else ()):
+    for fam, plane in enumerate(config.arc_planes if config.arc else ()):
         arc = arc_start(p, axes, plane)
         if arc is None:
             continue
@@ -270,11 +279,13 @@ def _survivors(costs: np.ndarray, family: np.ndarray, keep: int) -> np.ndarray:
 def _choose(cands: Candidates, start_ids: np.ndarray, points: np.ndarray, config: FitConfig,
             keep: int) -> tuple[Candidates, np.ndarray]:
     """The ``keep`` best of the candidates (in their order, best by cost first) by
-    ``config.select``: their two-way distance to ``points`` (n, 3), or their order."""
+    ``config.select``: their two-way distance to ``points`` (n, 3) (the first one's favoured
+    by ``config.select_margin``), or their order."""
     if len(start_ids) <= keep:
         return cands, start_ids
     if config.select == "two-way":
         score = two_way(cands.shape, cands.rot, cands.trans, points[: config.select_points])
+        score[1:] /= config.select_margin  # the cheapest stands unless beaten by this factor
         order = np.argsort(np.where(np.isfinite(score), score, np.inf), kind="stable")[:keep]
     else:
         order = np.arange(keep)

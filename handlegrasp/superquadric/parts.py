@@ -14,13 +14,14 @@ import numpy as np
 
 from handlegrasp.errors import FitError
 from handlegrasp.sampling import sample_triangles, triangle_areas
-from handlegrasp.superquadric.fit import fit
+from handlegrasp.superquadric.fit import FitConfig, fit
 from handlegrasp.superquadric.model import Superquadric
 
 if TYPE_CHECKING:
     import trimesh
 
-__all__ = ["FIT_POINTS", "MAX_MODEL_SPAN", "sample_part", "fit_parts", "fit_parts_explained"]
+__all__ = ["FIT_POINTS", "MAX_MODEL_SPAN", "VIEW_FIT", "sample_part", "fit_parts",
+           "fit_parts_explained"]
 
 FIT_POINTS = 1500  # points sampled on each part's surface for the superquadric fit
 # A fit whose surface spans more than this many times its points' bounding box is no model of
@@ -28,6 +29,14 @@ FIT_POINTS = 1500  # points sampled on each part's surface for the superquadric 
 # its sizes neither enter the choice nor rescale every other part's code.
 MAX_MODEL_SPAN = 2.0
 _SPAN_SAMPLES = 256
+# The fit of a single view's parts, each seen from one side: the radial cost throughout, and
+# the cheapest by it stands unless another's two-way distance is 20% lower (the fit's costs
+# and choice before issue 13 item 5). The default fit's thin bent slabs (the "normal" cost,
+# no margin) model a wall whose both faces are in the data, or a sheet; a one-sided patch may
+# be the face of a thick part, and the radial cost's pull towards volume is the view's guess
+# at the unseen side (:mod:`handlegrasp.view_completion` puts contacts on it; with the
+# default fit, 3 of its tests lost their fitted or their observed contacts).
+VIEW_FIT = FitConfig(arc_cost=None, refine_cost=None, select_margin=0.8)
 
 
 def sample_part(triangles: np.ndarray, n: int, rng: np.random.Generator) -> np.ndarray:
@@ -46,7 +55,8 @@ def sample_part(triangles: np.ndarray, n: int, rng: np.random.Generator) -> np.n
 
 
 def fit_parts(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray], rng: np.random.Generator,
-              n_points: int = FIT_POINTS) -> list[Superquadric | None]:
+              n_points: int = FIT_POINTS,
+              config: FitConfig | None = None) -> list[Superquadric | None]:
     """One superquadric per part, fitted to points sampled on its faces.
 
     None where the fit failed or is implausible: its surface spans more than
@@ -60,13 +70,15 @@ def fit_parts(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray], rng: np.r
     rng : np.random.Generator
         Draws the samples and the fit's subsamples, in part order.
     n_points : int
+    config : FitConfig or None (the default fit; :data:`VIEW_FIT` for a single view's parts)
     """
-    return [sq for sq, _ in fit_parts_explained(mesh, part_faces, rng, n_points)]
+    return [sq for sq, _ in fit_parts_explained(mesh, part_faces, rng, n_points, config)]
 
 
 def fit_parts_explained(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
-                        rng: np.random.Generator,
-                        n_points: int = FIT_POINTS) -> list[tuple[Superquadric | None, str | None]]:
+                        rng: np.random.Generator, n_points: int = FIT_POINTS,
+                        config: FitConfig | None = None,
+                        ) -> list[tuple[Superquadric | None, str | None]]:
     """:func:`fit_parts` with the reason for each missing superquadric.
 
     Returns
@@ -80,7 +92,7 @@ def fit_parts_explained(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
     for faces in part_faces:
         try:
             points = sample_part(triangles[faces], n_points, rng)
-            sq = fit(points, rng=rng)
+            sq = fit(points, rng=rng, config=config)
         except FitError as exc:
             fitted.append((None, f"the fit failed: {exc}"))
             continue
