@@ -1,8 +1,8 @@
 """A strongly bent start for the fit: a tube along a circular arc (mug handles).
 
 A mug handle bends by up to ~200 degrees, beyond what a parabola through the mid-line can
-seed (:func:`handlegrasp.superquadric.fit._starts`). The points are projected on the plane of
-the two largest principal axes and the tube's centreline is found there:
+seed (:func:`handlegrasp.superquadric.fit._starts`). The points are projected on a plane of
+two principal axes (the fit tries all three) and the tube's centreline is found there:
 
 1. a circle through all the points (Kasa's algebraic fit) gives the centre of the bend;
 2. the points are binned by their angle about it and each bin's centroid is a point of the
@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from handlegrasp.superquadric.model import MAX_BEND_ANGLE
 from handlegrasp.tolerances import DIVISION_FLOOR
 
 __all__ = ["arc_start", "ARC_BINS", "MIN_BIN_POINTS"]
@@ -47,7 +48,8 @@ def _angles(u: np.ndarray, v: np.ndarray, cx: float, cy: float) -> tuple[np.ndar
     return np.angle(np.exp(1j * (np.arctan2(rel[:, 1], rel[:, 0]) - mid))), mid
 
 
-def arc_start(p: np.ndarray, axes: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+def arc_start(p: np.ndarray, axes: np.ndarray, plane: tuple[int, int, int] = (0, 1, 2),
+              ) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
     """A bent-tube start along the circular arc of the points' centreline.
 
     Local z is the tangent at the middle of the arc, local x points to the circle's centre (so
@@ -60,13 +62,17 @@ def arc_start(p: np.ndarray, axes: np.ndarray) -> tuple[np.ndarray, np.ndarray, 
         Centred points.
     axes : (3, 3) float
         Principal axes (columns, largest variance first).
+    plane : the two axes (columns of ``axes``) spanning the arc's plane, then the one across
+        it: a handle bends in the plane of its two largest axes, a wall cut from a cup in the
+        plane of its chord and its thickness
 
     Returns
     -------
     (rot (3, 3), position (3,), shape (9,) = a1, a2, a3, e1, e2, kx, ky, u, v) or None when
-    the points do not lie on an arc (no finite circle).
+    the points do not lie on an arc: no finite circle, or they surround its centre further
+    than a superquadric bends (``MAX_BEND_ANGLE`` either side: a closed section, a blob).
     """
-    e0, e1, n = axes[:, 0], axes[:, 1], axes[:, 2]
+    e0, e1, n = axes[:, plane[0]], axes[:, plane[1]], axes[:, plane[2]]
     u, v, w = p @ e0, p @ e1, p @ n
     first = _circle(u, v)
     if first is None:
@@ -83,6 +89,8 @@ def arc_start(p: np.ndarray, axes: np.ndarray) -> tuple[np.ndarray, np.ndarray, 
     cx, cy, radius = circle if circle is not None else first
     ang, mid = _angles(u, v, cx, cy)
     half = float(np.percentile(np.abs(ang), _SPAN_PERCENTILE))
+    if half > MAX_BEND_ANGLE:  # the points surround the centre: a closed section, no bend
+        return None
     # offsets from the point's own bin centroid: radially in the plane and across it
     slot = np.cumsum(full) - 1  # bin -> index among the full bins
     ok = full[which]

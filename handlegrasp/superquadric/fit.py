@@ -8,15 +8,21 @@ analytic, vectorised Jacobian (:mod:`residual`) and a batched, bounded LM (:mod:
    of the points' moments and of their estimated normals (:mod:`axes`; the normals' axes do
    not turn when one side of the part is unseen, the moments' do), times a few (e1, e2)
    seeds; sizes from the spread of the points about a parabola fitted to their mid-line,
-   whose curvature seeds the bend; and a tube along the circular arc of the points'
-   centreline (:mod:`arc`; handles bend beyond a parabola's reach). All starts iterate
-   together on a small subsample for a few steps; the best survive each stage
-   (``FitConfig.stages``), the best arc start among them whatever its rank.
+   whose curvature seeds the bend; and tubes along the circular arc of the points'
+   centreline in each principal plane (:mod:`arc`; handles bend beyond a parabola's reach,
+   and a wall cut from a cup is a thin bent slab). All starts iterate together on a small
+   subsample for a few steps; the cheapest survive each stage (``FitConfig.stages``), with
+   the cheapest arc of each plane whatever its rank.
 3. Choose among the survivors by a two-way distance (:mod:`select`): the one-way cost alone
    prefers a blob tapered to a dome through an open U- or C-shaped tube's points (a mug
-   handle cut from its cup) to the bent tube, whose circular bend fits a flattened U only
-   approximately, while most of the blob's surface is far from every point.
-4. Refine the winner on a larger subsample (``FitConfig.refine_points``).
+   handle cut from its cup), or a fat blob through a wall's, while most of the blob's
+   surface is far from every point. The straight starts' survivors are the cheapest by the
+   radial cost, so those fat blobs are not favoured (no margin for the cheapest).
+4. Refine the best few on a larger subsample (``FitConfig.refine_points``) and choose again
+   by the two-way distance. The arcs (in 2.) and the refinement use the radial distance times
+   the cosine between the ray and the surface normal (``"normal"``, :mod:`residual`): the
+   radial distance to a thin part's face meets it at a grazing angle and is many times the
+   distance to it, so the radial cost's optimum through a thin part's points is a fat blob.
 
 Accuracy is measured on all points and on the true surface by ``benchmarks/superquadric.py``.
 The residual is the radial distance with a soft-L1 loss (:mod:`residual`), chosen over the
@@ -59,10 +65,10 @@ _START_POINTS = 500  # points used for the moment and mid-line estimates of the 
 AXIS_SOURCES = ("both", "moments", "normals")
 BEND_SEEDS = ("parabola", "straight", "flip")
 SELECTIONS = ("two-way", "cost")
-# Another candidate replaces the one with the lowest cost only when its two-way distance is
-# below this fraction of that one's: a tube beats a blob through its points by 2-5x, while
-# between two poor fits (plain least squares on outliers) the two-way distance is noise too.
-SELECT_MARGIN = 0.8
+# The arc starts' principal planes (the arc's plane, then the axis across it): a handle's tube
+# bends in the plane of its two largest axes, a wall cut from a cup (a thin bent slab) in the
+# plane of its chord and its thickness, whichever of its height and its chord is the longer.
+ARC_PLANES = ((0, 1, 2), (0, 2, 1), (1, 2, 0))
 
 
 @dataclass(frozen=True)
@@ -71,24 +77,41 @@ class FitConfig:
 
     Attributes
     ----------
-    cost : ``"radial"`` (default) or ``"solina"`` (the paper's)
+    cost : residual of the multi-start's straight starts: ``"radial"`` (default),
+        ``"normal"`` (see ``refine_cost``) or ``"solina"`` (the paper's)
     robust : soft-L1 scale as a fraction of the points' RMS radius; None for plain L2
     e_seeds : (e1, e2) starting exponents, each tried with every axis choice
     axis_choices : which principal axes (0 = largest variance) to try as the local z axis
     axes : principal axes of the points' ``"moments"``, of their estimated ``"normals"``
         (robust to an unseen side), or ``"both"`` (twice the starts)
-    arc : also start along a circular arc (strong bends: handles), once per e seed
+    arc : also start along a circular arc, per principal plane (:data:`ARC_PLANES`: a
+        handle's tube, a wall cut from a cup) and e seed
     bend_seeds : per start, ``"parabola"`` (mid-line curvature), ``"straight"``, ``"flip"``
-    stages : (points, LM iterations, starts kept) of each multi-start stage; the best arc
-        start (``arc``) is kept too, whatever its rank
-    refine_keep : how many of the last stage's survivors are refined (the best by cost, and
-        the best arc start in place of the last when it is not among them)
+    stages : (points, LM iterations, straight starts kept) of each multi-start stage; with
+        more than one kept, the cheapest arc start of each plane is kept too, whatever its
+        rank
+    arc_planes : the principal planes of the arc starts (default :data:`ARC_PLANES`)
+    arc_cost : residual of the arc starts in the multi-start (None: ``cost``); ``"normal"``
+        (default, see ``refine_cost``) keeps a thin bent slab thin
+    refine_keep : how many of the last stage's survivors are refined, the best by
+        ``select`` (then the best of them by ``select`` after the refinement)
     select : how the refined candidates are chosen: ``"two-way"`` (default; the two-way
         Chamfer distance of :mod:`select`, so a surface far from every point loses) or
         ``"cost"`` (the fit's own one-way cost)
+    select_margin : with ``"two-way"``, another candidate replaces the cheapest straight start
+        only when its distance is below this fraction of that one's (1: none; the radial cost
+        that ranks them prefers fat blobs through thin parts; a single view's fit keeps 0.8,
+        :data:`handlegrasp.superquadric.parts.VIEW_FIT`)
     select_points : points of the two-way comparison
     refine_points : points of the final refinement (None: all)
     refine_iter : LM iterations of the refinement
+    refine_cost : residual of the refinement (None: ``cost``); ``"normal"`` (default) is the
+        radial distance times the cosine between the ray and the surface normal, the
+        first-order distance to the surface: the radial distance of a point on a thin part
+        (a wall cut from a cup: a thin bent slab) meets its face at a grazing angle and is many
+        times its distance, so the radial optimum is a fat blob through the points. The
+        straight starts keep the radial cost: its global pull on the shape recovers partly
+        unseen parts better (benchmarks/superquadric.py, "missing 30%")
     ftol : a start stops when an accepted step lowers its cost by less than this fraction
     """
 
@@ -106,10 +129,18 @@ class FitConfig:
     ftol: float = 1e-4
     axes: str = "both"
     arc: bool = True
+    refine_cost: str | None = "normal"
+    arc_cost: str | None = "normal"
+    arc_planes: tuple[tuple[int, int, int], ...] = ARC_PLANES
+    select_margin: float = 1.0
 
     def __post_init__(self) -> None:
         if self.cost not in COSTS:
             raise FitError(f"cost must be {choices(COSTS)}, got {self.cost!r}")
+        for name in ("refine_cost", "arc_cost"):
+            if getattr(self, name) not in (*COSTS, None):
+                raise FitError(f"{name} must be {choices(COSTS)} or None, got "
+                               f"{getattr(self, name)!r}")
         unknown = sorted(set(self.bend_seeds) - set(BEND_SEEDS))
         if unknown or not self.bend_seeds:
             raise FitError(f"bend_seeds must be some of {choices(BEND_SEEDS)}, got {unknown}")
@@ -117,6 +148,8 @@ class FitConfig:
             raise FitError(f"axes must be {choices(AXIS_SOURCES)}, got {self.axes!r}")
         if self.select not in SELECTIONS:
             raise FitError(f"select must be {choices(SELECTIONS)}, got {self.select!r}")
+        if not 0.0 < self.select_margin <= 1.0:
+            raise FitError(f"select_margin must be in (0, 1], got {self.select_margin}")
         if self.refine_keep < 1:
             raise FitError(f"refine_keep must be >= 1, got {self.refine_keep}")
         if not self.e_seeds or not self.axis_choices or not set(self.axis_choices) <= {0, 1, 2}:
@@ -128,7 +161,7 @@ class FitResult:
     """A fitted superquadric with diagnostics."""
 
     superquadric: Superquadric
-    rms: float  # RMS residual on all points: the points' units (radial cost) or Solina's
+    rms: float  # RMS final residual on all points: the points' units, or Solina's
     start: int  # index of the winning start (axis choice major, then e seed, then bend seed)
     iterations: int  # LM iterations of the refinement
     seconds: float  # wall time of the whole fit
@@ -156,12 +189,18 @@ def _subsample(p: np.ndarray, n: int | None, gen: np.random.Generator) -> np.nda
     return p[gen.choice(len(p), n, replace=False)]
 
 
-def _starts(p: np.ndarray, axes: np.ndarray, config: FitConfig) -> Candidates:
-    """Initial candidates: axis choice x e seed x bend seed, sizes and bend from the points.
+def _starts(p: np.ndarray, axes: np.ndarray, config: FitConfig) -> tuple[Candidates, np.ndarray]:
+    """Initial candidates: axis choice x e seed x bend seed, sizes and bend from the points;
+    then the arc starts (:mod:`arc`), per principal plane (:data:`ARC_PLANES`) x e seed.
 
     For each choice of local frame, the points' mid-line ``x(z), y(z) ~ c0 + c1 z + c2 z^2``
     is fitted by least squares (bending ``(u, v) ~ 2 c2``, as ``X = u z^2/2 + ...``); the
     sizes are half the 1-99 percentile spread about it.
+
+    Returns
+    -------
+    candidates : Candidates, S of them
+    family : (S,) int -- -1 for the straight starts, the index into ARC_PLANES for the arcs
     """
     sets = []
     if config.axes in ("both", "moments"):
@@ -196,53 +235,57 @@ def _starts(p: np.ndarray, axes: np.ndarray, config: FitConfig) -> Candidates:
                 shapes.append([*size[ai], e1, e2, 0.0, 0.0, *bends[b][ai]])
                 idx.append(ai)
     rots, trans = list(rot[np.array(idx)]), list(np.einsum("aij,aj->ai", rot, centre)[idx])
-    arc = arc_start(p, axes) if config.arc else None
-    if arc is not None:
+    family = [-1] * len(shapes)
+    for fam, plane in enumerate(config.arc_planes if config.arc else ()):
+        arc = arc_start(p, axes, plane)
+        if arc is None:
+            continue
         for e1, e2 in config.e_seeds:
             shapes.append(np.r_[arc[2][:3], e1, e2, arc[2][5:]])
             rots.append(arc[0])
             trans.append(arc[1])
-    return Candidates(project(np.array(shapes), _SIZE_BOUNDS), np.array(rots), np.array(trans))
+            family.append(fam)
+    cands = Candidates(project(np.array(shapes), _SIZE_BOUNDS), np.array(rots), np.array(trans))
+    return cands, np.array(family, dtype=int)
 
 
-def _n_straight(config: FitConfig) -> int:
-    """How many of :func:`_starts`' candidates come before the arc's (which come last)."""
-    sets = 2 if config.axes == "both" else 1
-    return sets * len(config.axis_choices) * len(config.e_seeds) * len(config.bend_seeds)
+def _survivors(costs: np.ndarray, family: np.ndarray, keep: int) -> np.ndarray:
+    """Indices of the ``keep`` cheapest straight starts (``family < 0``), best first, then
+    (``keep > 1``) the cheapest start of each arc plane (``family >= 0``).
 
-
-def _survivors(costs: np.ndarray, is_arc: np.ndarray, keep: int) -> np.ndarray:
-    """Indices of the ``keep`` cheapest candidates, best first, with the cheapest arc start
-    in place of the last when none is among them (an arc's one-way cost can be the higher
-    while it is the better model, see :mod:`select`).
+    An arc's one-way cost can be the higher while it is the better model (see :mod:`select`),
+    the arcs of the three planes model different parts (a handle's tube, a wall cut from a
+    cup: a thin bent slab), and their cost (``FitConfig.arc_cost``) need not be the straight
+    starts' one, so the best of each is compared by the two-way distance.
 
     Parameters
     ----------
     costs : (S,) float (non-finite: never chosen first)
-    is_arc : (S,) bool
+    family : (S,) int -- -1 for the straight starts, the arc's plane (ARC_PLANES) for the arcs
+    keep : how many of the cheapest straight starts are kept
 
     Returns
     -------
-    (min(keep, S),) int
+    (k,) int, k <= keep + len(ARC_PLANES)
     """
     order = np.argsort(np.where(np.isfinite(costs), costs, np.inf), kind="stable")
-    chosen = order[:keep]
-    arcs = order[is_arc[order]]
-    if arcs.size and not np.any(is_arc[chosen]) and keep > 1:
-        chosen = np.r_[chosen[:-1], arcs[0]]
-    return chosen
+    chosen = list(order[family[order] < 0][:keep])
+    if keep > 1:
+        for fam in np.unique(family[family >= 0]):
+            chosen.append(order[family[order] == fam][0])
+    return np.array(chosen, dtype=int)
 
 
 def _choose(cands: Candidates, start_ids: np.ndarray, points: np.ndarray, config: FitConfig,
             keep: int) -> tuple[Candidates, np.ndarray]:
     """The ``keep`` best of the candidates (in their order, best by cost first) by
-    ``config.select``: their two-way distance to ``points`` (n, 3) (the first one's
-    favoured by :data:`SELECT_MARGIN`), or their order."""
+    ``config.select``: their two-way distance to ``points`` (n, 3) (the first one's favoured
+    by ``config.select_margin``), or their order."""
     if len(start_ids) <= keep:
         return cands, start_ids
     if config.select == "two-way":
         score = two_way(cands.shape, cands.rot, cands.trans, points[: config.select_points])
-        score[1:] /= SELECT_MARGIN  # the fit's own choice stands unless clearly beaten
+        score[1:] /= config.select_margin  # the cheapest stands unless beaten by this factor
         order = np.argsort(np.where(np.isfinite(score), score, np.inf), kind="stable")[:keep]
     else:
         order = np.arange(keep)
@@ -298,30 +341,42 @@ def fit_with_info(
     lm_opts = {"cost": cfg.cost, "f_scale": cfg.robust, "size_bounds": _SIZE_BOUNDS,
                "ftol": cfg.ftol}  # fmt: skip
 
-    cands = _starts(_subsample(pn, _START_POINTS, gen), axes, cfg)
+    cands, family = _starts(_subsample(pn, _START_POINTS, gen), axes, cfg)
     start_ids = np.arange(len(cands.shape))
-    n_straight = _n_straight(cfg)
     costs = np.zeros(len(start_ids))
+    arc_cost, final_cost = cfg.arc_cost or cfg.cost, cfg.refine_cost or cfg.cost
     for n_pts, n_iter, keep in cfg.stages:
-        cands, costs, _ = levenberg_marquardt(
-            cands, _subsample(pn, n_pts, gen), max_iter=n_iter, **lm_opts
-        )
-        order = _survivors(costs, start_ids >= n_straight, max(int(keep), 1))
+        sub = _subsample(pn, n_pts, gen)
+        if arc_cost == cfg.cost:
+            cands, costs, _ = levenberg_marquardt(cands, sub, max_iter=n_iter, **lm_opts)
+        elif (cfg.cost, arc_cost) == ("radial", "normal"):  # one batch
+            cands, costs, _ = levenberg_marquardt(cands, sub, max_iter=n_iter, **lm_opts,
+                                                  normal=family[start_ids] >= 0)
+        else:
+            costs = np.empty(len(start_ids))
+            is_arc = family[start_ids] >= 0
+            for group, name in ((~is_arc, cfg.cost), (is_arc, arc_cost)):
+                idx = np.flatnonzero(group)
+                if idx.size:
+                    out, costs[idx], _ = levenberg_marquardt(
+                        cands.take(idx), sub, max_iter=n_iter, **{**lm_opts, "cost": name})
+                    cands.put(idx, out)
+        order = _survivors(costs, family[start_ids], max(int(keep), 1))
         cands, start_ids, costs = cands.take(order), start_ids[order], costs[order]
     refine = _subsample(pn, cfg.refine_points, gen)
     cands, start_ids = _choose(cands, start_ids, refine, cfg, cfg.refine_keep)
     top, costs, iters = levenberg_marquardt(
-        cands, refine, max_iter=cfg.refine_iter, **lm_opts
+        cands, refine, max_iter=cfg.refine_iter, **{**lm_opts, "cost": final_cost}
     )  # fmt: skip
     if len(costs) > 1:
         pick = (_choose(top, start_ids, refine, cfg, 1)[1] if cfg.select == "two-way"
                 else start_ids[[int(np.argmin(np.where(np.isfinite(costs), costs, np.inf)))]])
         best = np.flatnonzero(start_ids == pick[0])[:1]
         top, iters, start_ids = top.take(best), iters[best], start_ids[best]
-    r, _ = residuals(top.shape, top.rot, top.trans, pn, cost=cfg.cost, jacobian=False)
+    r, _ = residuals(top.shape, top.rot, top.trans, pn, cost=final_cost, jacobian=False)
     if not (np.all(np.isfinite(top.shape)) and np.all(np.isfinite(top.trans))):
         raise FitError("the fit did not converge to finite parameters (points too degenerate?)")
-    rms = float(np.sqrt(np.mean(r * r))) * (scale if cfg.cost == "radial" else 1.0)
+    rms = float(np.sqrt(np.mean(r * r))) * (scale if final_cost != "solina" else 1.0)
     sq = _to_superquadric(top, 0, centre, scale)
     return FitResult(sq, rms, int(start_ids[0]), int(iters[0]), time.perf_counter() - t0, cfg)
 

@@ -11,7 +11,13 @@ Residuals (``cost``):
 
 * ``"radial"``: ``|x| * (1 - F**(-e1/2))``, the distance from the canonical point to the
   surface along the ray through the centre (Jaklič, Leonardis & Solina 2000, §2.4; Gross &
-  Boult 1988). In units of length, roughly Euclidean.
+  Boult 1988). In units of length, roughly Euclidean where the ray meets the surface
+  square on; many times the distance where it meets it at a grazing angle (the faces of a
+  thin part).
+* ``"normal"``: the radial residual times the cosine between the ray and the surface normal
+  there, ``1/(|x| |grad((e1/2) ln F)|)`` (F is homogeneous, so the normal is the same along
+  the ray): the first-order distance to the surface, in the canonical frame. The cosine is
+  held fixed in the Jacobian (a weight, refreshed at every step of the fit).
 * ``"solina"``: ``sqrt(a1*a2*a3) * (F**e1 - 1)``, the paper's cost (Solina & Bajcsy 1990).
 
 ``F`` is evaluated in the log domain, so points far out (outliers) never overflow.
@@ -25,7 +31,7 @@ from handlegrasp.tolerances import DIVISION_FLOOR, STRAIGHT_CURVATURE
 
 __all__ = ["COSTS", "N_JAC", "residuals"]
 
-COSTS = ("radial", "solina")
+COSTS = ("radial", "solina", "normal")
 N_JAC = 15
 _TINY = 1e-12  # relative floor on |x|/a, |y|/a, |z|/a before taking logs
 _K_EPS = STRAIGHT_CURVATURE  # |k| below this is straight in atan2(k Z, w)/k
@@ -50,6 +56,7 @@ def residuals(
     *,
     cost: str = "radial",
     jacobian: bool = True,
+    normal: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray | None]:
     """Residual of every point for every candidate, and optionally the Jacobian.
 
@@ -60,7 +67,9 @@ def residuals(
     rot : (S, 3, 3) float
     trans : (S, 3) float
     points : (n, 3) float
-    cost : ``"radial"`` or ``"solina"``
+    cost : ``"radial"``, ``"normal"`` or ``"solina"``
+    normal : (S,) bool or None -- with ``cost="radial"``, the candidates whose residual is
+        the ``"normal"`` one (one batch of both kinds)
 
     Returns
     -------
@@ -110,7 +119,20 @@ def residuals(
     wc = 1.0 - wb
 
     rho = np.sqrt(np.einsum("skn,skn->sn", p3, p3))
-    if cost == "radial":
+    # (e1/2) * d lnF / d(x, y, z): its dot product with p3 is 1 (F is homogeneous), so
+    # 1/(rho*|hxyz|) is the cosine between the ray and the surface normal
+    num = np.empty((s_count, 3, n))
+    np.multiply(wb, wx, out=num[:, 0])
+    np.multiply(wb, wy, out=num[:, 1])
+    num[:, 2] = wc
+    hxyz = num / np.copysign(ratio * a, p3)
+    cosine = None
+    if cost == "normal" or (cost == "radial" and normal is not None and np.any(normal)):
+        hn = np.sqrt(np.einsum("skn,skn->sn", hxyz, hxyz))
+        cosine = np.clip(1.0 / np.maximum(rho * hn, DIVISION_FLOOR), 0.0, 1.0)
+        if cost == "radial":
+            cosine[~np.asarray(normal, dtype=bool)] = 1.0
+    if cost in ("radial", "normal"):
         g = np.exp(-0.5 * e1 * lf)  # F**(-e1/2)
         r = rho * (1.0 - g)
     elif cost == "solina":
@@ -120,20 +142,14 @@ def residuals(
     else:
         raise ValueError(f"cost must be one of {COSTS}, got {cost!r}")
     if not jacobian:
-        return r, None
+        return (r if cosine is None else r * cosine), None
 
-    # (e1/2) * d lnF / d(x, y, z), and the same / d(a1, a2, a3)
-    num = np.empty((s_count, 3, n))
-    np.multiply(wb, wx, out=num[:, 0])
-    np.multiply(wb, wy, out=num[:, 1])
-    num[:, 2] = wc
-    hxyz = num / np.copysign(ratio * a, p3)
     ha = num / -a
     dl_e1 = -(wb * lb + wc * lc) / e1
     dl_e2 = (wb / e1) * (la - wx * lxy[:, 0] - wy * lxy[:, 1])
 
     jac = np.empty((s_count, N_JAC, n))
-    if cost == "radial":
+    if cost in ("radial", "normal"):
         c = rho * g
         grad = p3 * ((1.0 - g) / np.maximum(rho, DIVISION_FLOOR))[:, None] + c[:, None] * hxyz
         np.multiply(c[:, None], ha, out=jac[:, 0:3])
@@ -189,4 +205,6 @@ def residuals(
         out=jac[:, 9:12],
     )
     np.negative(g_big, out=jac[:, 12:15])
+    if cosine is not None:  # the cosine is held fixed: a reweighting, refreshed every step
+        return r * cosine, jac * cosine[:, None, :]
     return r, jac
