@@ -148,7 +148,6 @@ def test_a_small_elongated_bit_is_no_grip_but_a_long_one_is() -> None:
 def test_a_part_fixed_at_both_ends_is_a_bridge() -> None:
     tube = trimesh.creation.cylinder(radius=0.5, height=2.0, sections=32)
     side = np.flatnonzero(np.abs(tube.face_normals[:, 2]) < 0.5)
-    caps = np.flatnonzero(np.abs(tube.face_normals[:, 2]) >= 0.5)
     curves = boundary_curves(tube, side)
     assert len(curves) == 2 and genus(tube, side) == 0
     np.testing.assert_allclose(curves, 2 * 32 * 0.5 * np.sin(np.pi / 32), rtol=LENGTH_RTOL)
