@@ -29,14 +29,17 @@ FIT_POINTS = 1500  # points sampled on each part's surface for the superquadric 
 # its sizes neither enter the choice nor rescale every other part's code.
 MAX_MODEL_SPAN = 2.0
 _SPAN_SAMPLES = 256
-# The fit of a single view's parts, each seen from one side: the radial cost throughout, and
-# the cheapest by it stands unless another's two-way distance is 20% lower (the fit's costs
-# and choice before issue 13 item 5). The default fit's thin bent slabs (the "normal" cost,
-# no margin) model a wall whose both faces are in the data, or a sheet; a one-sided patch may
-# be the face of a thick part, and the radial cost's pull towards volume is the view's guess
-# at the unseen side (:mod:`handlegrasp.view_completion` puts contacts on it; with the
-# default fit, 3 of its tests lost their fitted or their observed contacts).
-VIEW_FIT = FitConfig(arc_cost=None, refine_cost=None, select_margin=0.8)
+# The fit of a single view's parts, each seen from one side: the radial cost throughout, the
+# arc starts in the plane of the two largest axes only, and the cheapest by it stands unless
+# another's two-way distance is 20% lower (the fit's costs, starts and choice before issue 13
+# item 5; with arc starts in all three planes the bench's single views held 15 of 24, not 17).
+# The default fit's thin bent slabs (the "normal" cost, no margin, arcs across the thickness)
+# model a wall whose both faces are in the data, or a sheet; a one-sided patch may be the face
+# of a thick part, and the radial cost's pull towards volume is the view's guess at the unseen
+# side (:mod:`handlegrasp.view_completion` puts contacts on it; with the default fit, 3 of its
+# tests lost their fitted or their observed contacts).
+VIEW_FIT = FitConfig(arc_cost=None, refine_cost=None, select_margin=0.8,
+                     arc_planes=((0, 1, 2),))
 
 
 def sample_part(triangles: np.ndarray, n: int, rng: np.random.Generator) -> np.ndarray:
