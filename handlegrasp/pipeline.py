@@ -175,7 +175,7 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
     # on the handle, from the surest faces to the whole part: on an object with a body, the
     # stretch of the handle (with the pieces the segmentation cut it into) that stands free of
     # the body; else its slim stretch (not where the object widens into a head); then the
-    # whole part; a bar's each first on its interior (away from its seam with the rest). A loop
+    # whole part; on a bar, each of these first on its interior (away from its seam). A loop
     # (attached at both ends) keeps its seams' stretches: trimming both ends cut a mug handle's
     # span for two pinches from ~5 to ~3 cm, and so the lever arm against the weight's moment
     # (the synthesis's reach checks still keep every fingertip clear of the body)

@@ -219,6 +219,10 @@ def test_bad_config_raises() -> None:
         FitConfig(cost="euclid")
     with pytest.raises(FitError, match="bend_seeds"):
         FitConfig(bend_seeds=("spiral",))
+    for planes in (((0, 1),), ((0, 0, 1),), ()):
+        with pytest.raises(FitError, match="arc_planes"):
+            FitConfig(arc_planes=planes)
+    assert FitConfig(arc_planes=((1, 2, 0),)).arc_planes == ((1, 2, 0),)
 
 
 @settings(max_examples=15, deadline=None)

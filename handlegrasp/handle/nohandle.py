@@ -101,9 +101,10 @@ def boundary_curves(mesh: trimesh.Trimesh, faces: np.ndarray,
     faces : (m,) int
         Indices of the part's faces.
     shared : bool
-        Only the boundary edges another face of ``mesh`` shares (the part's seams with the
-        rest): on an open mesh, the mesh's own border (where a single view stopped seeing)
-        bounds no part. The same curves as without on a closed mesh.
+        Only the boundary edges in trimesh's face adjacency (shared with exactly one other
+        face: the part's seams with the rest): on an open mesh, the mesh's own border (where a
+        single view stopped seeing) bounds no part. The same curves as without on a closed,
+        manifold mesh; a non-manifold seam edge is left out.
 
     Returns
     -------
@@ -129,10 +130,16 @@ def separates(mesh: trimesh.Trimesh, faces: np.ndarray, shared: bool = False) ->
     shared : bool
         Curves of the boundary edges another face shares only (:func:`boundary_curves`).
     """
+    border, curve, _ = _curves(mesh, faces, shared)
+    return _separated(mesh, faces, border, curve)
+
+
+def _separated(mesh: trimesh.Trimesh, faces: np.ndarray, border: np.ndarray,
+               curve: np.ndarray) -> bool:
+    """:func:`separates` given the faces' boundary edges and their curves (:func:`_curves`)."""
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import connected_components
 
-    border, curve, _ = _curves(mesh, faces, shared)
     if len(border) == 0 or curve.max() < 1:
         return False
     # pieces of the rest joined through shared vertices, not edges: simplified and scanned
@@ -187,9 +194,9 @@ def _bridges(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray], areas: np.
             return True
         if i == body:
             continue
-        curves = boundary_curves(mesh, part_faces[i], shared=partial)
+        border, curve, curves = _curves(mesh, part_faces[i], shared=partial)
         if (len(curves) >= 2 and curves[1] >= BRIDGE_CURVE_SHARE * curves.sum()
-                and not separates(mesh, part_faces[i], shared=partial)):
+                and not _separated(mesh, part_faces[i], border, curve)):
             return True
     return False
 

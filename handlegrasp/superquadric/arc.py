@@ -2,7 +2,8 @@
 
 A mug handle bends by up to ~200 degrees, beyond what a parabola through the mid-line can
 seed (:func:`handlegrasp.superquadric.fit._starts`). The points are projected on a plane of
-two principal axes (the fit tries all three) and the tube's centreline is found there:
+two principal axes (``FitConfig.arc_planes``: by default all three) and the tube's centreline
+is found there:
 
 1. a circle through all the points (Kasa's algebraic fit) gives the centre of the bend;
 2. the points are binned by their angle about it and each bin's centroid is a point of the

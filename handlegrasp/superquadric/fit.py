@@ -154,6 +154,10 @@ class FitConfig:
             raise FitError(f"refine_keep must be >= 1, got {self.refine_keep}")
         if not self.e_seeds or not self.axis_choices or not set(self.axis_choices) <= {0, 1, 2}:
             raise FitError("e_seeds must be non-empty and axis_choices some of 0, 1, 2")
+        bad = [p for p in self.arc_planes if sorted(p) != [0, 1, 2]]
+        if bad or not self.arc_planes:
+            raise FitError(f"arc_planes must be orderings of the axes (0, 1, 2), e.g. "
+                           f"{ARC_PLANES}, got {self.arc_planes!r}")
 
 
 @dataclass(frozen=True)

@@ -30,9 +30,11 @@ FIT_POINTS = 1500  # points sampled on each part's surface for the superquadric 
 MAX_MODEL_SPAN = 2.0
 _SPAN_SAMPLES = 256
 # The fit of a single view's parts, each seen from one side: the radial cost throughout, the
-# arc starts in the plane of the two largest axes only, and the cheapest by it stands unless
-# another's two-way distance is 20% lower (the fit's costs, starts and choice before issue 13
-# item 5; with arc starts in all three planes the bench's single views held 15 of 24, not 17).
+# arc starts in the plane of the two largest axes only, and the cheapest straight start stands
+# unless another's two-way distance is 20% lower. Close to the fit before issue 13 item 5, not
+# the same: the two cheapest straight starts and the arc go on (not the two cheapest of all),
+# and an arc round a closed section is refused. With arc starts in all three planes the bench's
+# single views held 15 of 24, not 17.
 # The default fit's thin bent slabs (the "normal" cost, no margin, arcs across the thickness)
 # model a wall whose both faces are in the data, or a sheet; a one-sided patch may be the face
 # of a thick part, and the radial cost's pull towards volume is the view's guess at the unseen
