@@ -175,43 +175,28 @@ def seams(mesh: trimesh.Trimesh, faces: np.ndarray, min_share: float = MIN_SEAM_
     int
         0 when the part is the whole object (or no edge is shared with the rest).
     """
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import connected_components
+    from handlegrasp.borders import border_edges, edge_curves, vertex_pieces
 
     faces = np.unique(np.asarray(faces, dtype=np.int64))
     if len(faces) == 0:
         return 0
-    # pieces joined through shared vertices, not edges: simplified and scanned meshes have
-    # non-manifold edges that trimesh's face adjacency leaves out (the YCB mug's handle is 68%
-    # one edge-connected piece, and none of its seam edges is in the adjacency)
+    # pieces joined through shared vertices (:mod:`handlegrasp.borders`): trimesh's face
+    # adjacency leaves non-manifold edges out (the YCB mug's handle is 68% one edge-connected
+    # piece, and none of its seam edges is in the adjacency)
     all_tri = np.asarray(mesh.faces)
-    tri = all_tri[faces]
-    n_v = len(mesh.vertices)
-    rows = np.repeat(np.arange(len(tri)), 3) + n_v
-    graph = coo_matrix((np.ones(rows.size), (rows, tri.ravel())), shape=(n_v + len(tri),) * 2)
-    _, label = connected_components(graph, directed=False)
-    piece = label[n_v:]
+    _, piece = vertex_pieces(mesh, faces)
     area = np.bincount(piece, weights=np.asarray(mesh.area_faces)[faces])
     main = piece == np.argmax(area)
     outside = np.ones(len(all_tri), dtype=bool)
     outside[faces[main]] = False
     if not outside.any():
         return 0
-    touches_rest = np.zeros(n_v, dtype=bool)
+    touches_rest = np.zeros(len(mesh.vertices), dtype=bool)
     touches_rest[all_tri[outside].ravel()] = True
     # the piece's border edges (used by one of its faces) whose ends both touch the rest
-    tri = tri[main]
-    edges = np.sort(np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]]), axis=1)
-    unique, count = np.unique(edges, axis=0, return_counts=True)
-    border = unique[count == 1]
+    border = border_edges(mesh, faces[main])
     edges = border[touches_rest[border[:, 0]] & touches_rest[border[:, 1]]]
     if len(edges) == 0:
         return 0
-    lengths = np.linalg.norm(np.diff(np.asarray(mesh.vertices)[edges], axis=1)[:, 0], axis=1)
-    ids, local = np.unique(edges, return_inverse=True)
-    local = local.reshape(-1, 2)
-    graph = coo_matrix((np.ones(len(local)), (local[:, 0], local[:, 1])),
-                       shape=(len(ids), len(ids)))
-    _, label = connected_components(graph, directed=False)
-    per_seam = np.bincount(label[local[:, 0]], weights=lengths)
+    _, per_seam = edge_curves(mesh, edges)
     return int(np.count_nonzero(per_seam >= min_share * per_seam.sum()))

@@ -64,31 +64,20 @@ def _curves(mesh: trimesh.Trimesh, faces: np.ndarray,
     """The boundary curves of some faces: ``(e, 2)`` boundary edges (vertex ids), ``(e,)`` the
     curve of each edge (0 = the longest), ``(c,)`` the curves' lengths, longest first
     (``shared``: :func:`boundary_curves`)."""
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import connected_components
+    from handlegrasp.borders import border_edges, edge_curves
 
-    tri = np.asarray(mesh.faces)[np.asarray(faces, dtype=np.int64)]
-    edges = np.sort(np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]]), axis=1)
-    unique, count = np.unique(edges, axis=0, return_counts=True)
-    border = unique[count == 1]
+    border = border_edges(mesh, faces)
     if shared and len(border):
         inner = np.sort(np.asarray(mesh.face_adjacency_edges), axis=1)
         n = int(max(border.max(), inner.max(initial=0))) + 1
         border = border[np.isin(border[:, 0] * n + border[:, 1], inner[:, 0] * n + inner[:, 1])]
     if len(border) == 0:
         return border, np.zeros(0, dtype=np.int64), np.zeros(0)
-    nodes, ends = np.unique(border, return_inverse=True)
-    ends = ends.reshape(-1, 2)
-    graph = coo_matrix((np.ones(len(border)), (ends[:, 0], ends[:, 1])),
-                       shape=(len(nodes), len(nodes)))
-    n_curves, label = connected_components(graph, directed=False)
-    vertices = np.asarray(mesh.vertices)
-    length = np.linalg.norm(vertices[border[:, 0]] - vertices[border[:, 1]], axis=1)
-    lengths = np.bincount(label[ends[:, 0]], weights=length, minlength=n_curves)
+    label, lengths = edge_curves(mesh, border)
     order = np.argsort(-lengths, kind="stable")
-    rank = np.empty(n_curves, dtype=np.int64)
-    rank[order] = np.arange(n_curves)
-    return border, rank[label[ends[:, 0]]], lengths[order]
+    rank = np.empty(len(lengths), dtype=np.int64)
+    rank[order] = np.arange(len(lengths))
+    return border, rank[label], lengths[order]
 
 
 def boundary_curves(mesh: trimesh.Trimesh, faces: np.ndarray,
@@ -137,22 +126,16 @@ def separates(mesh: trimesh.Trimesh, faces: np.ndarray, shared: bool = False) ->
 def _separated(mesh: trimesh.Trimesh, faces: np.ndarray, border: np.ndarray,
                curve: np.ndarray) -> bool:
     """:func:`separates` given the faces' boundary edges and their curves (:func:`_curves`)."""
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import connected_components
+    from handlegrasp.borders import vertex_pieces
 
     if len(border) == 0 or curve.max() < 1:
         return False
-    # pieces of the rest joined through shared vertices, not edges: simplified and scanned
-    # meshes have non-manifold edges that cut a body into many edge-connected pieces
+    # the rest's pieces (joined through shared vertices: :mod:`handlegrasp.borders`)
     rest = np.ones(len(mesh.faces), dtype=bool)
     rest[np.asarray(faces, dtype=np.int64)] = False
-    tri = np.asarray(mesh.faces)[rest]
-    n_v = len(mesh.vertices)
-    rows = np.repeat(np.arange(len(tri)), 3) + n_v
-    graph = coo_matrix((np.ones(rows.size), (rows, tri.ravel())), shape=(n_v + len(tri),) * 2)
-    _, piece = connected_components(graph, directed=False)
-    used = np.zeros(n_v, dtype=bool)
-    used[tri.ravel()] = True
+    piece, _ = vertex_pieces(mesh, np.flatnonzero(rest))
+    used = np.zeros(len(mesh.vertices), dtype=bool)
+    used[np.asarray(mesh.faces)[rest].ravel()] = True
     ends = [v[used[v]] for v in (np.unique(border[curve == c]) for c in (0, 1))]
     if not (len(ends[0]) and len(ends[1])):
         return False  # a curve no other face touches: an open rim, not an end
