@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from handlegrasp.analysis import find_handle
+from handlegrasp.brace import brace
 from handlegrasp.config import OPTIONS, PlanConfig
 from handlegrasp.errors import GraspError, InputError, PlanError
 from handlegrasp.gravity import unit_gravity
@@ -214,12 +215,12 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
     tried: list[str] = []
     grasp, grasp_part = None, handle
 
-    def synth(mesh: Any, faces: np.ndarray) -> Any:
+    def synth(mesh: Any, faces: np.ndarray, **constraint: Any) -> Any:
         return fc.synthesize(mesh, faces, int(fingers), float(mu), rng, gravity=g_local,
                              center=np.zeros(3), edges=edges,
                              fingertip_radius=radius / size if radius > 0 else None,
                              **({} if config.budget is None else {"budget": config.budget}),
-                             config=config.synthesis)
+                             config=config.synthesis, **constraint)
 
     with clock.stage("grasp"):
         for part, faces, where in regions:
@@ -249,6 +250,13 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
                 except GraspError as exc:
                     tried.append(f"the whole view ({len(faces)} faces, one superquadric fitted "
                                  f"to all of it): {exc}")
+        braced = False
+        if (grasp is not None and completion is None and grasp_part == handle and not body
+                and len(part_faces) > 1 and grasp.gravity):
+            grasp, braced = brace(grasp, lambda on, k: synth(unit, everything, on=on,
+                                                              at_least=k),
+                                  np.concatenate([part_faces[p] for p in pieces]),
+                                  int(fingers), config.synthesis, notes)
     if grasp is None:
         raise PlanError(f"no {fingers}-finger force-closure grasp (mu {mu}) on any of the "
                         f"{len(order)} candidate parts; tried " + "; ".join(tried))
@@ -261,7 +269,7 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
         notes.append(f"no handle: {found.no_handle}; the grasp is on the body, "
                      + ("anywhere on it" if anywhere else f"part {grasp_part}"))
     strategy = ("body" if found.no_handle is not None else "other-part" if grasp_part != handle
-                else "loop" if loop else "bar")
+                else "braced" if braced else "loop" if loop else "bar")
     observed = None
     if completion is not None:
         observed = completion.observed[np.asarray(grasp.faces)]

@@ -43,6 +43,8 @@ STRATEGIES = {
     "body": "no part is a handle (a ball, a box): the best grasp anywhere on the body, then "
             "part by part",
     "other-part": "no grasp closed on the handle: the contacts are on another part",
+    "braced": "the handle alone holds too little of the weight (a small loop on a heavy body): "
+              "a pinch on the handle, the other contacts braced on the body beside it",
 }
 _SUPERQUADRIC_MEANING = (
     "a1, a2, a3: half-sizes along the part's axes (length); e1, e2: shape exponents (e1 along "

@@ -102,6 +102,21 @@ class SynthesisConfig:
         normal, the way the fingertip comes in.
     reach_density : int
         Area-weighted samples of the whole mesh the reach filter tests against.
+    brace_below : float
+        A handle grasp whose gravity score (the weight held per unit finger force) is below this
+        is too weak to hold the object by the handle alone: the plan then also tries the handle
+        braced on the body (``GraspPlan.strategy == "braced"``).
+    brace_gain : float
+        The braced grasp replaces the handle's only when its score is at least this many times
+        the handle grasp's.
+    brace_on : int
+        The fewest contacts a braced grasp keeps on the handle (one pinch). It first keeps all
+        but one there, then one fewer at a time down to this, and stops at the first that
+        scores ``brace_enough``: as many fingers on the handle as the weight allows.
+    brace_enough : float
+        The gravity score at which a braced grasp is taken without trying one with fewer
+        contacts on the handle (grasps scoring above it held most of their trials when the
+        rule was measured: CHANGELOG.md).
     """
 
     searches: tuple[str, ...] = SEARCHES
@@ -139,6 +154,10 @@ class SynthesisConfig:
     reach_slack: float = 0.1
     approach: tuple[float, ...] = (0.0, 0.5, 1.0)
     reach_density: int = 3000
+    brace_below: float = 0.3
+    brace_gain: float = 1.5
+    brace_on: int = 2
+    brace_enough: float = 0.6
 
     def __post_init__(self) -> None:
         searches = tuple(self.searches)
@@ -186,4 +205,6 @@ _RANGES = (
     ("sharp_angle", 0.0, math.pi), ("min_inside", 0.0, 1.0), ("tip_margin", 0.0, math.inf),
     ("flat_radius", 0.0, math.inf), ("flat_min", -1.0, 1.0), ("other_side", -1.0, 1.0),
     ("sheet_depth", 0.0, math.inf), ("reach_slack", 0.0, 1.0),
+    ("brace_below", 0.0, math.inf), ("brace_gain", 1.0, math.inf),
+    ("brace_enough", 0.0, math.inf),
 )

@@ -11,6 +11,7 @@ sufficient test certifies are proposed.
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -66,7 +67,9 @@ def pinch_candidates(problem: Problem, rng: np.random.Generator) -> tuple[Candid
     (the moment arm against torques the task directions underestimate), then the rest by
     score; the first whose contacts a fingertip reaches on the exact surface
     (:meth:`.contacts.ReachFilter.exact`) and that the sufficient test certifies (at most
-    ``pinch_certify`` tried) wins.
+    ``pinch_certify`` tried) wins. With ``problem.on`` (a braced grasp's handle), the handle
+    gets samples, flatness samples and pairs of its own, its samples are kept clear of its own
+    edges only, and only sets with ``problem.at_least`` contacts on it are scored.
 
     Returns
     -------
@@ -74,26 +77,34 @@ def pinch_candidates(problem: Problem, rng: np.random.Generator) -> tuple[Candid
         The one winner, or empty.
     """
     cfg = problem.config
-    mesh, face_ids = problem.mesh, problem.face_ids
+    face_ids = problem.face_ids
     tri, fn = problem.triangles, problem.face_normals
     fingers, mu, edges, center, scale = (problem.fingers, problem.mu, problem.edges,
                                          problem.center, problem.scale)
     g_hat, spacing, radius, reach = problem.gravity, problem.spacing, problem.radius, problem.reach
     pts, nrm, rows = sample_contacts(tri, fn, cfg.pinch_pool, rng)
+    if problem.on is not None:  # a small handle on a large body gets its own samples
+        own = np.flatnonzero(problem.on)
+        more = sample_contacts(tri[own], fn[own], cfg.pinch_pool, rng)
+        pts, nrm, rows = (np.concatenate([a, b]) for a, b in zip((pts, nrm, rows),
+                                                                  (*more[:2], own[more[2]]),
+                                                                  strict=True))
     if reach is not None:
         ok = reach(pts, nrm)
         pts, nrm, rows = pts[ok], nrm[ok], rows[ok]
     mean, axis = principal_axis(tri)
     t = (tri.reshape(-1, 3) - mean) @ axis
     span = (float(t.min()), float(t.max()))
-    for edges_of in ((True,), (False,), ()):
-        near = (edge_points(mesh, face_ids, spacing * cfg.edge_step, *edges_of, config=cfg)
-                if edges_of else np.zeros((0, 3)))
-        inside = keep_inside(pts, axis, mean, span, near, spacing * cfg.edge_margin,
-                             config=cfg)
-        if np.count_nonzero(inside) >= cfg.min_inside * len(pts):
-            break
+    # a braced grasp searches the whole object, whose long axis may end in the handle; the
+    # handle's samples are kept clear of the handle's own edges, as on the handle alone
+    ends = cfg if problem.on is None else replace(cfg, end_margin=0.0)
+    inside = _clear(problem, pts, face_ids, axis, mean, span, ends)
     cloud, cloud_n, _ = sample_contacts(tri, fn, cfg.flat_cloud, rng)
+    if problem.on is not None:
+        mine = problem.on[rows]
+        inside[mine] = _clear(problem, pts[mine], face_ids[own], axis, mean, span, ends)
+        more = sample_contacts(tri[own], fn[own], cfg.flat_cloud, rng)
+        cloud, cloud_n = np.vstack([cloud, more[0]]), np.vstack([cloud_n, more[1]])
     pts, nrm, rows = pts[inside], nrm[inside], rows[inside]
     if radius is None:
         tips, gap = pts, spacing
@@ -104,17 +115,31 @@ def pinch_candidates(problem: Problem, rng: np.random.Generator) -> tuple[Candid
     # a pinch's two tips face each other across the part: they only must not overlap
     pairs, _ = pinch_pairs(pts, nrm, tips, mu, gap / (1.0 + cfg.tip_margin), flat=flat,
                            config=cfg)
+    mine = None if problem.on is None else problem.on[rows]
+    if mine is not None:  # the flattest pairs lie on the body: pair the handle's samples too
+        on_handle = np.flatnonzero(mine)
+        extra, _ = pinch_pairs(pts[on_handle], nrm[on_handle], tips[on_handle], mu,
+                               gap / (1.0 + cfg.tip_margin), flat=flat[on_handle], config=cfg)
+        pairs = np.vstack([on_handle[extra].reshape(-1, 2), pairs])
     dirs = None
     if g_hat is not None:
         moments = np.zeros((6, 6))
         moments[:, :3] = -g_hat
         moments[:, 3:] = cfg.torque * np.vstack([np.eye(3), -np.eye(3)])
         dirs = np.vstack([task_directions(g_hat, cfg.shake), moments])
+    # with a constraint, every two-pair set is built and the ones keeping it are taken
+    many = cfg.pinch_sets if mine is None else len(pairs) ** 2
     sets = [quad if fingers == 4 else grow(tips, quad, pairs, fingers, gap)
-            for quad in pair_sets(pts, tips, pairs, axis, gap, cfg.pinch_sets)]
-    sets += list(balanced_sets(pts, nrm, tips, pairs, fingers, gap, center, scale,
-                               cfg.balanced_sets, rng, cfg.draws))
+            for quad in pair_sets(pts, tips, pairs, axis, gap, many)]
+    balanced = list(balanced_sets(pts, nrm, tips, pairs, fingers, gap, center, scale,
+                                  cfg.balanced_sets if mine is None else cfg.draws, rng,
+                                  cfg.draws))
     sets = [idx for idx in sets if idx is not None]
+    if mine is not None:
+        sets = [idx for idx in sets if np.count_nonzero(mine[idx]) >= problem.at_least]
+        balanced = [idx for idx in balanced
+                    if np.count_nonzero(mine[idx]) >= problem.at_least][:cfg.balanced_sets]
+    sets = sets[:cfg.pinch_sets] + balanced
     if not sets:
         return ()
     off = np.array([np.linalg.norm(balance(pts[idx[:-1]], nrm[idx[:-1]], pts[idx[-1:]],
@@ -153,3 +178,20 @@ def pinch_candidates(problem: Problem, rng: np.random.Generator) -> tuple[Candid
                                        scale=scale):
             return (Candidate(pts[idx], nrm[idx], rows[idx], quality),)
     return ()
+
+
+def _clear(problem: Problem, pts: np.ndarray, faces: np.ndarray, axis: np.ndarray,
+           mean: np.ndarray, span: tuple[float, float], ends: object) -> np.ndarray:
+    """(k,) bool: the ``(k, 3)`` samples clear of the long axis' ends and of the edges of
+    ``faces`` (their boundary and sharp edges; only the boundary, then none, when fewer than
+    ``min_inside`` of the samples stay clear: a noisy scan has sharp edges everywhere)."""
+    cfg, spacing = problem.config, problem.spacing
+    inside = np.zeros(len(pts), dtype=bool)
+    for edges_of in ((True,), (False,), ()):
+        near = (edge_points(problem.mesh, faces, spacing * cfg.edge_step, *edges_of, config=cfg)
+                if edges_of else np.zeros((0, 3)))
+        inside = keep_inside(pts, axis, mean, span, near, spacing * cfg.edge_margin,
+                             config=ends)
+        if np.count_nonzero(inside) >= cfg.min_inside * len(pts):
+            break
+    return inside

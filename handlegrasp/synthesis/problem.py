@@ -57,6 +57,11 @@ class Problem:
     reach : ReachFilter or None
         Whether a fingertip reaches a contact (None without a radius).
     config : SynthesisConfig
+    on : (m,) bool or None
+        The rows of ``face_ids`` that count towards ``at_least`` (a handle inside the region
+        searched); None: no such constraint.
+    at_least : int
+        Contacts every grasp keeps on ``on`` (0 without it).
     """
 
     mesh: trimesh.Trimesh
@@ -73,11 +78,14 @@ class Problem:
     spacing: float
     reach: ReachFilter | None
     config: SynthesisConfig
+    on: np.ndarray | None = None
+    at_least: int = 0
 
 
 def check_synthesis(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: float,
                     rng: np.random.Generator, *, gravity: object, center: object, edges: int,
-                    fingertip_radius: float | None, config: SynthesisConfig) -> Problem:
+                    fingertip_radius: float | None, config: SynthesisConfig,
+                    on: object = None, at_least: int = 0) -> Problem:
     """Validate :func:`~handlegrasp.synthesis.synthesize`'s arguments into a :class:`Problem`.
 
     The reach filter draws its surface samples from ``rng`` (first, before any search).
@@ -134,5 +142,21 @@ def check_synthesis(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: floa
     diagonal = float(np.linalg.norm(np.ptp(part_vertices, axis=0)))
     spacing = 2.0 * radius if radius is not None else config.min_spacing * diagonal
     reach = ReachFilter(mesh, radius, rng, config=config) if radius is not None else None
+    mask = None
+    if on is not None:
+        on_ids = np.asarray(on)
+        if on_ids.ndim != 1 or on_ids.size == 0 or not np.issubdtype(on_ids.dtype, np.integer):
+            raise InputError(f"on must be a non-empty (k,) integer array of faces, got shape "
+                             f"{on_ids.shape} of {on_ids.dtype}")
+        mask = np.isin(face_ids, on_ids)
+        if not mask.any():
+            raise InputError(f"none of the {on_ids.size} faces of `on` is among the "
+                             f"{face_ids.size} faces searched")
+        if isinstance(at_least, bool) or int(at_least) != at_least or \
+                not 1 <= at_least <= fingers:
+            raise InputError(f"at_least must be an integer in [1, fingers={fingers}] with `on`, "
+                             f"got {at_least!r}")
+    elif at_least:
+        raise InputError(f"at_least={at_least!r} needs `on`, the faces it counts contacts on")
     return Problem(mesh, face_ids, tri, fn, int(fingers), mu, edges, c, scale, g_hat, radius,
-                   spacing, reach, config)
+                   spacing, reach, config, mask, int(at_least) if mask is not None else 0)

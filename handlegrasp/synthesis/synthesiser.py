@@ -86,7 +86,8 @@ def synthesize(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: float,
                rng: np.random.Generator, *, gravity: object = None, center: object = None,
                edges: int = 8, fingertip_radius: float | None = None,
                budget: int | None = None,
-               config: SynthesisConfig | None = None) -> SynthesizedGrasp:
+               config: SynthesisConfig | None = None, on: object = None,
+               at_least: int = 0) -> SynthesizedGrasp:
     """A force-closure grasp of ``fingers`` contacts on the given faces of ``mesh``.
 
     Parameters
@@ -111,6 +112,11 @@ def synthesize(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: float,
         Most tries of the random search; None: ``config.budget``.
     config : SynthesisConfig or None
         The tuning; None: the defaults.
+    on : (k,) int or None
+        Faces (a handle among ``faces``) on which every grasp keeps ``at_least`` contacts;
+        only the pinch search honours it, so with ``on`` the random search is not asked.
+    at_least : int
+        With ``on``: how many contacts, in ``[1, fingers]``.
 
     Returns
     -------
@@ -130,9 +136,10 @@ def synthesize(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: float,
         if isinstance(config, SynthesisConfig):
             config = replace(config, budget=int(budget))
     problem = check_synthesis(mesh, faces, fingers, mu, rng, gravity=gravity, center=center,
-                              edges=edges, fingertip_radius=fingertip_radius, config=config)
+                              edges=edges, fingertip_radius=fingertip_radius, config=config,
+                              on=on, at_least=at_least)
     why = ""
-    for name in config.searches:
+    for name in config.searches if on is None else ("pinch",):
         proposal = GENERATORS[name]().propose(problem, rng)
         if proposal.candidates:
             top = best(proposal.candidates)
