@@ -190,8 +190,9 @@ def render_report(summary: dict[str, Any]) -> str:
     if summary.get("strategies"):
         out += ["", "## Per grasp strategy", "",
                 "How the plan fits the handle (`GraspPlan.strategy`: `bar`, attached at one end; "
-                "`loop`, attached at both; `body`, no handle; `other-part`, no grasp closed on "
-                "the handle), for the planners that say.", ""]
+                "`loop`, attached at both; `braced`, a handle too weak to hold the object alone, "
+                "a pinch on it and the rest of the contacts on the body; `body`, no handle; "
+                "`other-part`, no grasp closed on the handle), for the planners that say.", ""]
         out += _grid(summary["strategies"],
                      [p for p in planners if any(p in b for b in summary["strategies"].values())],
                      "strategy")

@@ -251,12 +251,16 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
                     tried.append(f"the whole view ({len(faces)} faces, one superquadric fitted "
                                  f"to all of it): {exc}")
         braced = False
-        if (grasp is not None and completion is None and grasp_part == handle and not body
-                and len(part_faces) > 1 and grasp.gravity):
-            grasp, braced = brace(grasp, lambda on, k: synth(unit, everything, on=on,
-                                                              at_least=k),
-                                  np.concatenate([part_faces[p] for p in pieces]),
-                                  int(fingers), config.synthesis, notes)
+        if (grasp is not None and grasp_part == handle and not body and len(part_faces) > 1
+                and grasp.gravity):  # a weak handle: the whole object, with the handle in it
+            whole, on = everything, np.concatenate([part_faces[p] for p in pieces])
+            if completion is not None:  # a view's: each part's fitted unseen side with it
+                whole = np.concatenate([everything] + [completion.fitted_faces(q)
+                                                       for q in range(len(part_faces))])
+                on = np.concatenate([completion.region(p, part_faces[p]) for p in pieces])
+            grasp, braced = brace(grasp, lambda faces, k: synth(surface, whole, on=faces,
+                                                                 at_least=k),
+                                  on, int(fingers), config.synthesis, notes)
     if grasp is None:
         raise PlanError(f"no {fingers}-finger force-closure grasp (mu {mu}) on any of the "
                         f"{len(order)} candidate parts; tried " + "; ".join(tried))

@@ -56,3 +56,21 @@ def test_a_strong_handle_is_not_braced() -> None:
 def test_without_gravity_nothing_is_braced(bag) -> None:
     # the brace is decided on the weight held; with no weight there is nothing to hold
     assert plan_grasp(bag.mesh, seed=0).strategy == "loop"
+
+
+def test_a_single_view_of_the_bag_is_braced_too(bag) -> None:
+    # seen from the front and above, the strap and the body's front: the braced search runs
+    # on the observed surface with every part's fitted unseen side
+    from benchmarks.views import look_at, rasterise
+    from handlegrasp.depth import DepthView
+
+    h, w, f = 120, 160, 150.0
+    K = np.array([[f, 0, (w - 1) / 2], [0, f, (h - 1) / 2], [0, 0, 1.0]])
+    pose = look_at(np.array([0.0, -0.5, 0.3]), bag.mesh.centroid)
+    view = DepthView(rasterise(bag.mesh.vertices, bag.mesh.faces, pose, K, (h, w)), K, pose)
+    plan = plan_grasp(view, seed=0, gravity=DOWN)
+    assert plan.strategy == "braced"
+    assert plan.observed is not None and plan.observed.shape == (plan.fingers,)
+    # the view's handle part and its fitted back side are not the labelled strap face for
+    # face: a contact on the fitted back may lie nearer the body, so only one is required
+    assert 1 <= _on_handle(bag, plan) < plan.fingers
