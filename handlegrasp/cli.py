@@ -190,6 +190,7 @@ def _cmd_info(args: argparse.Namespace) -> int:
 
 def _cmd_grasp(args: argparse.Namespace) -> int:
     from handlegrasp.pipeline import plan_grasp
+    from handlegrasp.plan import STRATEGIES
 
     gravity = None if args.gravity is None else [float(v) for v in args.gravity]
     opts: dict[str, object] = {"load": _load_limits(args)}
@@ -224,6 +225,8 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
         fc = plan.force_closure
         print(f"grasp       {plan.fingers} fingers, mu {plan.mu}: sufficient {fc['sufficient']}, "
               f"hull {fc['hull']}, epsilon {fc['epsilon']:.4f}")
+        if plan.strategy is not None:
+            print(f"strategy    {plan.strategy}: {STRATEGIES[plan.strategy]}")
         print(f"fingertip   radius {plan.fingertip_radius:.4g} mesh units "
               f"({plan.fingertip_radius_source})")
         for c, n, seen in zip(plan.contacts, plan.normals, plan.observed, strict=True):

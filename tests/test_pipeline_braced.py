@@ -74,3 +74,19 @@ def test_a_single_view_of_the_bag_is_braced_too(bag) -> None:
     # the view's handle part and its fitted back side are not the labelled strap face for
     # face: a contact on the fitted back may lie nearer the body, so only one is required
     assert 1 <= _on_handle(bag, plan) < plan.fingers
+
+
+def test_the_command_line_says_the_grasp_is_braced(bag, tmp_path) -> None:
+    import subprocess
+    import sys
+
+    from handlegrasp.plan import STRATEGIES
+
+    path = tmp_path / "bag.ply"
+    bag.mesh.export(path)
+    out = subprocess.run([sys.executable, "-m", "handlegrasp", "grasp", str(path), "--gravity",
+                          "0", "0", "-1"], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr
+    assert f"strategy    braced: {STRATEGIES['braced']}" in out.stdout.splitlines()
+    assert any(line.startswith("note        ") and "braced on the body" in line
+               for line in out.stdout.splitlines())
