@@ -214,6 +214,7 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
                    for p, faces, where in regions]
     tried: list[str] = []
     grasp, grasp_part = None, handle
+    whole_fit = False  # a view's grasp on one superquadric fitted to all of it
 
     def synth(mesh: Any, faces: np.ndarray, **constraint: Any) -> Any:
         return fc.synthesize(mesh, faces, int(fingers), float(mu), rng, gravity=g_local,
@@ -244,6 +245,7 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
                 completion, whole_part, faces = whole
                 try:
                     grasp, grasp_part = synth(completion.mesh, faces), whole_part
+                    whole_fit = True
                     notes.append(f"single view: no grasp closed on any part with its own fit; "
                                  f"the grasp is on the whole view and one superquadric fitted "
                                  f"to all of it (recorded as part {grasp_part}, the largest)")
@@ -251,16 +253,11 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
                     tried.append(f"the whole view ({len(faces)} faces, one superquadric fitted "
                                  f"to all of it): {exc}")
         braced = False
-        if (grasp is not None and grasp_part == handle and not body and len(part_faces) > 1
-                and grasp.gravity):  # a weak handle: the whole object, with the handle in it
-            whole, on = everything, np.concatenate([part_faces[p] for p in pieces])
-            if completion is not None:  # a view's: each part's fitted unseen side with it
-                whole = np.concatenate([everything] + [completion.fitted_faces(q)
-                                                       for q in range(len(part_faces))])
-                on = np.concatenate([completion.region(p, part_faces[p]) for p in pieces])
-            grasp, braced = brace(grasp, lambda faces, k: synth(surface, whole, on=faces,
-                                                                 at_least=k),
-                                  on, int(fingers), config.synthesis, notes)
+        if (grasp is not None and grasp_part == handle and not body and not whole_fit
+                and len(part_faces) > 1 and grasp.gravity):
+            grasp, braced, note = brace(grasp, synth, surface, unit, part_faces, pieces,
+                                        completion, int(fingers), config.synthesis)
+            notes += [note] if note else []
     if grasp is None:
         raise PlanError(f"no {fingers}-finger force-closure grasp (mu {mu}) on any of the "
                         f"{len(order)} candidate parts; tried " + "; ".join(tried))

@@ -1,7 +1,9 @@
-"""Synthesis with contacts kept on a sub-region (``on``, ``at_least``): the braced grasp of a
-handle too weak to hold its body alone (pipeline strategy ``braced``)."""
+"""Synthesis with exactly so many contacts on a sub-region (``on``, ``count_on``): the braced
+grasp of a handle too weak to hold its body alone (pipeline strategy ``braced``)."""
 
 from __future__ import annotations
+
+import dataclasses
 
 import numpy as np
 import pytest
@@ -9,10 +11,12 @@ import trimesh
 
 from handlegrasp import forceclosure as fc
 from handlegrasp.errors import InputError
+from handlegrasp.synthesis import SynthesisConfig
 
 MU = 0.5
 RADIUS = 0.006  # fingertip radius (m): fits the 1.6 cm bar and the gap beside the box
 DOWN = np.array([0.0, 0.0, -1.0])
+BRACE_GAIN = SynthesisConfig().brace_gain
 
 
 def _body_and_bar() -> tuple[trimesh.Trimesh, np.ndarray, np.ndarray]:
@@ -26,16 +30,29 @@ def _body_and_bar() -> tuple[trimesh.Trimesh, np.ndarray, np.ndarray]:
     return mesh, bar_faces, np.arange(len(mesh.faces))
 
 
-@pytest.mark.parametrize("at_least", [2, 4])
-@pytest.mark.parametrize("seed", [0, 1])
-def test_the_grasp_keeps_at_least_that_many_contacts_on_the_region(at_least: int,
-                                                                    seed: int) -> None:
+def _synth(fingers: int = 4, seed: int = 0, **kwargs: object) -> tuple[object, np.ndarray]:
     mesh, bar, everything = _body_and_bar()
-    grasp = fc.synthesize(mesh, everything, 4, MU, np.random.default_rng(seed), gravity=DOWN,
-                          center=mesh.center_mass, fingertip_radius=RADIUS, on=bar,
-                          at_least=at_least)
-    assert np.count_nonzero(np.isin(grasp.faces, bar)) >= at_least
+    grasp = fc.synthesize(mesh, everything, fingers, MU, np.random.default_rng(seed),
+                          gravity=DOWN, center=mesh.center_mass, fingertip_radius=RADIUS,
+                          **kwargs)
+    return grasp, bar
+
+
+@pytest.mark.parametrize("count_on", [2, 3, 4])
+@pytest.mark.parametrize("seed", [0, 1])
+def test_the_grasp_has_exactly_that_many_contacts_on_the_region(count_on: int,
+                                                                 seed: int) -> None:
+    _, bar, _ = _body_and_bar()
+    grasp, bar = _synth(seed=seed, on=bar, count_on=count_on)
+    assert np.count_nonzero(np.isin(grasp.faces, bar)) == count_on
     assert fc.is_force_closure(grasp.contacts, grasp.normals, MU, method="lp")
+
+
+def test_five_fingers_grow_their_sets_and_keep_the_count() -> None:
+    _, bar, _ = _body_and_bar()
+    grasp, bar = _synth(fingers=5, on=bar, count_on=4)
+    assert len(grasp.contacts) == 5
+    assert np.count_nonzero(np.isin(grasp.faces, bar)) == 4
 
 
 def test_two_on_the_bar_and_two_on_the_body_hold_more_than_the_bar_alone() -> None:
@@ -44,17 +61,22 @@ def test_two_on_the_bar_and_two_on_the_body_hold_more_than_the_bar_alone() -> No
     kwargs = dict(gravity=DOWN, center=mesh.center_mass, fingertip_radius=RADIUS)
     alone = fc.synthesize(mesh, bar, 4, MU, np.random.default_rng(0), **kwargs)
     braced = fc.synthesize(mesh, everything, 4, MU, np.random.default_rng(0), on=bar,
-                           at_least=2, **kwargs)
-    assert braced.quality > alone.quality
-    assert 2 <= np.count_nonzero(np.isin(braced.faces, bar)) < 4
+                           count_on=2, **kwargs)
+    assert braced.quality >= BRACE_GAIN * alone.quality
 
 
 @pytest.mark.parametrize("kwargs, needle", [
-    ({"at_least": 2}, "needs `on`"),
-    ({"on": np.array([10_000]), "at_least": 2}, "none of the 1 faces"),
-    ({"on": "bar", "at_least": 5}, "at_least must be an integer in [1, fingers=4]"),
-    ({"on": "bar", "at_least": 0}, "at_least must be an integer in [1, fingers=4]"),
-    ({"on": np.array([0.5]), "at_least": 1}, "integer array"),
+    ({"count_on": 2}, "needs `on`"),
+    ({"on": np.array([10_000]), "count_on": 2}, "on must index the mesh's"),
+    ({"on": np.array([-1]), "count_on": 2}, "on must index the mesh's"),
+    ({"on": "bar", "count_on": 5}, "count_on must be an integer in [1, fingers=4]"),
+    ({"on": "bar", "count_on": 0}, "count_on must be an integer in [1, fingers=4]"),
+    ({"on": "bar", "count_on": "2"}, "count_on must be an integer in [1, fingers=4]"),
+    ({"on": "bar", "count_on": None}, "count_on must be an integer in [1, fingers=4]"),
+    ({"on": np.array([0.5]), "count_on": 1}, "integer array"),
+    ({"on": "bar", "count_on": 2,
+      "config": dataclasses.replace(SynthesisConfig(), searches=("random",))},
+     "honoured by the pinch search only"),
 ])
 def test_bad_constraints_say_what_is_valid(kwargs: dict, needle: str) -> None:
     mesh, bar, everything = _body_and_bar()
@@ -63,3 +85,10 @@ def test_bad_constraints_say_what_is_valid(kwargs: dict, needle: str) -> None:
     with pytest.raises(InputError) as info:
         fc.synthesize(mesh, everything, 4, MU, np.random.default_rng(0), **kwargs)
     assert needle in str(info.value)
+
+
+def test_the_box_alone_cannot_keep_contacts_on_faces_it_does_not_search() -> None:
+    mesh, bar, _ = _body_and_bar()
+    box_faces = np.setdiff1d(np.arange(len(mesh.faces)), bar)
+    with pytest.raises(InputError, match="none of the"):
+        fc.synthesize(mesh, box_faces, 4, MU, np.random.default_rng(0), on=bar, count_on=2)

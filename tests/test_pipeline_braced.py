@@ -39,6 +39,23 @@ def test_a_weak_handle_is_braced_on_the_body(bag, seed: int) -> None:
     assert plan.force_closure["hull"]
 
 
+def test_the_brace_keeps_as_many_contacts_on_the_handle_as_score_enough(bag) -> None:
+    # brace_enough 0: the first braced grasp (all but one contact on the handle) is taken
+    first = dataclasses.replace(BRACE, brace_enough=0.0)
+    plan = plan_grasp(bag.mesh, seed=0, gravity=DOWN, synthesis=first)
+    assert plan.strategy == "braced"
+    assert _on_handle(bag, plan) == plan.fingers - 1
+    assert f"{plan.fingers - 1} of the {plan.fingers} contacts on the handle" in " ".join(
+        plan.notes)
+
+
+def test_a_braced_grasp_that_gains_too_little_is_not_taken(bag) -> None:
+    picky = dataclasses.replace(BRACE, brace_gain=1e9)
+    plan = plan_grasp(bag.mesh, seed=0, gravity=DOWN, synthesis=picky)
+    assert plan.strategy == "loop"
+    assert any("so the grasp stays on the handle" in n for n in plan.notes)
+
+
 def test_without_the_brace_the_bag_keeps_every_contact_on_its_loop(bag) -> None:
     off = dataclasses.replace(BRACE, brace_below=0.0)
     plan = plan_grasp(bag.mesh, seed=0, gravity=DOWN, synthesis=off)

@@ -24,6 +24,7 @@ from handlegrasp.forceclosure.quality import (
 )
 from handlegrasp.forceclosure.sufficient import is_force_closure_sufficient
 
+from .config import SynthesisConfig
 from .contacts import sample_contacts
 from .generators import Candidate, Proposal
 from .pinch import (
@@ -51,8 +52,11 @@ class PinchSearch:
     def propose(self, problem: Problem, rng: np.random.Generator) -> Proposal:
         """At most one candidate: :func:`pinch_candidates`."""
         found = pinch_candidates(problem, rng)
-        return Proposal(found, 0, len(found),
-                        "" if found else "no balanced pinch set was reached and certified")
+        why = "no balanced pinch set was reached and certified"
+        if problem.on is not None:
+            why += (f" with {problem.count_on} of its {problem.fingers} contacts on the "
+                    f"{int(problem.on.sum())} faces it was to keep them on")
+        return Proposal(found, 0, len(found), "" if found else why)
 
 
 def pinch_candidates(problem: Problem, rng: np.random.Generator) -> tuple[Candidate, ...]:
@@ -69,7 +73,7 @@ def pinch_candidates(problem: Problem, rng: np.random.Generator) -> tuple[Candid
     (:meth:`.contacts.ReachFilter.exact`) and that the sufficient test certifies (at most
     ``pinch_certify`` tried) wins. With ``problem.on`` (a braced grasp's handle), the handle
     gets samples, flatness samples and pairs of its own, its samples are kept clear of its own
-    edges only, and only sets with ``problem.at_least`` contacts on it are scored.
+    edges only, and only sets with exactly ``problem.count_on`` contacts on it are scored.
 
     Returns
     -------
@@ -95,8 +99,9 @@ def pinch_candidates(problem: Problem, rng: np.random.Generator) -> tuple[Candid
     mean, axis = principal_axis(tri)
     t = (tri.reshape(-1, 3) - mean) @ axis
     span = (float(t.min()), float(t.max()))
-    # a braced grasp searches the whole object, whose long axis may end in the handle; the
-    # handle's samples are kept clear of the handle's own edges, as on the handle alone
+    # a constrained search runs on a whole object (a braced grasp): no end margin along its
+    # long axis, which may end in the handle or in the body next to it; the handle's samples
+    # are kept clear of the handle's own edges, as on the handle alone
     ends = cfg if problem.on is None else replace(cfg, end_margin=0.0)
     inside = _clear(problem, pts, face_ids, axis, mean, span, ends)
     cloud, cloud_n, _ = sample_contacts(tri, fn, cfg.flat_cloud, rng)
@@ -120,26 +125,22 @@ def pinch_candidates(problem: Problem, rng: np.random.Generator) -> tuple[Candid
         on_handle = np.flatnonzero(mine)
         extra, _ = pinch_pairs(pts[on_handle], nrm[on_handle], tips[on_handle], mu,
                                gap / (1.0 + cfg.tip_margin), flat=flat[on_handle], config=cfg)
-        pairs = np.vstack([on_handle[extra].reshape(-1, 2), pairs])
+        own_pairs = on_handle[extra].reshape(-1, 2)  # no sample in two pairs
+        pairs = np.vstack([own_pairs, pairs[~np.isin(pairs, own_pairs).any(axis=1)]])
     dirs = None
     if g_hat is not None:
         moments = np.zeros((6, 6))
         moments[:, :3] = -g_hat
         moments[:, 3:] = cfg.torque * np.vstack([np.eye(3), -np.eye(3)])
         dirs = np.vstack([task_directions(g_hat, cfg.shake), moments])
-    # with a constraint, every two-pair set is built and the ones keeping it are taken
-    many = cfg.pinch_sets if mine is None else len(pairs) ** 2
-    sets = [quad if fingers == 4 else grow(tips, quad, pairs, fingers, gap)
-            for quad in pair_sets(pts, tips, pairs, axis, gap, many)]
-    balanced = list(balanced_sets(pts, nrm, tips, pairs, fingers, gap, center, scale,
-                                  cfg.balanced_sets if mine is None else cfg.draws, rng,
-                                  cfg.draws))
-    sets = [idx for idx in sets if idx is not None]
-    if mine is not None:
-        sets = [idx for idx in sets if np.count_nonzero(mine[idx]) >= problem.at_least]
-        balanced = [idx for idx in balanced
-                    if np.count_nonzero(mine[idx]) >= problem.at_least][:cfg.balanced_sets]
-    sets = sets[:cfg.pinch_sets] + balanced
+    if mine is None:
+        sets = [quad if fingers == 4 else grow(tips, quad, pairs, fingers, gap)
+                for quad in pair_sets(pts, tips, pairs, axis, gap, cfg.pinch_sets)]
+        sets += list(balanced_sets(pts, nrm, tips, pairs, fingers, gap, center, scale,
+                                   cfg.balanced_sets, rng, cfg.draws))
+        sets = [idx for idx in sets if idx is not None]
+    else:
+        sets = _sets_keeping(problem, mine, pts, nrm, tips, pairs, axis, gap, rng)
     if not sets:
         return ()
     off = np.array([np.linalg.norm(balance(pts[idx[:-1]], nrm[idx[:-1]], pts[idx[-1:]],
@@ -181,10 +182,11 @@ def pinch_candidates(problem: Problem, rng: np.random.Generator) -> tuple[Candid
 
 
 def _clear(problem: Problem, pts: np.ndarray, faces: np.ndarray, axis: np.ndarray,
-           mean: np.ndarray, span: tuple[float, float], ends: object) -> np.ndarray:
-    """(k,) bool: the ``(k, 3)`` samples clear of the long axis' ends and of the edges of
-    ``faces`` (their boundary and sharp edges; only the boundary, then none, when fewer than
-    ``min_inside`` of the samples stay clear: a noisy scan has sharp edges everywhere)."""
+           mean: np.ndarray, span: tuple[float, float], ends: SynthesisConfig) -> np.ndarray:
+    """(k,) bool: the ``(k, 3)`` samples ``ends.end_margin`` clear of the long axis' ends
+    (``span`` along ``axis`` from ``mean``) and clear of the edges of ``faces``: their boundary
+    and sharp edges; only the boundary, then none, when fewer than ``min_inside`` of the
+    samples stay clear (a noisy scan has sharp edges everywhere)."""
     cfg, spacing = problem.config, problem.spacing
     inside = np.zeros(len(pts), dtype=bool)
     for edges_of in ((True,), (False,), ()):
@@ -195,3 +197,28 @@ def _clear(problem: Problem, pts: np.ndarray, faces: np.ndarray, axis: np.ndarra
         if np.count_nonzero(inside) >= cfg.min_inside * len(pts):
             break
     return inside
+
+
+def _sets_keeping(problem: Problem, mine: np.ndarray, pts: np.ndarray, nrm: np.ndarray,
+                  tips: np.ndarray, pairs: np.ndarray, axis: np.ndarray, gap: float,
+                  rng: np.random.Generator) -> list[np.ndarray]:
+    """The two-pair sets (grown to ``fingers``) and the balanced endpoint sets with exactly
+    ``problem.count_on`` contacts on the samples ``mine`` ``(k,)`` bool marks: at most
+    ``pinch_sets`` and ``balanced_sets`` of them, in the unconstrained search's orders."""
+    cfg, fingers, k = problem.config, problem.fingers, problem.count_on
+    quads = pair_sets(pts, tips, pairs, axis, gap, len(pairs) * (len(pairs) - 1) // 2)
+    on_quad = np.count_nonzero(mine[quads], axis=1)
+    # growing to more fingers only adds contacts, at most fingers - 4 of them on the handle
+    quads = quads[(on_quad <= k) & (on_quad >= k - (fingers - 4))]
+    sets: list[np.ndarray] = []
+    for quad in quads:
+        idx = quad if fingers == 4 else grow(tips, quad, pairs, fingers, gap)
+        if idx is not None and np.count_nonzero(mine[idx]) == k:
+            sets.append(idx)
+            if len(sets) >= cfg.pinch_sets:
+                break
+    balanced = [idx for idx in balanced_sets(pts, nrm, tips, pairs, fingers, gap,
+                                             problem.center, problem.scale, cfg.draws, rng,
+                                             cfg.draws)
+                if np.count_nonzero(mine[idx]) == k]
+    return sets + balanced[:cfg.balanced_sets]

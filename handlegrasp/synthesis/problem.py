@@ -7,6 +7,7 @@ centre, the contact spacing, the fingertip reach filter) into a frozen :class:`P
 
 from __future__ import annotations
 
+import numbers
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -58,10 +59,10 @@ class Problem:
         Whether a fingertip reaches a contact (None without a radius).
     config : SynthesisConfig
     on : (m,) bool or None
-        The rows of ``face_ids`` that count towards ``at_least`` (a handle inside the region
-        searched); None: no such constraint.
-    at_least : int
-        Contacts every grasp keeps on ``on`` (0 without it).
+        The rows of ``face_ids`` that ``count_on`` counts contacts on (a handle inside the
+        region searched); None: no such constraint.
+    count_on : int
+        Exactly how many contacts of every grasp lie on ``on`` (0 without it).
     """
 
     mesh: trimesh.Trimesh
@@ -79,13 +80,13 @@ class Problem:
     reach: ReachFilter | None
     config: SynthesisConfig
     on: np.ndarray | None = None
-    at_least: int = 0
+    count_on: int = 0
 
 
 def check_synthesis(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: float,
                     rng: np.random.Generator, *, gravity: object, center: object, edges: int,
                     fingertip_radius: float | None, config: SynthesisConfig,
-                    on: object = None, at_least: int = 0) -> Problem:
+                    on: object = None, count_on: int = 0) -> Problem:
     """Validate :func:`~handlegrasp.synthesis.synthesize`'s arguments into a :class:`Problem`.
 
     The reach filter draws its surface samples from ``rng`` (first, before any search).
@@ -148,15 +149,21 @@ def check_synthesis(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: floa
         if on_ids.ndim != 1 or on_ids.size == 0 or not np.issubdtype(on_ids.dtype, np.integer):
             raise InputError(f"on must be a non-empty (k,) integer array of faces, got shape "
                              f"{on_ids.shape} of {on_ids.dtype}")
+        if on_ids.min() < 0 or on_ids.max() >= len(mesh.faces):
+            raise InputError(f"on must index the mesh's {len(mesh.faces)} faces, got values in "
+                             f"[{on_ids.min()}, {on_ids.max()}]")
         mask = np.isin(face_ids, on_ids)
         if not mask.any():
             raise InputError(f"none of the {on_ids.size} faces of `on` is among the "
                              f"{face_ids.size} faces searched")
-        if isinstance(at_least, bool) or int(at_least) != at_least or \
-                not 1 <= at_least <= fingers:
-            raise InputError(f"at_least must be an integer in [1, fingers={fingers}] with `on`, "
-                             f"got {at_least!r}")
-    elif at_least:
-        raise InputError(f"at_least={at_least!r} needs `on`, the faces it counts contacts on")
+        if not isinstance(count_on, numbers.Integral) or isinstance(count_on, bool) or \
+                not 1 <= count_on <= fingers:
+            raise InputError(f"count_on must be an integer in [1, fingers={fingers}] with `on`, "
+                             f"got {count_on!r}")
+        if "pinch" not in config.searches:
+            raise InputError(f"on/count_on are honoured by the pinch search only, and "
+                             f"SynthesisConfig.searches is {config.searches!r}; add 'pinch'")
+    elif count_on:
+        raise InputError(f"count_on={count_on!r} needs `on`, the faces it counts contacts on")
     return Problem(mesh, face_ids, tri, fn, int(fingers), mu, edges, c, scale, g_hat, radius,
-                   spacing, reach, config, mask, int(at_least) if mask is not None else 0)
+                   spacing, reach, config, mask, int(count_on) if mask is not None else 0)

@@ -4,6 +4,8 @@
 candidate generators of ``config.searches`` in turn (:mod:`.generators`: first the structured
 pinch search, :mod:`.pinch_search`; only when it certifies nothing the random n-th-finger
 search, :mod:`.random_search`) and returns the best candidate of the first that proposes any.
+With a constraint (``on``, ``count_on``: so many contacts on a sub-region, the braced grasp of
+:mod:`handlegrasp.brace`), the pinch search alone is asked.
 
 Candidates are scored by :func:`.generators.score`: without gravity a lower bound of the
 Ferrari-Canny epsilon, with gravity the weight plus a shake held with a normal force of at most
@@ -87,7 +89,7 @@ def synthesize(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: float,
                edges: int = 8, fingertip_radius: float | None = None,
                budget: int | None = None,
                config: SynthesisConfig | None = None, on: object = None,
-               at_least: int = 0) -> SynthesizedGrasp:
+               count_on: int = 0) -> SynthesizedGrasp:
     """A force-closure grasp of ``fingers`` contacts on the given faces of ``mesh``.
 
     Parameters
@@ -113,9 +115,10 @@ def synthesize(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: float,
     config : SynthesisConfig or None
         The tuning; None: the defaults.
     on : (k,) int or None
-        Faces (a handle among ``faces``) on which every grasp keeps ``at_least`` contacts;
-        only the pinch search honours it, so with ``on`` the random search is not asked.
-    at_least : int
+        Faces (a handle among ``faces``) on which every grasp has exactly ``count_on``
+        contacts; only the pinch search honours it, so with ``on`` only it is asked (it must
+        be among ``config.searches``).
+    count_on : int
         With ``on``: how many contacts, in ``[1, fingers]``.
 
     Returns
@@ -125,7 +128,8 @@ def synthesize(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: float,
     Raises
     ------
     InputError
-        Bad arguments (fingers < 4, mu <= 0, faces out of range, zero gravity...).
+        Bad arguments (fingers < 4, mu <= 0, faces out of range, zero gravity, a constraint
+        without the pinch search...).
     GraspError
         Nothing closed within the budget; the message says what was tried.
     """
@@ -137,7 +141,7 @@ def synthesize(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: float,
             config = replace(config, budget=int(budget))
     problem = check_synthesis(mesh, faces, fingers, mu, rng, gravity=gravity, center=center,
                               edges=edges, fingertip_radius=fingertip_radius, config=config,
-                              on=on, at_least=at_least)
+                              on=on, count_on=count_on)
     why = ""
     for name in config.searches if on is None else ("pinch",):
         proposal = GENERATORS[name]().propose(problem, rng)
