@@ -108,13 +108,7 @@ def check_synthesis(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: floa
         raise InputError(f"rng must be a numpy.random.Generator, got {type(rng).__name__}")
     if not isinstance(config, SynthesisConfig):
         raise InputError(f"config must be a SynthesisConfig or None, got {type(config).__name__}")
-    face_ids = np.asarray(faces)
-    if face_ids.ndim != 1 or face_ids.size == 0 or not np.issubdtype(face_ids.dtype, np.integer):
-        raise InputError(f"faces must be a non-empty (m,) integer array, got shape "
-                         f"{face_ids.shape} of {face_ids.dtype}")
-    if face_ids.min() < 0 or face_ids.max() >= len(mesh.faces):
-        raise InputError(f"faces must index the mesh's {len(mesh.faces)} faces, got values in "
-                         f"[{face_ids.min()}, {face_ids.max()}]")
+    face_ids = _face_ids(faces, "faces", len(mesh.faces))
     tri = np.asarray(mesh.triangles, dtype=float)[face_ids]
     fn = np.asarray(mesh.face_normals, dtype=float)[face_ids]
     if not np.asarray(mesh.area_faces, dtype=float)[face_ids].sum() > 0:
@@ -145,13 +139,7 @@ def check_synthesis(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: floa
     reach = ReachFilter(mesh, radius, rng, config=config) if radius is not None else None
     mask = None
     if on is not None:
-        on_ids = np.asarray(on)
-        if on_ids.ndim != 1 or on_ids.size == 0 or not np.issubdtype(on_ids.dtype, np.integer):
-            raise InputError(f"on must be a non-empty (k,) integer array of faces, got shape "
-                             f"{on_ids.shape} of {on_ids.dtype}")
-        if on_ids.min() < 0 or on_ids.max() >= len(mesh.faces):
-            raise InputError(f"on must index the mesh's {len(mesh.faces)} faces, got values in "
-                             f"[{on_ids.min()}, {on_ids.max()}]")
+        on_ids = _face_ids(on, "on", len(mesh.faces))
         mask = np.isin(face_ids, on_ids)
         if not mask.any():
             raise InputError(f"none of the {on_ids.size} faces of `on` is among the "
@@ -167,3 +155,15 @@ def check_synthesis(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: floa
         raise InputError(f"count_on={count_on!r} needs `on`, the faces it counts contacts on")
     return Problem(mesh, face_ids, tri, fn, int(fingers), mu, edges, c, scale, g_hat, radius,
                    spacing, reach, config, mask, int(count_on) if mask is not None else 0)
+
+
+def _face_ids(value: object, name: str, n_faces: int) -> np.ndarray:
+    """``value`` as a non-empty (m,) integer array of face indices below ``n_faces``."""
+    ids = np.asarray(value)
+    if ids.ndim != 1 or ids.size == 0 or not np.issubdtype(ids.dtype, np.integer):
+        raise InputError(f"{name} must be a non-empty (m,) integer array of faces, got shape "
+                         f"{ids.shape} of {ids.dtype}")
+    if ids.min() < 0 or ids.max() >= n_faces:
+        raise InputError(f"{name} must index the mesh's {n_faces} faces, got values in "
+                         f"[{ids.min()}, {ids.max()}]")
+    return ids
