@@ -23,18 +23,18 @@ from handlegrasp.synthesis.synthesiser import SynthesizedGrasp
 __all__ = ["brace"]
 
 
-def brace(grasp: SynthesizedGrasp, synth: Callable[..., SynthesizedGrasp], surface: Any,
-          unit: Any, part_faces: Sequence[np.ndarray], pieces: Sequence[int],
-          completion: Any, fingers: int, synthesis: SynthesisConfig | None,
+def brace(grasp: SynthesizedGrasp, synth: Callable[..., SynthesizedGrasp], unit: Any,
+          part_faces: Sequence[np.ndarray], pieces: Sequence[int], completion: Any,
+          fingers: int, synthesis: SynthesisConfig | None,
           ) -> tuple[SynthesizedGrasp, bool, str | None]:
     """The handle grasp, or one braced on the body when the handle alone is too weak.
 
     A grasp whose gravity score is below ``SynthesisConfig.brace_below`` is searched again on
-    the whole object (``surface``; with a view's ``completion``, the observed surface and every
-    part's fitted unseen side) with exactly ``k`` contacts on the handle (the faces of the parts
-    ``pieces``, with their fitted sides on a view): ``k = fingers - 1``, then one fewer at a
-    time down to ``brace_on``, until one scores ``brace_enough``. The best of them replaces the
-    handle's grasp when it scores ``brace_gain`` times as high.
+    the whole object (``unit``; with a view's ``completion``, its mesh: the observed surface
+    and every part's fitted unseen side) with exactly ``k`` contacts on the handle (the faces
+    of the parts ``pieces``, with their fitted sides on a view): ``k = fingers - 1``, then one
+    fewer at a time down to ``brace_on``, until one scores ``brace_enough``. The best of them
+    replaces the handle's grasp when it scores ``brace_gain`` times as high.
 
     Parameters
     ----------
@@ -42,8 +42,8 @@ def brace(grasp: SynthesizedGrasp, synth: Callable[..., SynthesizedGrasp], surfa
         The grasp found on the handle (its ``quality`` is the gravity score).
     synth
         ``synth(mesh, faces, on=..., count_on=...)``: the plan's synthesis call.
-    surface, unit
-        The mesh searched (``completion.mesh`` on a view, else ``unit``), and the unit mesh.
+    unit
+        The object's mesh in its unit frame (on a view, the observed surface).
     part_faces : sequence of (m_i,) int
         Each part's faces in ``unit``.
     pieces
@@ -62,9 +62,10 @@ def brace(grasp: SynthesizedGrasp, synth: Callable[..., SynthesizedGrasp], surfa
     cfg = synthesis if synthesis is not None else SynthesisConfig()
     if not grasp.quality < cfg.brace_below:
         return grasp, False, None
-    whole = np.arange(len(unit.faces))
+    surface, whole = unit, np.arange(len(unit.faces))
     on = np.concatenate([part_faces[p] for p in pieces])
     if completion is not None:
+        surface = completion.mesh
         whole = np.concatenate([whole] + [completion.fitted_faces(q)
                                           for q in range(len(part_faces))])
         on = np.concatenate([completion.region(p, part_faces[p]) for p in pieces])

@@ -255,8 +255,8 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
         braced = False
         if (grasp is not None and grasp_part == handle and not body and not whole_fit
                 and len(part_faces) > 1 and grasp.gravity):
-            grasp, braced, note = brace(grasp, synth, surface, unit, part_faces, pieces,
-                                        completion, int(fingers), config.synthesis)
+            grasp, braced, note = brace(grasp, synth, unit, part_faces, pieces, completion,
+                                        int(fingers), config.synthesis)
             notes += [note] if note else []
     if grasp is None:
         raise PlanError(f"no {fingers}-finger force-closure grasp (mu {mu}) on any of the "
