@@ -26,7 +26,7 @@ from handlegrasp.errors import GraspError, InputError, PlanError
 from handlegrasp.gravity import unit_gravity
 from handlegrasp.mesh import MeshSource
 from handlegrasp.plan import GraspPlan, Part
-from handlegrasp.region import interior_faces, seams, slim_stretch
+from handlegrasp.search_regions import search_regions
 from handlegrasp.timing import Clock
 
 __all__ = ["plan_grasp", "OPTIONS"]
@@ -53,19 +53,6 @@ def _check_args(fingers: int, mu: float, gravity: object, config: PlanConfig | N
             or not np.isfinite(mu):
         raise InputError(f"mu must be a finite number > 0, got {mu!r}")
     return config, None if gravity is None else unit_gravity(gravity)
-
-
-def _free_grip(found: Any) -> np.ndarray | None:
-    """The faces of the handle and its pieces that stand free of the body
-    (:func:`handlegrasp.handle.pieces.free_faces`), or None: no body, the handle does not
-    stand out, or no face is free."""
-    from handlegrasp.handle.pieces import free_faces
-
-    shapes = found.shapes
-    if shapes is None or not shapes.has_body or not shapes.stands_out()[found.handle]:
-        return None
-    free = free_faces(found.unit, found.part_faces, found.pieces, shapes.stands_out())
-    return free if len(free) else None
 
 
 def plan_grasp(
@@ -173,32 +160,7 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
     extent = None if camera is None else float(np.ptp(unit.vertices, axis=0).max()) * size
     radius, radius_source = _fingertip(config.fingertip_radius, found.mesh, notes, extent)
     order = found.part_order()
-    # on the handle, from the surest faces to the whole part: on an object with a body, the
-    # stretch of the handle (with the pieces the segmentation cut it into) that stands free of
-    # the body; else its slim stretch (not where the object widens into a head); then the
-    # whole part; on a bar, each of these first on its interior (away from its seam). A loop
-    # (attached at both ends) keeps its seams' stretches: trimming both ends cut a mug handle's
-    # span for two pinches from ~5 to ~3 cm, and so the lever arm against the weight's moment
-    # (the synthesis's reach checks still keep every fingertip clear of the body)
-    margin = radius / size
-    pieces = found.pieces
-    grip = _free_grip(found)
-    if grip is None:
-        grip = slim_stretch(unit, part_faces[handle], margin)
-    loop = found.no_handle is None and seams(
-        unit, np.concatenate([part_faces[p] for p in pieces])) >= 2
-    regions = []
-    for faces, what in ((grip, ", its grip stretch"), (part_faces[handle], "")):
-        if faces is not None:
-            inner = None if loop else interior_faces(unit, faces, margin)
-            regions += [(handle, f, what + where) for f, where in
-                        ((inner, ", away from its seams"), (faces, ""))
-                        if f is not None and (f is faces or len(f) < len(faces))]
-    regions += [(p, part_faces[p], "") for p in order[1:]]
-    body = found.no_handle is not None and len(part_faces) > 1
-    everything = np.arange(len(unit.faces))
-    if body:  # no part is a handle: the best grasp anywhere on the body, then part by part
-        regions.insert(0, (handle, everything, ", the whole body"))
+    search = search_regions(found, radius / size)
     surface, completion = unit, None
     if camera is not None:  # one view: each part's fitted unseen side joins its observed faces
         from handlegrasp.view_completion import complete_view
@@ -208,10 +170,8 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
                                        frame.to_local(np.asarray(camera)[None])[0] / size,
                                        radius / size if radius > 0 else None)
         surface = completion.mesh
-        regions = [(p, np.concatenate([faces] + [completion.fitted_faces(q)
-                                                 for q in range(len(part_faces))])
-                    if faces is everything else completion.region(p, faces), where)
-                   for p, faces, where in regions]
+        search = search.completed(completion, len(part_faces))
+    pieces, loop, body = found.pieces, search.loop, search.body
     tried: list[str] = []
     grasp, grasp_part = None, handle
     whole_fit = False  # a view's grasp on one superquadric fitted to all of it
@@ -224,7 +184,7 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
                              config=config.synthesis, **constraint)
 
     with clock.stage("grasp"):
-        for part, faces, where in regions:
+        for part, faces, where in ((r.part, r.faces, r.where) for r in search.regions):
             try:
                 grasp, grasp_part = synth(surface, faces), part
                 if len(pieces) > 1 and len(np.setdiff1d(grasp.faces, part_faces[handle])):
