@@ -3,8 +3,6 @@ grasp of a handle too weak to hold its body alone (pipeline strategy ``braced``)
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 import pytest
 import trimesh
@@ -74,9 +72,6 @@ def test_two_on_the_bar_and_two_on_the_body_hold_more_than_the_bar_alone() -> No
     ({"on": "bar", "count_on": "2"}, "count_on must be an integer in [1, fingers=4]"),
     ({"on": "bar", "count_on": None}, "count_on must be an integer in [1, fingers=4]"),
     ({"on": np.array([0.5]), "count_on": 1}, "integer array"),
-    ({"on": "bar", "count_on": 2,
-      "config": dataclasses.replace(SynthesisConfig(), searches=("random",))},
-     "honoured by the pinch search only"),
 ])
 def test_bad_constraints_say_what_is_valid(kwargs: dict, needle: str) -> None:
     mesh, bar, everything = _body_and_bar()

@@ -32,7 +32,8 @@ class SynthesisConfig:
     budget : int
         Most tries (seed sets) of the random search, each with a fresh pool of samples.
     pool : int
-        Contact samples per try of the random search.
+        Contact samples per try of the random search (with a constraint, so many on ``on``
+        and so many on the rest).
     enough, max_hits : int
         The random search stops once ``enough`` tries found closing grasps and one of them is
         balanced (``balance_max``), or once ``max_hits`` tries found some.

@@ -51,7 +51,8 @@ def sample_contacts(triangles: np.ndarray, normals: np.ndarray, count: int,
 
 
 def spread_seeds(points: np.ndarray, normals: np.ndarray, count: int, spacing: float,
-                 rng: np.random.Generator, *, first: int | None = None) -> np.ndarray | None:
+                 rng: np.random.Generator, *, first: int | None = None,
+                 within: np.ndarray | None = None, quota: int = 0) -> np.ndarray | None:
     """Indices of ``count`` well-spread contacts among candidates: an antipodal pair, then
     farthest-point additions.
 
@@ -59,7 +60,9 @@ def spread_seeds(points: np.ndarray, normals: np.ndarray, count: int, spacing: f
     ``min(-u . n_1, u . n_2)`` (``u`` the unit vector from the first to the second point: both
     contact forces push along the line between them), drawn among the best eighth for variety;
     each further contact is the candidate farthest from those chosen. Every chosen contact is at
-    least ``spacing`` from the others.
+    least ``spacing`` from the others. With ``within``, exactly ``quota`` of the chosen
+    contacts are among the candidates it marks and the others outside it: each step chooses
+    only among the candidates of a side that still has room.
 
     Parameters
     ----------
@@ -70,33 +73,57 @@ def spread_seeds(points: np.ndarray, normals: np.ndarray, count: int, spacing: f
         Least distance between chosen contacts.
     rng : np.random.Generator
     first : int or None
-        The first contact; None draws it.
+        The first contact (of a side with room); None draws it.
+    within : (k,) bool or None
+        The candidates ``quota`` counts (a handle's); None: no quota.
+    quota : int
+        With ``within``: how many chosen contacts lie there, in ``[0, count]``.
 
     Returns
     -------
     (count,) int or None
-        None when the candidates cannot hold ``count`` contacts that far apart.
+        None when the candidates cannot hold ``count`` contacts that far apart (on each side as
+        many as the quota asks).
     """
     k = len(points)
     if k < count:
         return None
+    room = None if within is None else np.array([count - quota, quota])  # outside, inside
+    side = None if within is None else np.asarray(within, dtype=bool).astype(int)
+
+    def allowed() -> np.ndarray:
+        """(k,) bool: the candidates on a side that still has room."""
+        return np.ones(k, dtype=bool) if room is None else room[side] > 0
+
+    def take(i: int) -> None:
+        if room is not None:
+            room[side[i]] -= 1
+
     if first is None:
-        first = int(rng.integers(k))
+        pool = np.flatnonzero(allowed())
+        if pool.size == 0:
+            return None
+        first = int(pool[rng.integers(pool.size)])
+    elif not allowed()[first]:
+        return None
+    take(first)
     d = points - points[first]
     dist = np.linalg.norm(d, axis=1)
     u = d / np.maximum(dist, 1e-300)[:, None]
     score = np.minimum(-(u @ normals[first]), np.einsum("ij,ij->i", u, normals))
-    score[dist < spacing] = -np.inf
+    score[(dist < spacing) | ~allowed()] = -np.inf
     if not np.isfinite(score).any():
         return None
     top = np.argsort(-score)[: max(1, int(np.count_nonzero(np.isfinite(score))) // 8)]
     chosen = [first, int(top[rng.integers(len(top))])]
+    take(chosen[1])
     near = np.minimum(dist, np.linalg.norm(points - points[chosen[1]], axis=1))
     while len(chosen) < count:
-        nxt = int(np.argmax(near))
-        if near[nxt] < spacing:
+        nxt = int(np.argmax(np.where(allowed(), near, -np.inf)))
+        if not allowed()[nxt] or near[nxt] < spacing:
             return None
         chosen.append(nxt)
+        take(nxt)
         near = np.minimum(near, np.linalg.norm(points - points[nxt], axis=1))
     return np.asarray(chosen, dtype=int)
 

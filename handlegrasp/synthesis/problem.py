@@ -148,9 +148,6 @@ def check_synthesis(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: floa
                 not 1 <= count_on <= fingers:
             raise InputError(f"count_on must be an integer in [1, fingers={fingers}] with `on`, "
                              f"got {count_on!r}")
-        if "pinch" not in config.searches:
-            raise InputError(f"on/count_on are honoured by the pinch search only, and "
-                             f"SynthesisConfig.searches is {config.searches!r}; add 'pinch'")
     elif count_on:
         raise InputError(f"count_on={count_on!r} needs `on`, the faces it counts contacts on")
     return Problem(mesh, face_ids, tri, fn, int(fingers), mu, edges, c, scale, g_hat, radius,

@@ -11,6 +11,14 @@ reaches each of their contacts on the exact surface (:meth:`.contacts.ReachFilte
 the best ``evaluate`` are proposed, scored by :func:`.generators.score`. With gravity, odd
 tries start their antipodal pair at a contact whose force pushes up (a finger under the part),
 so pinches across gravity are among the candidates.
+
+With a constraint (``Problem.on``, ``count_on = k``: a braced grasp's handle inside the whole
+object), each try samples ``pool`` contacts on the handle and ``pool`` on the rest apart (a
+small handle gets as many samples as the body), and the final n-contact set has exactly ``k``
+on the handle: the seeds keep ``k`` there and the n-th finger is looked for off it, or they keep
+``k - 1`` and it is looked for on it (alternating every two tries, so that both come with and
+without a finger under the part; ``k = n`` only the second, as the seeds must stay off the
+handle then for none). The certificate, the reach filters and the ranking are the same.
 """
 
 from __future__ import annotations
@@ -40,29 +48,36 @@ class RandomSearch:
         """The ``evaluate`` most balanced reached closing grasps of up to ``budget`` tries."""
         cfg, fingers, mu, edges = problem.config, problem.fingers, problem.mu, problem.edges
         c, scale, g_hat, reach = problem.center, problem.scale, problem.gravity, problem.reach
-        spacing, tri, fn = problem.spacing, problem.triangles, problem.face_normals
+        spacing = problem.spacing
         under_cos = np.cos(cfg.under_angle)
         found: list[tuple[float, int, np.ndarray]] = []  # (proxy, pool, (n,) rows in the pool)
         pools: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
         closing = unreachable = inexact = unspread = tries = hits = 0
         balanced = False
         for tries in range(1, cfg.budget + 1):
-            pts, nrm, rows = sample_contacts(tri, fn, cfg.pool, rng)
+            pts, nrm, rows = _samples(problem, rng)
             if reach is not None:
                 ok = reach(pts, nrm)
                 unreachable += int(np.count_nonzero(~ok))
                 pts, nrm, rows = pts[ok], nrm[ok], rows[ok]
+            mine = None if problem.on is None else problem.on[rows]
+            closer_on = _closer_on(problem, tries)
+            quota = problem.count_on - int(closer_on)
+            allowed = np.ones(len(pts), dtype=bool) if mine is None else \
+                (mine & (quota > 0)) | (~mine & (quota < fingers - 1))  # a side with room
             first = None
             if g_hat is not None and tries % 2 == 1:  # start under the part on odd tries
-                under = np.flatnonzero(nrm @ g_hat >= under_cos)
+                under = np.flatnonzero((nrm @ g_hat >= under_cos) & allowed)
                 if under.size:
                     first = int(under[rng.integers(under.size)])
-            seeds = spread_seeds(pts, nrm, fingers - 1, spacing, rng, first=first)
+            seeds = spread_seeds(pts, nrm, fingers - 1, spacing, rng, first=first,
+                                 within=mine, quota=quota)
             if seeds is None:
                 unspread += 1
                 continue
             gap = np.min(np.linalg.norm(pts[:, None] - pts[seeds][None], axis=2), axis=1)
-            rest = np.flatnonzero(gap >= spacing)
+            far = gap >= spacing
+            rest = np.flatnonzero(far if mine is None else far & (mine == closer_on))
             ok = closing_candidates(pts[seeds], nrm[seeds], pts[rest], nrm[rest], mu,
                                     edges=edges, center=c, scale=scale)
             closers = rest[ok]
@@ -99,12 +114,43 @@ class RandomSearch:
         return Proposal(tuple(candidates), tries, closing)
 
 
+def _samples(problem: Problem, rng: np.random.Generator,
+             ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """One try's contact samples: ``(s, 3)`` points, ``(s, 3)`` unit normals and ``(s,)`` rows of
+    ``problem.face_ids``; ``pool`` over the part, or with a constraint ``pool`` on ``on`` and
+    ``pool`` on the rest (none there when ``on`` covers the part)."""
+    tri, fn, pool = problem.triangles, problem.face_normals, problem.config.pool
+    if problem.on is None:
+        return sample_contacts(tri, fn, pool, rng)
+    parts = []
+    for side in (np.flatnonzero(problem.on), np.flatnonzero(~problem.on)):
+        if side.size:
+            pts, nrm, rows = sample_contacts(tri[side], fn[side], pool, rng)
+            parts.append((pts, nrm, side[rows]))
+    return tuple(np.concatenate(arrays) for arrays in zip(*parts, strict=True))  # type: ignore
+
+
+def _closer_on(problem: Problem, tries: int) -> bool:
+    """Whether try ``tries`` (from 1) looks for the n-th finger on ``on`` (its seeds then keep
+    ``count_on - 1`` contacts there, else ``count_on``): always when ``count_on`` is every
+    finger, else on tries 3-4, 7-8, ... (False without a constraint)."""
+    if problem.on is None:
+        return False
+    return problem.count_on == problem.fingers or (tries - 1) // 2 % 2 == 1
+
+
 def _why(problem: Problem, tries: int, closing: int, inexact: int, unspread: int,
          unreachable: int) -> str:
     """What the random search tried, when nothing closed."""
     fingers, mu, edges = problem.fingers, problem.mu, problem.edges
-    return (f"no force-closure grasp of {fingers} fingers (mu={mu}, {edges} cone edges) on "
-            f"{len(problem.face_ids)} faces in {tries} tries of {problem.config.pool} samples: "
+    pool, m = problem.config.pool, len(problem.face_ids)
+    where = f"on {m} faces in {tries} tries of {pool} samples"
+    if problem.on is not None:
+        inside = int(problem.on.sum())
+        where = (f"with {problem.count_on} of them on the {inside} faces of `on`, {where} "
+                 f"on those faces and {pool} on the other {m - inside}")
+    return (f"no force-closure grasp of {fingers} fingers (mu={mu}, {edges} cone edges) "
+            f"{where}: "
             f"{tries - unspread} seed sets tested, "
             + (f"{closing} closing n-th contacts found but none with every contact reached on "
                f"the exact surface ({inexact} contacts refused there)" if closing else

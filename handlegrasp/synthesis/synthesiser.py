@@ -5,7 +5,8 @@ candidate generators of ``config.searches`` in turn (:mod:`.generators`: first t
 pinch search, :mod:`.pinch_search`; only when it certifies nothing the random n-th-finger
 search, :mod:`.random_search`) and returns the best candidate of the first that proposes any.
 With a constraint (``on``, ``count_on``: so many contacts on a sub-region, the braced grasp of
-:mod:`handlegrasp.brace`), the pinch search alone is asked.
+:mod:`handlegrasp.brace`) the same searches are asked in the same order, each proposing only
+grasps with exactly ``count_on`` contacts on ``on``.
 
 Candidates are scored by :func:`.generators.score`: without gravity a lower bound of the
 Ferrari-Canny epsilon, with gravity the weight plus a shake held with a normal force of at most
@@ -116,8 +117,7 @@ def synthesize(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: float,
         The tuning; None: the defaults.
     on : (k,) int or None
         Faces (a handle among ``faces``) on which every grasp has exactly ``count_on``
-        contacts; only the pinch search honours it, so with ``on`` only it is asked (it must
-        be among ``config.searches``).
+        contacts; every search honours it (the random one samples ``on`` and the rest apart).
     count_on : int
         With ``on``: how many contacts, in ``[1, fingers]``.
 
@@ -128,8 +128,8 @@ def synthesize(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: float,
     Raises
     ------
     InputError
-        Bad arguments (fingers < 4, mu <= 0, faces out of range, zero gravity, a constraint
-        without the pinch search...).
+        Bad arguments (fingers < 4, mu <= 0, faces out of range, zero gravity, ``count_on``
+        outside ``[1, fingers]`` or without ``on``, ``on`` not among ``faces``...).
     GraspError
         Nothing closed within the budget; the message says what was tried.
     """
@@ -143,7 +143,7 @@ def synthesize(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: float,
                               edges=edges, fingertip_radius=fingertip_radius, config=config,
                               on=on, count_on=count_on)
     why = ""
-    for name in config.searches if on is None else ("pinch",):
+    for name in config.searches:
         proposal = GENERATORS[name]().propose(problem, rng)
         if proposal.candidates:
             top = best(proposal.candidates)
