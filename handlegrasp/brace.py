@@ -12,6 +12,7 @@ body beside it holds several times more.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -33,15 +34,20 @@ def brace(grasp: SynthesizedGrasp, synth: Callable[..., SynthesizedGrasp], unit:
     the whole object (``unit``; with a view's ``completion``, its mesh: the observed surface
     and every part's fitted unseen side) with exactly ``k`` contacts on the handle (the faces
     of the parts ``pieces``, with their fitted sides on a view): ``k = fingers - 1``, then one
-    fewer at a time down to ``brace_on``, until one scores ``brace_enough``. The best of them
-    replaces the handle's grasp when it scores ``brace_gain`` times as high.
+    fewer at a time down to ``brace_on``, until one scores ``brace_enough``. The searches of
+    ``SynthesisConfig.searches`` sweep ``k`` in turn, the next only when the one before closed
+    nothing for any ``k`` (as :func:`~handlegrasp.synthesis.synthesize` asks them on a part):
+    a balanced pinch set with fewer contacts on the handle goes before a random set with more.
+    The best of the first sweep that closes replaces the handle's grasp when it scores
+    ``brace_gain`` times as high.
 
     Parameters
     ----------
     grasp
         The grasp found on the handle (its ``quality`` is the gravity score).
     synth
-        ``synth(mesh, faces, on=..., count_on=...)``: the plan's synthesis call.
+        ``synth(mesh, faces, on=..., count_on=..., config=...)``: the plan's synthesis call
+        (``config`` replaces the plan's ``SynthesisConfig``).
     unit
         The object's mesh in its unit frame (on a view, the observed surface).
     part_faces : sequence of (m_i,) int
@@ -72,15 +78,19 @@ def brace(grasp: SynthesizedGrasp, synth: Callable[..., SynthesizedGrasp], unit:
     weak = (f"the grasp on the handle alone holds {grasp.quality:.2f} of the weight per unit "
             f"finger force (below {cfg.brace_below:g})")
     best, kept, why = None, 0, []
-    for k in range(fingers - 1, min(cfg.brace_on, fingers - 1) - 1, -1):
-        try:
-            alt = synth(surface, whole, on=on, count_on=k)
-        except GraspError as exc:
-            why.append(f"{k} on the handle: {exc}")
-            continue
-        if best is None or alt.quality > best.quality:
-            best, kept = alt, k
-        if alt.quality >= cfg.brace_enough:
+    for name in cfg.searches:  # each search over every k before the next, as on a part
+        for k in range(fingers - 1, min(cfg.brace_on, fingers - 1) - 1, -1):
+            try:
+                alt = synth(surface, whole, on=on, count_on=k,
+                            config=replace(cfg, searches=(name,)))
+            except GraspError as exc:
+                why.append(f"{k} on the handle, {name} search: {exc}")
+                continue
+            if best is None or alt.quality > best.quality:
+                best, kept = alt, k
+            if alt.quality >= cfg.brace_enough:
+                break
+        if best is not None:
             break
     if best is None:
         return grasp, False, f"{weak}; no grasp braced on the body closed (" + "; ".join(why) + ")"

@@ -221,7 +221,7 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
                              center=np.zeros(3), edges=edges,
                              fingertip_radius=radius / size if radius > 0 else None,
                              **({} if config.budget is None else {"budget": config.budget}),
-                             config=config.synthesis, **constraint)
+                             **{"config": config.synthesis, **constraint})
 
     with clock.stage("grasp"):
         for part, faces, where in regions:

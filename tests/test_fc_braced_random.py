@@ -105,3 +105,35 @@ def test_spread_seeds_keep_their_quota_inside() -> None:
         gaps = np.linalg.norm(points[seeds][:, None] - points[seeds][None], axis=2)
         assert gaps[np.triu_indices(3, 1)].min() >= 0.1
     assert spread_seeds(points, normals, 3, 0.1, rng, within=np.zeros(200, bool), quota=1) is None
+
+
+def _brace_on(mesh: trimesh.Trimesh, handle: np.ndarray) -> tuple[SynthesizedGrasp, bool, str]:
+    """``brace`` (default tuning) of a grasp on ``handle`` alone, its score set to 0: a handle
+    that holds nothing of the weight, which any braced grasp replaces."""
+    from handlegrasp.brace import brace
+
+    rng = np.random.default_rng(0)
+
+    def synth(surface: trimesh.Trimesh, faces: np.ndarray, **kwargs: object) -> SynthesizedGrasp:
+        return fc.synthesize(surface, faces, 4, MU, rng, gravity=DOWN, center=mesh.center_mass,
+                             fingertip_radius=RADIUS, **kwargs)
+
+    weak = dataclasses.replace(synth(mesh, handle), quality=0.0)
+    rest = np.setdiff1d(np.arange(len(mesh.faces)), handle)
+    return brace(weak, synth, mesh, [handle, rest], [0], None, 4, None)
+
+
+def test_brace_falls_back_on_the_random_search_where_no_pinch_set_closes() -> None:
+    mesh, lower, _ = _tetrahedron()
+    grasp, braced, note = _brace_on(mesh, lower)
+    assert braced and grasp.tries >= 1  # a random set
+    assert f"{np.count_nonzero(np.isin(grasp.faces, lower))} of the 4 contacts" in note
+
+
+def test_brace_asks_the_random_search_only_when_no_pinch_set_closes_for_any_count() -> None:
+    box = trimesh.creation.box((0.12, 0.08, 0.10))
+    bar = trimesh.creation.box((0.016, 0.016, 0.10))
+    bar.apply_translation([0.108, 0.0, 0.0])
+    mesh = trimesh.util.concatenate([box, bar])
+    grasp, braced, _ = _brace_on(mesh, np.arange(len(box.faces), len(mesh.faces)))
+    assert braced and grasp.tries == 0  # the pinch search's set
