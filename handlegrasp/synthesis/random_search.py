@@ -127,7 +127,8 @@ def _samples(problem: Problem, rng: np.random.Generator,
         if side.size:
             pts, nrm, rows = sample_contacts(tri[side], fn[side], pool, rng)
             parts.append((pts, nrm, side[rows]))
-    return tuple(np.concatenate(arrays) for arrays in zip(*parts, strict=True))  # type: ignore
+    pts, nrm, rows = (np.concatenate(arrays) for arrays in zip(*parts, strict=True))
+    return pts, nrm, rows
 
 
 def _closer_on(problem: Problem, tries: int) -> bool:
