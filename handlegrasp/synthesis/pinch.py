@@ -27,7 +27,7 @@ if TYPE_CHECKING:
     import trimesh
 
 __all__ = ["principal_axis", "edge_points", "keep_inside", "flatness", "flat_threshold",
-           "pinch_pairs", "pair_sets", "grow", "balanced_sets"]
+           "pinch_pairs", "pair_sets", "grow", "balanced_sets", "opposed"]
 
 _DEFAULT = SynthesisConfig()
 
@@ -245,3 +245,29 @@ def balanced_sets(points: np.ndarray, normals: np.ndarray, tips: np.ndarray, pai
     f = -normals[idx]
     net = np.hstack([f.sum(axis=1), cross((points[idx] - center) / scale, f).sum(axis=1)])
     return idx[np.argsort(np.linalg.norm(net, axis=1), kind="stable")[:count]]
+
+
+def opposed(points: np.ndarray, normals: np.ndarray, friction: float) -> bool:
+    """Whether every contact of a set is one end of a pinch: for each of the ``(n, 3)`` points
+    with unit outward ``(n, 3)`` normals, another whose connecting line lies within
+    ``atan(friction)`` of both inward normals (with ``friction = mu``: inside both friction
+    cones, the rule :func:`pinch_pairs` pairs samples by).
+
+    Two fingers whose line lies inside both cones squeeze each other along it, friction taking
+    the part of each force across the normal, so a set of such pinches balances every squeeze
+    where it acts. A staggered set (fingers on alternate sides at different places along the
+    part, as :func:`balanced_sets` also proposes) balances its squeezes only through the part:
+    its balance holds for the planned normals and breaks when the hand is placed a little off.
+    """
+    points, normals = np.asarray(points, dtype=float), np.asarray(normals, dtype=float)
+    if len(points) < 2:
+        return False
+    d = points[None, :] - points[:, None]  # d[i, j] = p_j - p_i
+    length = np.linalg.norm(d, axis=2)
+    np.fill_diagonal(length, np.inf)
+    u = d / np.maximum(length, 1e-300)[..., None]
+    # the cosines of the line i -> j with i's inward normal and with j's (outward along u)
+    at_i = -np.einsum("ijk,ik->ij", u, normals)
+    at_j = np.einsum("ijk,jk->ij", u, normals)
+    inside = np.minimum(at_i, at_j) > np.cos(np.arctan(friction))
+    return bool((inside & np.isfinite(length)).any(axis=1).all())

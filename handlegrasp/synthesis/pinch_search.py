@@ -33,6 +33,7 @@ from .pinch import (
     flatness,
     grow,
     keep_inside,
+    opposed,
     pair_sets,
     pinch_pairs,
     principal_axis,
@@ -62,13 +63,15 @@ class PinchSearch:
 def pinch_candidates(problem: Problem, rng: np.random.Generator) -> tuple[Candidate, ...]:
     """The best certified set of opposing pinch pairs spread along the part's long axis.
 
-    Candidates from :mod:`.pinch`: the ``pinch_sets`` widest two-pinch sets and the
-    ``balanced_sets`` best balanced endpoint sets. Each is scored by one hull: the reaches
-    along the gravity task directions plus moments of ``torque`` about each axis (or epsilon
-    without gravity), the score being the mean of their minimum and their average (the twist
-    about a straight handle limits every set alike; the average then rewards the moment arm).
-    Sets within ``score_slack`` of the best score go first, widest along the long axis first
-    (the moment arm against torques the task directions underestimate), then the rest by
+    Candidates from :mod:`.pinch`: the ``pinch_sets`` widest two-pinch sets, those whose equal
+    squeezes balance (``balance_max``) first, and the ``balanced_sets`` best balanced endpoint
+    sets. Each is scored by one hull: the reaches along the gravity task directions plus
+    moments of ``torque`` about each axis (or epsilon without gravity), the score being the
+    mean of their minimum and their average (the twist about a straight handle limits every
+    set alike; the average then rewards the moment arm). Sets within ``score_slack`` of the
+    best score go first: sets of opposed pinches (:func:`.pinch.opposed`: each squeeze
+    balanced by the finger facing it) before staggered ones, each widest along the long axis
+    first (the moment arm against torques the task directions underestimate), then the rest by
     score; the first whose contacts a fingertip reaches on the exact surface
     (:meth:`.contacts.ReachFilter.exact`) and that the sufficient test certifies (at most
     ``pinch_certify`` tried) wins. With ``problem.on`` (a braced grasp's handle), the handle
@@ -134,8 +137,10 @@ def pinch_candidates(problem: Problem, rng: np.random.Generator) -> tuple[Candid
         moments[:, 3:] = cfg.torque * np.vstack([np.eye(3), -np.eye(3)])
         dirs = np.vstack([task_directions(g_hat, cfg.shake), moments])
     if mine is None:
+        quads = _balanced_first(pair_sets(pts, tips, pairs, axis, gap, len(pairs) ** 2),
+                                pts, nrm, center, scale, cfg.balance_max)
         sets = [quad if fingers == 4 else grow(tips, quad, pairs, fingers, gap)
-                for quad in pair_sets(pts, tips, pairs, axis, gap, cfg.pinch_sets)]
+                for quad in quads[:cfg.pinch_sets]]
         sets += list(balanced_sets(pts, nrm, tips, pairs, fingers, gap, center, scale,
                                    cfg.balanced_sets, rng, cfg.draws))
         sets = [idx for idx in sets if idx is not None]
@@ -143,32 +148,36 @@ def pinch_candidates(problem: Problem, rng: np.random.Generator) -> tuple[Candid
         sets = _sets_keeping(problem, mine, pts, nrm, tips, pairs, axis, gap, rng)
     if not sets:
         return ()
+    pinched = [opposed(pts[idx], nrm[idx], mu) for idx in sets]
     off = np.array([np.linalg.norm(balance(pts[idx[:-1]], nrm[idx[:-1]], pts[idx[-1:]],
                                             nrm[idx[-1:]], center, scale)) for idx in sets])
     if np.any(off <= cfg.balance_max):  # equal squeezes that nearly balance, if there are any
-        sets = [idx for idx, o in zip(sets, off, strict=True) if o <= cfg.balance_max]
+        keep = off <= cfg.balance_max
+        sets = [idx for idx, k in zip(sets, keep, strict=True) if k]
+        pinched = [p for p, k in zip(pinched, keep, strict=True) if k]
     scored = []
-    for idx in sets:
+    for idx, both in zip(sets, pinched, strict=True):
         reaches = sub_hull_reaches(pts[idx], nrm[idx], mu, edges, center, scale,
                                    cfg.score_edges, dirs)
         if reaches is not None:
             score = 0.5 * (float(reaches.min()) + float(reaches.mean()))
             scored.append((score, float(reaches[:7].min()) if dirs is not None
-                           else float(reaches.min()), idx))
+                           else float(reaches.min()), idx, both))
     if not scored:
         return ()
     if g_hat is not None:  # rank by the load held with a force limit per finger
         scored.sort(key=lambda sc: -sc[0])
         forces = task_directions(g_hat, cfg.shake)
-        scored = [(load, load, idx) for load, idx in
+        scored = [(load, load, idx, both) for load, idx, both in
                   ((finger_limited_reach(pts[idx], nrm[idx], mu, edges, center, scale, forces),
-                    idx) for _, _, idx in scored[:cfg.limited_sets])]
-    # scores within score_slack of the best are as good: the widest along the axis goes first
+                    idx, both) for _, _, idx, both in scored[:cfg.limited_sets])]
+    # scores within score_slack of the best are as good: sets of opposed pinches go first
+    # (each squeeze balanced where it acts: pinch.opposed), the widest along the axis first
     top = max(sc[0] for sc in scored)
-    scored.sort(key=lambda sc: (sc[0] < (1.0 - cfg.score_slack) * top,
+    scored.sort(key=lambda sc: (sc[0] < (1.0 - cfg.score_slack) * top, not sc[3],
                                 -float(np.ptp(pts[sc[2]] @ axis)), -sc[0]))
     exact: dict[int, bool] = {}  # sample -> reached on the exact surface (a few per set)
-    for _, quality, idx in scored[:cfg.pinch_certify]:
+    for _, quality, idx, _ in scored[:cfg.pinch_certify]:
         if reach is not None:
             todo = [int(i) for i in idx if int(i) not in exact]
             if todo:
@@ -206,7 +215,8 @@ def _sets_keeping(problem: Problem, mine: np.ndarray, pts: np.ndarray, nrm: np.n
     ``problem.count_on`` contacts on the samples ``mine`` ``(k,)`` bool marks: at most
     ``pinch_sets`` and ``balanced_sets`` of them, in the unconstrained search's orders."""
     cfg, fingers, k = problem.config, problem.fingers, problem.count_on
-    quads = pair_sets(pts, tips, pairs, axis, gap, len(pairs) * (len(pairs) - 1) // 2)
+    quads = _balanced_first(pair_sets(pts, tips, pairs, axis, gap, len(pairs) ** 2), pts, nrm,
+                            problem.center, problem.scale, cfg.balance_max)
     on_quad = np.count_nonzero(mine[quads], axis=1)
     # growing to more fingers only adds contacts, at most fingers - 4 of them on the handle
     quads = quads[(on_quad <= k) & (on_quad >= k - (fingers - 4))]
@@ -222,3 +232,17 @@ def _sets_keeping(problem: Problem, mine: np.ndarray, pts: np.ndarray, nrm: np.n
                                              cfg.draws)
                 if np.count_nonzero(mine[idx]) == k]
     return sets + balanced[:cfg.balanced_sets]
+
+
+def _balanced_first(quads: np.ndarray, pts: np.ndarray, nrm: np.ndarray, center: np.ndarray,
+                    scale: float, balance_max: float) -> np.ndarray:
+    """The ``(s, 4)`` two-pair sets (widest first) with those whose equal unit squeezes leave
+    a net wrench of at most ``balance_max`` first, each group in its order: the sets the
+    balance rule keeps come first, so the ``pinch_sets`` taken are not all the widest and
+    unbalanced ones that the rule then drops (the search was left with staggered sets only)."""
+    if len(quads) == 0:
+        return quads
+    f = -nrm[quads]  # (s, 4, 3)
+    arm = (pts[quads] - center) / scale
+    net = np.hstack([f.sum(axis=1), np.cross(arm, f).sum(axis=1)])
+    return quads[np.argsort(np.linalg.norm(net, axis=1) > balance_max, kind="stable")]
