@@ -107,3 +107,13 @@ def test_the_command_line_says_the_grasp_is_braced(bag, tmp_path) -> None:
     assert f"strategy    braced: {STRATEGIES['braced']}" in out.stdout.splitlines()
     assert any(line.startswith("note        ") and "braced on the body" in line
                for line in out.stdout.splitlines())
+
+
+def test_brace_below_is_the_inverse_of_the_hands_squeeze_in_weights() -> None:
+    # a heavy object's fingers each press with squeeze_depth / finger_stiffness_gap of a limit
+    # of force_weight weights: a handle grasp holding less per unit finger force needs more
+    from envs import TrialConfig
+
+    hand = TrialConfig()
+    squeeze = hand.force_weight * hand.squeeze_depth / hand.finger_stiffness_gap
+    assert BRACE.brace_below == pytest.approx(1.0 / squeeze, abs=0.005)

@@ -105,7 +105,11 @@ class SynthesisConfig:
     brace_below : float
         A handle grasp whose gravity score (the weight held per unit finger force) is below this
         is too weak to hold the object by the handle alone: the plan then also tries the handle
-        braced on the body (``GraspPlan.strategy == "braced"``).
+        braced on the body (``GraspPlan.strategy == "braced"``). 0.42 is the inverse of the
+        squeeze the harness's hand gives each finger, in weights, for an object heavy enough
+        that its force limit is ``force_weight`` (4) weights: 60% of the limit
+        (``envs.TrialConfig``: ``squeeze_depth / finger_stiffness_gap``), 2.4 weights; a grasp
+        scoring less needs more than that squeeze to hold the weight and the shake.
     brace_gain : float
         The braced grasp replaces the handle's only when its score is at least this many times
         the handle grasp's.
@@ -154,7 +158,7 @@ class SynthesisConfig:
     reach_slack: float = 0.1
     approach: tuple[float, ...] = (0.0, 0.5, 1.0)
     reach_density: int = 3000
-    brace_below: float = 0.3
+    brace_below: float = 0.42
     brace_gain: float = 1.5
     brace_on: int = 2
     brace_enough: float = 0.6
