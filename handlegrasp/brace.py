@@ -32,12 +32,9 @@ def brace(grasp: SynthesizedGrasp, synth: Callable[..., SynthesizedGrasp], unit:
     A grasp whose gravity score is below ``SynthesisConfig.brace_below`` is searched again on
     the whole object (``unit``; with a view's ``completion``, its mesh: the observed surface
     and every part's fitted unseen side) with exactly ``k`` contacts on the handle (the faces
-    of the parts ``pieces``, with their fitted sides on a view), for every ``k`` from
-    ``fingers - 1`` down to ``brace_on``. Of those scoring within ``score_slack`` of the best
-    (as good, as in the pinch search), the one with the most contacts on the handle replaces
-    the handle's grasp when it scores ``brace_gain`` times as high. (Stopping at the first
-    ``k`` that scored well enough took three fingers on a pot's loop and one on its body,
-    a finger no other opposes, where two pinches held a third more: CHANGELOG.md.)
+    of the parts ``pieces``, with their fitted sides on a view): ``k = fingers - 1``, then one
+    fewer at a time down to ``brace_on``, until one scores ``brace_enough``. The best of them
+    replaces the handle's grasp when it scores ``brace_gain`` times as high.
 
     Parameters
     ----------
@@ -74,17 +71,17 @@ def brace(grasp: SynthesizedGrasp, synth: Callable[..., SynthesizedGrasp], unit:
         on = np.concatenate([completion.region(p, part_faces[p]) for p in pieces])
     weak = (f"the grasp on the handle alone holds {grasp.quality:.2f} of the weight per unit "
             f"finger force (below {cfg.brace_below:g})")
-    found, why = [], []
+    best, kept, why = None, 0, []
     for k in range(fingers - 1, min(cfg.brace_on, fingers - 1) - 1, -1):
         try:
-            found.append((synth(surface, whole, on=on, count_on=k), k))
+            alt = synth(surface, whole, on=on, count_on=k)
         except GraspError as exc:
             why.append(f"{k} on the handle: {exc}")
-    best, kept = None, 0
-    if found:  # the most contacts on the handle among the scores within score_slack of the best
-        top = max(alt.quality for alt, _ in found)
-        best, kept = next((alt, k) for alt, k in found
-                          if alt.quality >= (1.0 - cfg.score_slack) * top)
+            continue
+        if best is None or alt.quality > best.quality:
+            best, kept = alt, k
+        if alt.quality >= cfg.brace_enough:
+            break
     if best is None:
         return grasp, False, f"{weak}; no grasp braced on the body closed (" + "; ".join(why) + ")"
     if not best.quality >= cfg.brace_gain * grasp.quality:

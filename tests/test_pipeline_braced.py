@@ -39,10 +39,9 @@ def test_a_weak_handle_is_braced_on_the_body(bag, seed: int) -> None:
     assert plan.force_closure["hull"]
 
 
-def test_the_brace_keeps_as_many_contacts_on_the_handle_as_score_alike(bag) -> None:
-    # score_slack 1: every braced grasp scores alike, so the one with all but one contact on
-    # the handle is taken
-    first = dataclasses.replace(BRACE, score_slack=1.0)
+def test_the_brace_keeps_as_many_contacts_on_the_handle_as_score_enough(bag) -> None:
+    # brace_enough 0: the first braced grasp (all but one contact on the handle) is taken
+    first = dataclasses.replace(BRACE, brace_enough=0.0)
     plan = plan_grasp(bag.mesh, seed=0, gravity=DOWN, synthesis=first)
     assert plan.strategy == "braced"
     assert _on_handle(bag, plan) == plan.fingers - 1

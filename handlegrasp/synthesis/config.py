@@ -114,9 +114,13 @@ class SynthesisConfig:
         The braced grasp replaces the handle's only when its score is at least this many times
         the handle grasp's.
     brace_on : int
-        The fewest contacts a braced grasp keeps on the handle (one pinch). Every count from all
-        but one down to this is tried; of those scoring within ``score_slack`` of the best, the
-        one with the most contacts on the handle is kept.
+        The fewest contacts a braced grasp keeps on the handle (one pinch). It first keeps all
+        but one there, then one fewer at a time down to this, and stops at the first that
+        scores ``brace_enough``: as many fingers on the handle as the weight allows.
+    brace_enough : float
+        The gravity score at which a braced grasp is taken without trying one with fewer
+        contacts on the handle (grasps scoring above it held most of their trials when the
+        rule was measured: CHANGELOG.md).
     """
 
     searches: tuple[str, ...] = SEARCHES
@@ -157,6 +161,7 @@ class SynthesisConfig:
     brace_below: float = 0.42
     brace_gain: float = 1.5
     brace_on: int = 2
+    brace_enough: float = 0.6
 
     def __post_init__(self) -> None:
         searches = tuple(self.searches)
@@ -205,4 +210,5 @@ _RANGES = (
     ("flat_radius", 0.0, math.inf), ("flat_min", -1.0, 1.0), ("other_side", -1.0, 1.0),
     ("sheet_depth", 0.0, math.inf), ("reach_slack", 0.0, 1.0),
     ("brace_below", 0.0, math.inf), ("brace_gain", 1.0, math.inf),
+    ("brace_enough", 0.0, math.inf),
 )
