@@ -15,6 +15,7 @@ from benchmarks.trial import handle_contact_rate
 from handlegrasp.cli import main
 
 CUP_AREA_TOL = 0.02  # handle area share on the simplified mesh vs handles.json's fraction
+FLAT_COS = 0.95  # a face is flat to the table when its normal is within ~18 degrees of vertical
 LABELLED_CUPS = 13  # cups of handles.json (21-24, 26-29, 31-34, 38)
 
 
@@ -37,6 +38,24 @@ def test_labelled_cups_come_first_and_carry_their_handles(psb_seg: Path) -> None
         body = np.setdiff1d(np.arange(len(mesh.faces)), on)
         assert handle_contact_rate(cup, mesh, mesh.triangles_center[on[:4]]) == 1.0
         assert handle_contact_rate(cup, mesh, mesh.triangles_center[body[:4]]) == 0.0
+
+
+def test_princeton_objects_stand_on_the_table(psb_seg: Path) -> None:
+    # stored +y up, they are turned to the bench's +z: a cup's outer bottom faces down (it has
+    # more area than the thin rim and the inner bottom facing up), a plier lies flat, a vase's
+    # height is vertical; the labelled handle faces are the same faces after the turn
+    from benchmarks.corpora import PSBSegCorpus
+
+    objects = {o.name: o for o in PSBSegCorpus(psb_seg).objects(limit=6)}
+    for name in ("off/21", "off/22"):
+        mesh = objects[name].mesh()
+        normals, area = mesh.face_normals, mesh.area_faces
+        down, up = area[normals[:, 2] < -FLAT_COS].sum(), area[normals[:, 2] > FLAT_COS].sum()
+        assert down > 1.5 * up
+    for name in ("off/201", "off/202"):  # pliers: the thin extent is the vertical one
+        assert int(np.argmin(objects[name].mesh().extents)) == 2
+    for name in ("off/361", "off/362"):  # vases: the tall extent is the vertical one
+        assert int(np.argmax(objects[name].mesh().extents)) == 2
 
 
 @pytest.mark.slow

@@ -74,9 +74,16 @@ class FolderCorpus(Corpus):
         Longest extent (m) to scale every mesh to; None: by category (0.2 m when unknown).
     max_faces : int
         Larger meshes are simplified first.
+
+    Attributes
+    ----------
+    up : (3,) float or None
+        The files' up axis, turned to the bench's +z (the table's normal) after rescaling; None
+        (any folder): as stored, since a folder of meshes states no convention.
     """
 
     description = "a folder of meshes (Princeton .off layout with .cla classes, NTU .obj...)"
+    up: tuple[float, float, float] | None = None
 
     def __init__(self, root: str | os.PathLike[str], name: str | None = None,
                  size: float | None = None, max_faces: int = MAX_FACES) -> None:
@@ -135,6 +142,8 @@ class FolderCorpus(Corpus):
             centre = mesh.bounds.mean(axis=0)  # rescale's centre, in the file's units
             mesh, factor = rescale(mesh, size)
             labels = self._handle_labels(path, mesh, centre, factor)
+            if self.up is not None:  # turning keeps the faces' order, so the labels still hold
+                mesh.apply_transform(trimesh.geometry.align_vectors(self.up, [0.0, 0.0, 1.0]))
             name = path.relative_to(self.root).with_suffix("").as_posix()
             if name in used:
                 name = path.relative_to(self.root).as_posix()
@@ -192,7 +201,10 @@ class PSBSegCorpus(FolderCorpus):
     of its ``handle_faces``."""
 
     name = "psb-seg"
-    description = "Princeton Segmentation Benchmark subset in ../shared/data/psb-seg"
+    description = "Princeton Segmentation Benchmark subset in ../shared/data/psb-seg, upright"
+    #: its meshes stand with +y up (the cups' outer bottoms face -y: 2-4 times the area facing
+    #: +y, the thin rim; the vases' heights are along y); turned so they stand on the table
+    up = (0.0, 1.0, 0.0)
 
     def __init__(self, root: str | os.PathLike[str] | None = None,
                  max_faces: int = MAX_FACES) -> None:
