@@ -67,3 +67,29 @@ def test_task_quality_per_finger_is_the_finger_limited_reach() -> None:
     total = fc.task_quality(PINCH, PINCH_N, MU, down)
     s = np.sqrt(1 + MU**2)
     assert s * total - LP_TOL <= want <= len(PINCH) * s * total + LP_TOL
+
+
+def test_the_shake_along_every_axis_at_once_is_harder_than_along_each_alone() -> None:
+    down = np.array([0, 0, -1.0])
+    corners = task_directions(down, 0.5)
+    assert corners.shape == (9, 6)
+    both = finger_limited_reach(PINCH, PINCH_N, MU, EDGES, np.zeros(3), SCALE, corners)
+    faces = np.zeros((7, 6))
+    faces[:, 2] = 1.0
+    faces[1:, :3] += 0.5 * np.vstack([np.eye(3), -np.eye(3)])
+    each = finger_limited_reach(PINCH, PINCH_N, MU, EDGES, np.zeros(3), SCALE, faces)
+    # the six face accelerations lie inside the cube whose corners are held: never easier, and
+    # for two pinches (friction along x and z, the y shake taken by the normal forces) harder
+    assert both < each - 0.05
+
+
+def test_holding_the_cube_corners_holds_every_shake_inside_the_cube() -> None:
+    rng = np.random.default_rng(0)
+    down = np.array([0, 0, -1.0])
+    t = finger_limited_reach(PINCH, PINCH_N, MU, EDGES, np.zeros(3), SCALE,
+                             task_directions(down, 0.5))
+    inside = np.zeros((12, 6))
+    inside[:, :3] = -down + 0.5 * rng.uniform(-1.0, 1.0, size=(12, 3))
+    for d in inside:
+        assert finger_limited_reach(PINCH, PINCH_N, MU, EDGES, np.zeros(3), SCALE,
+                                    d[None]) >= t - LP_TOL

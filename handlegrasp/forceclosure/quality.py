@@ -38,7 +38,7 @@ from .wrenches import edge_wrenches, reference
 __all__ = ["SHAKE", "epsilon_quality", "task_quality", "task_directions", "finger_limited_reach",
            "sub_hull_reaches", "balance"]
 
-#: shake acceleration (in g) added to the weight along each axis in the task directions.
+#: shake acceleration (in g) added to the weight along every axis at once in the task directions.
 SHAKE = 0.5
 
 
@@ -77,8 +77,9 @@ def task_quality(points: object, normals: object, mu: float, gravity: object, *,
     The weight acts at ``center`` (the object's centroid; default the mean of the contacts)
     along ``gravity``; the score is the smallest reach of the primitive wrenches' hull along
     the task wrenches of :func:`task_directions` (the weight, and the weight plus a
-    shake of ``SHAKE`` g along each axis). It does not depend on the length scale. A pinch with
-    a finger under the part scores far higher than one that holds it by friction alone.
+    shake of ``SHAKE`` g along every axis at once). It does not depend on the length scale. A
+    pinch with a finger under the part scores far higher than one that holds it by friction
+    alone.
 
     Parameters
     ----------
@@ -113,14 +114,20 @@ def task_quality(points: object, normals: object, mu: float, gravity: object, *,
 
 
 def task_directions(g_hat: np.ndarray, shake: float = SHAKE) -> np.ndarray:
-    """(7, 6) float: the wrenches the contacts must produce against the weight at the centre.
+    """(9, 6) float: the wrenches the contacts must produce against the weight at the centre.
 
-    ``(-g_hat, 0)`` (hold the weight), then ``(-g_hat + shake u, 0)`` for ``u`` = +-x, +-y, +-z
-    (the weight plus a shake of ``shake`` g along each axis).
+    ``(-g_hat, 0)`` (hold the weight), then ``(-g_hat + shake c, 0)`` for the 8 corners ``c``
+    of the cube ``{-1, 1}^3`` (the weight plus a shake of ``shake`` g along every axis at once).
+    A shake moves the object along all three axes together, so its accelerations add as
+    vectors: holding the weight plus ``shake`` along each axis alone does not hold it plus
+    ``shake`` along two or three at once. The wrenches a grasp holds form a convex set, so
+    holding the cube's corners holds every acceleration inside the cube. The cube's axes are
+    those of the frame ``g_hat`` is given in (the plan's object frame).
     """
-    dirs = np.zeros((7, 6))
+    corners = np.array([[x, y, z] for x in (-1.0, 1.0) for y in (-1.0, 1.0) for z in (-1.0, 1.0)])
+    dirs = np.zeros((1 + len(corners), 6))
     dirs[:, :3] = -g_hat
-    dirs[1:, :3] += shake * np.vstack([np.eye(3), -np.eye(3)])
+    dirs[1:, :3] += shake * corners
     return dirs
 
 

@@ -48,7 +48,8 @@ class SynthesisConfig:
     score_edges : int
         Pyramid edges per contact in the ranking hull (a subset of the cone's edges).
     shake : float
-        Acceleration (in g) added to the weight along each axis in the gravity score.
+        Acceleration (in g) added to the weight along every axis at once in the gravity score
+        (the corners of a cube of accelerations: ``forceclosure.quality.task_directions``).
     torque : float
         Moment (per unit weight and part radius) the pinch search also asks for about each axis:
         the shake's angular acceleration and a weight a little off the centroid.

@@ -99,10 +99,11 @@ def score(points: np.ndarray, normals: np.ndarray, problem: Problem) -> float:
       divided by the part's radius about ``center``);
     * with gravity: every force-closure grasp resists the weight *if squeezed hard enough*, so
       what matters physically is how hard: the largest weight (plus a shake of ``shake`` g
-      along each axis) held when no finger pushes with a normal force above one, the weight
-      acting at ``center`` (:func:`~handlegrasp.forceclosure.quality.finger_limited_reach`
-      along the task wrenches ``(-g_hat + shake u, 0)``; it does not depend on the length
-      scale).
+      along all three axes at once) held when no finger pushes with a normal force above one,
+      the weight acting at ``center``
+      (:func:`~handlegrasp.forceclosure.quality.finger_limited_reach` along the task wrenches
+      ``(-g_hat + shake c, 0)``, ``c`` the corners of ``{-1, 1}^3``; it does not depend on the
+      length scale).
 
     0 when even the sub-hull does not hold the origin.
     """

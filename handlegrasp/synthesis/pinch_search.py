@@ -132,7 +132,8 @@ def pinch_candidates(problem: Problem, rng: np.random.Generator) -> tuple[Candid
         moments = np.zeros((6, 6))
         moments[:, :3] = -g_hat
         moments[:, 3:] = cfg.torque * np.vstack([np.eye(3), -np.eye(3)])
-        dirs = np.vstack([task_directions(g_hat, cfg.shake), moments])
+        forces = task_directions(g_hat, cfg.shake)
+        dirs = np.vstack([forces, moments])
     if mine is None:
         sets = [quad if fingers == 4 else grow(tips, quad, pairs, fingers, gap)
                 for quad in pair_sets(pts, tips, pairs, axis, gap, cfg.pinch_sets)]
@@ -153,13 +154,12 @@ def pinch_candidates(problem: Problem, rng: np.random.Generator) -> tuple[Candid
                                    cfg.score_edges, dirs)
         if reaches is not None:
             score = 0.5 * (float(reaches.min()) + float(reaches.mean()))
-            scored.append((score, float(reaches[:7].min()) if dirs is not None
+            scored.append((score, float(reaches[:len(forces)].min()) if dirs is not None
                            else float(reaches.min()), idx))
     if not scored:
         return ()
     if g_hat is not None:  # rank by the load held with a force limit per finger
         scored.sort(key=lambda sc: -sc[0])
-        forces = task_directions(g_hat, cfg.shake)
         scored = [(load, load, idx) for load, idx in
                   ((finger_limited_reach(pts[idx], nrm[idx], mu, edges, center, scale, forces),
                     idx) for _, _, idx in scored[:cfg.limited_sets])]
