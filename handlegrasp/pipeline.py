@@ -177,11 +177,12 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
     whole_fit = False  # a view's grasp on one superquadric fitted to all of it
 
     def synth(mesh: Any, faces: np.ndarray, **constraint: Any) -> Any:
+        constraint.setdefault("config", config.synthesis)  # the brace passes its own
         return fc.synthesize(mesh, faces, int(fingers), float(mu), rng, gravity=g_local,
                              center=np.zeros(3), edges=edges,
                              fingertip_radius=radius / size if radius > 0 else None,
                              **({} if config.budget is None else {"budget": config.budget}),
-                             **{"config": config.synthesis, **constraint})
+                             **constraint)
 
     with clock.stage("grasp"):
         for part, faces, where in ((r.part, r.faces, r.where) for r in search.regions):
