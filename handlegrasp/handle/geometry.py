@@ -17,7 +17,14 @@ The same criterion covers plates: a flat part (thickness under ``FLAT_RATIO`` of
 pan's body, a mirror's disk, a saw's or a spatula's blade) loses to a STRAIGHT grip beside it
 (roundness at least ``FLAT_GRIP_ROUNDNESS``: a pan's handle is an oval bar). The 12 templates
 teach the opposite only with a curved part (the pocket watch's ring), which this never involves.
-On the 12 training templates both rules agree with every human label they fire on.
+A third clause covers blades too thin to hold beside a short grip of any section: a straight
+sheet (thickness under ``SHEET_RATIO`` of its width: a saw's, a scraper's or a cleaver's blade)
+loses to a part more than ``1 / SHEET_THIN`` times as thick that is no longer than the sheet.
+The saw's grip is a flat block, not an oval bar, so the clauses above leave its pair to the
+network, which picks the long blade. The length condition keeps a thin tab that sticks out
+of a larger body (a pot's lug) the handle: there the thick part is the longer one.
+
+On the 12 training templates the rules agree with every human label they fire on.
 """
 
 from __future__ import annotations
@@ -31,6 +38,8 @@ __all__ = [
     "STRAIGHT_BEND",
     "FLAT_RATIO",
     "FLAT_GRIP_ROUNDNESS",
+    "SHEET_RATIO",
+    "SHEET_THIN",
     "part_dimensions",
     "thin_part_veto",
 ]
@@ -46,6 +55,8 @@ GRIP_ROUNDNESS = 0.6  # ... and at least 0.6 as thick as it is wide (a hand clos
 STRAIGHT_BEND = 0.5  # |bend| (radians, the code's dimensionless bending) below this is straight
 FLAT_RATIO = 0.3  # thickness under 0.3 of the width: a plate, disk or blade
 FLAT_GRIP_ROUNDNESS = 0.5  # an oval bar still fills the hand beside a plate
+SHEET_RATIO = 0.1  # thickness under a tenth of the width: a blade or a panel, not a grip
+SHEET_THIN = 0.15  # ... and under 0.15 of the grip's thickness (a 1 mm saw blade, a 7 mm grip)
 
 _SIZES = slice(2, 5)  # a1/s, a2/s, a3/s in the part code
 _BEND = 7
@@ -77,7 +88,8 @@ def thin_part_veto(codes: np.ndarray) -> np.ndarray:
     (S, S) bool
         ``V[a, b]`` is True where part a is a blade, shaft or plate beside grip b, so b wins
         the pair. Never True for both orders of a pair (a grip or bar is neither thinner than
-        what it beats nor flat); the diagonal is False.
+        what it beats nor flat, and a sheet is never much thicker than a sheet it beats); the
+        diagonal is False.
     """
     c = np.asarray(codes, dtype=float)
     dims = part_dimensions(c)
@@ -89,6 +101,10 @@ def thin_part_veto(codes: np.ndarray) -> np.ndarray:
     thinner = thickness[:, None] < THIN_RATIO * thickness[None, :]
     flat = roundness < FLAT_RATIO
     bar = straight & (elongation >= GRIP_ELONGATION) & (roundness >= FLAT_GRIP_ROUNDNESS)
-    veto = (straight[:, None] & grip[None, :] & thinner) | (flat[:, None] & bar[None, :])
+    sheet = straight & (roundness < SHEET_RATIO)
+    blade = (sheet[:, None] & (thickness[:, None] < SHEET_THIN * thickness[None, :])
+             & (length[None, :] <= length[:, None]))
+    veto = ((straight[:, None] & grip[None, :] & thinner) | (flat[:, None] & bar[None, :])
+            | blade)
     np.fill_diagonal(veto, False)
     return veto
