@@ -71,15 +71,17 @@ def _secs(x: float | None) -> str:
 def summary_table(summary: dict[str, Any]) -> str:
     """The headline markdown table: one row per planner."""
     lines = ["| planner | lift-and-shake success [95% CI] | lift | trials | handle contacts | "
-             "held on the handle [95% CI] | plan time median (p90) | plan failed | errors |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "held on the handle [95% CI] | plan time median (p90) | plan CPU median | "
+             "plan failed | errors |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for name, b in summary["planners"].items():
         st = b["statuses"]
         errors = st.get("error", 0) + st.get("timeout", 0)
         lines.append(f"| {name} | {_ci(b)} | {_pct(b['lift_rate'])} | {b['trials']} | "
                      f"{_pct(b['handle_contact_rate'])} | {_ci_of(b, 'held_on_handle')} | "
                      f"{_secs(b['plan_time_median'])} "
-                     f"({_secs(b['plan_time_p90'])}) | {st.get('plan_failed', 0)} | {errors} |")
+                     f"({_secs(b['plan_time_p90'])}) | {_secs(b.get('plan_cpu_median'))} | "
+                     f"{st.get('plan_failed', 0)} | {errors} |")
     return "\n".join(lines)
 
 
@@ -164,7 +166,9 @@ def render_report(summary: dict[str, Any]) -> str:
              if summary.get("fallbacks") else []),
            "Success is lift-and-shake (held within 3 cm and 30 degrees to the end); every "
            "trial counts, a planner that found no grasp or a trial that failed counts as a "
-           "failure. Intervals are 95% Wilson score intervals.", "",
+           "failure. Intervals are 95% Wilson score intervals. Plan time is wall time, which "
+           "grows with the machine's load; plan CPU is the CPU seconds the planning process "
+           "spent, comparable between runs.", "",
            "## Summary", "", summary_table(summary), "",
            "## Targets", "", "| target | wanted | measured | met |", "|---|---|---|---|"]
     if not summary["targets"]:

@@ -74,6 +74,7 @@ def rate_block(records: Sequence[dict[str, Any]]) -> dict[str, Any]:
     k = sum(bool(r.get("success")) for r in records)
     lifted = sum(bool(r.get("lifted")) for r in records)
     times = [float(r["plan_time"]) for r in records if r.get("plan_time") is not None]
+    cpu = [float(r["plan_cpu"]) for r in records if r.get("plan_cpu") is not None]
     rates = [float(r["handle_contact_rate"]) for r in records
              if r.get("handle_contact_rate") is not None]
     lo, hi = wilson(k, n)
@@ -86,6 +87,7 @@ def rate_block(records: Sequence[dict[str, Any]]) -> dict[str, Any]:
         "success_ci": [lo, hi], "lifted": lifted, "lift_rate": lifted / n if n else None,
         "lift_ci": [llo, lhi],
         "plan_time_median": _median(times), "plan_time_p90": _quantile(times, 0.9),
+        "plan_cpu_median": _median(cpu), "plan_cpu_p90": _quantile(cpu, 0.9),
         "handle_contact_rate": float(np.mean(rates)) if rates else None,
         "all_on_handle_rate": float(np.mean([r >= 1.0 for r in rates])) if rates else None,
         "labelled_trials": len(rates),

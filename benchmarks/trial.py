@@ -274,7 +274,8 @@ def run_task(task: TrialTask) -> dict[str, Any]:
         "trial": task.trial, "seed": task.seed, "status": "error", "success": False,
         "lifted": False, "reason": None, "error": None, "stage": "mass",
         "mass": None, "mass_source": None,
-        "plan_time": None, "timings": {}, "plan_info": {}, "handle_contact_rate": None,
+        "plan_time": None, "plan_cpu": None, "timings": {}, "plan_info": {},
+        "handle_contact_rate": None,
         "contacts": None, "normals": None, "executed_contacts": None,
         "executed_normals": None, "sim": {}, "fallback": False, "warnings": [], "rrd": None,
         "host": platform.node(), "pid": os.getpid(),
@@ -298,7 +299,7 @@ def run_task(task: TrialTask) -> dict[str, Any]:
                     record.update(status="plan_failed", reason="plan_failed",
                                   error=f"{type(exc).__name__}: {exc}")
                     return record
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             try:
                 grasp = task.planner.plan(seen, fingers=task.fingers, mu=task.mu,
                                           gravity=np.array(GRAVITY_DIRECTION), rng=rng,
@@ -306,9 +307,11 @@ def run_task(task: TrialTask) -> dict[str, Any]:
             except HandleGraspError as exc:
                 record.update(status="plan_failed", reason="plan_failed",
                               error=f"{type(exc).__name__}: {exc}",
-                              plan_time=time.perf_counter() - t0)
+                              plan_time=time.perf_counter() - t0,
+                              plan_cpu=time.process_time() - c0)
                 return record
             record["plan_time"] = time.perf_counter() - t0
+            record["plan_cpu"] = time.process_time() - c0
             record["timings"] = {k: float(v) for k, v in grasp.timings.items()}
             record["plan_info"] = grasp.info
             record["contacts"] = _json_array(grasp.contacts)

@@ -9,6 +9,7 @@ import shutil
 from ctypes.util import find_library
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from benchmarks.errors import BenchError
@@ -89,6 +90,11 @@ def test_summary_matches_records(run) -> None:
     assert len(summary["categories"]) == OBJECTS  # one template per object
     assert summary["machine"]["cores"] >= 1 and summary["config"]["trials"] == TRIALS
     assert "lift_rate" in block and block["plan_time_median"] > 0
+    # CPU seconds of the planning process, recorded beside the wall time of every planned trial
+    planned = [r for r in result.records if r["plan_time"] is not None]
+    assert planned and all(r["plan_cpu"] is not None and r["plan_cpu"] >= 0 for r in planned)
+    assert block["plan_cpu_median"] == pytest.approx(
+        float(np.median([r["plan_cpu"] for r in planned if r["planner"] == "random"])))
     report = (out / "report.md").read_text()
     assert "| random |" in report and "Wilson" in report
 

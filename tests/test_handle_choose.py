@@ -131,3 +131,18 @@ def test_a_plate_beside_a_straight_bar_loses_but_not_beside_a_ring() -> None:
     ring = code((0.05, 0.05, 0.55), bend=2.2)  # a pocket watch's bow: curved
     assert thin_part_veto(np.stack([pan, bar])).tolist() == [[False, True], [False, False]]
     assert not thin_part_veto(np.stack([pan, ring])).any()
+
+
+def test_a_thin_sheet_loses_to_a_shorter_thick_block_but_a_tab_on_a_body_does_not() -> None:
+    # the saw's codes as the pipeline fits them (benchmarks: novel saw): a 1.0-long blade
+    # 0.005 thick beside a block grip 0.07 thick and 0.23 long, too flat for the bar clause
+    blade = code((0.005, 0.19, 1.0))
+    block = code((0.066, 0.175, 0.23))
+    veto = thin_part_veto(np.stack([block, blade]))
+    assert veto.tolist() == [[False, False], [True, False]]
+    index, _ = choose_handle(np.stack([blade, block]), random_net(5))
+    assert index == 1
+    # a pot's flat lug: as thin beside its body, but the body is the longer part
+    body = code((0.6, 0.9, 1.0), shape=(1.0, 1.0))
+    lug = code((0.012, 0.15, 0.2))
+    assert not thin_part_veto(np.stack([body, lug])).any()
