@@ -51,14 +51,17 @@ test: setup ## run the whole test suite
 BENCH_ARGS ?=
 # the Princeton Segmentation Benchmark subset (../shared/data/psb-seg or $HANDLEGRASP_PSB_SEG)
 # runs where present, its labelled cups first, at most PSB_SEG_LIMIT objects; PSB=DIR and NTU=DIR
-# add a full Princeton Shape Benchmark (db/*/m*/m*.off with .cla) or NTU (.obj) folder
+# add a full Princeton Shape Benchmark (db/*/m*/m*.off with .cla) or NTU (.obj) folder; UP=y
+# turns those folders' +y axis to the table's normal (as stored when empty)
 PSB ?=
 NTU ?=
+UP ?=
 PSB_SEG_LIMIT ?= 6
 bench: setup ## the main job: every planner over synthetic, YCB and (where present) Princeton objects
 	$(VENV)/bin/handlegrasp bench --corpus synthetic --corpus ycb --trials 3 --limit 12 \
 	  --corpus-if-present psb-seg --corpus-limit psb-seg=$(PSB_SEG_LIMIT) \
-	  $(if $(PSB),--corpus $(PSB)) $(if $(NTU),--corpus $(NTU)) --out $(BENCH_OUT) $(BENCH_ARGS)
+	  $(if $(PSB),--corpus $(PSB)) $(if $(NTU),--corpus $(NTU)) $(if $(UP),--up $(UP)) \
+	  --out $(BENCH_OUT) $(BENCH_ARGS)
 
 bench-quick: setup ## a one-minute smoke run of the benchmark (results/bench-quick)
 	$(VENV)/bin/handlegrasp bench --corpus synthetic --limit 2 --planner handle \

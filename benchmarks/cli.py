@@ -102,6 +102,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="plan on the whole mesh (full, default), on one noisy depth view of it "
                         "(single; the trial still runs on the whole object), or both side by "
                         "side with the same trial seeds")
+    p.add_argument("--up", metavar="AXIS",
+                   help="the up axis of the meshes of every folder corpus (--corpus DIR): "
+                        "x, y, z, -x, -y or -z, turned to the table's normal (default: as "
+                        "stored; +y for most OBJ and glTF exports)")
     p.set_defaults(handler=cmd_bench)
 
 
@@ -120,6 +124,7 @@ def config_from_args(args: argparse.Namespace) -> Any:
         perturbation=args.perturbation, harness={**HARNESS_DEFAULTS, **dict(args.harness or [])},
         replays=not args.no_replays, gallery=args.gallery, retry_errors=args.retry_errors,
         report_only=args.report_only, mass_model=args.mass_model, view=args.view,
+        folder_up=args.up,
     )
 
 

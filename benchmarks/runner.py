@@ -31,7 +31,7 @@ from typing import Any
 from benchmarks.errors import BenchError
 from handlegrasp.errors import choices
 
-from .corpora import BenchObject, get_corpus, psb_seg_dir
+from .corpora import BenchObject, get_corpus, psb_seg_dir, up_axis
 from .executors import WorkerCrash, make_executor
 from .mass import DEFAULT_MASS_MODEL, MASS_MODELS
 from .planners import Budget, get_planner, planner_names
@@ -51,7 +51,8 @@ DEFAULT_CORPORA = ("synthetic", "ycb")
 #: mug, pitcher, apple here) would outlast the trial's time limit every time, never cached.
 HARNESS_DEFAULTS: dict[str, Any] = {"coacd_timeout": 120.0, "coacd_attempts": 1}
 #: settings that change a trial's outcome: a resumed run must use the same ones
-IDENTITY = ("seed", "fingers", "mu", "sets", "edges", "perturbation", "harness", "mass_model")
+IDENTITY = ("seed", "fingers", "mu", "sets", "edges", "perturbation", "harness", "mass_model",
+            "folder_up")
 #: version of the trial protocol, part of a run's identity (a folder of older trials is refused):
 #: 2 = the hand's placement is perturbed rigidly (1 moved each contact independently) and the
 #: harness simulates objects of at least 20 g.
@@ -93,6 +94,7 @@ class BenchConfig:
     report_only: bool = False  # write the report from the trials already done, run nothing
     mass_model: str = DEFAULT_MASS_MODEL  # benchmarks.mass: "realistic" or "volume"
     view: str = "full"  # "full", "single" (one noisy depth view) or "both" (benchmarks.view_mode)
+    folder_up: str | None = None  # the up axis of folder corpora (corpora.UP_AXES); None: as stored
     harness: dict[str, Any] = field(default_factory=lambda: dict(HARNESS_DEFAULTS))
 
     def __post_init__(self) -> None:
@@ -118,6 +120,7 @@ class BenchConfig:
             raise BenchError(f"unknown mass model {self.mass_model!r}: one of "
                              f"{choices(MASS_MODELS)}")
         views_of(self.view)  # BenchError listing the valid modes
+        up_axis(self.folder_up)  # BenchError listing the valid axes
 
     @property
     def planner_list(self) -> list[str]:
@@ -287,13 +290,13 @@ def resolve_corpora(config: BenchConfig) -> tuple[list[tuple[str, Any]], dict[st
     """The run's ``(name, corpus)`` pairs, and ``{name: why skipped}`` of the optional corpora
     whose data is not on this machine (a required corpus that is missing raises
     :class:`BenchError`)."""
-    out = [(name, get_corpus(name)) for name in config.corpora]
+    out = [(name, get_corpus(name, config.folder_up)) for name in config.corpora]
     skipped: dict[str, str] = {}
     for name in config.optional_corpora:
         if name in config.corpora:
             continue
         try:
-            out.append((name, get_corpus(name)))
+            out.append((name, get_corpus(name, config.folder_up)))
         except BenchError as exc:
             skipped[name] = f"corpus {name} skipped: {exc}"
             if name == "psb-seg":

@@ -87,6 +87,24 @@ def test_ntu_obj_folders_name_the_category(tmp_path: Path) -> None:
     assert realistic_size("teapots") == CATEGORY_SIZES["teapot"]
 
 
+def test_folder_up_axis_turns_the_meshes_to_stand_on_the_table(tmp_path: Path) -> None:
+    # a box stored with its long side (UNITS) along +y, as an OBJ export of a +y-up scene
+    _box(tmp_path / "yup" / "hammer", "h1", ".obj")
+    mesh = trimesh.load(tmp_path / "yup" / "hammer" / "h1.obj", force="mesh")
+    mesh.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, [0, 0, 1]))
+    mesh.export(tmp_path / "yup" / "hammer" / "h1.obj")
+    stored = get_corpus(str(tmp_path / "yup")).objects()[0]
+    turned = get_corpus(str(tmp_path / "yup"), up="y").objects()[0]
+    # the same mesh and scale; the long side lies along y as stored and stands along z turned
+    assert np.argmax(np.ptp(stored.vertices, axis=0)) == 1
+    assert np.argmax(np.ptp(turned.vertices, axis=0)) == 2
+    assert np.ptp(turned.vertices, axis=0).max() == pytest.approx(
+        np.ptp(stored.vertices, axis=0).max(), rel=SIZE_TOL)
+    assert FolderCorpus(tmp_path / "yup", up="+Y").up == (0.0, 1.0, 0.0)
+    with pytest.raises(BenchError, match="'-z'"):
+        FolderCorpus(tmp_path / "yup", up="up")
+
+
 def test_synthetic_objects_carry_true_handles() -> None:
     objects = get_corpus("synthetic").objects(12)
     assert len({o.category for o in objects}) == 12  # one of each template

@@ -160,6 +160,9 @@ def test_cli_bad_input_is_one_error_line(capsys: pytest.CaptureFixture, tmp_path
     assert main(["bench", "--planner", "nope", "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err.strip()
     assert "unknown planner 'nope'" in err and "hull-random" in err
+    assert main(["bench", "--up", "sideways", "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "unknown up axis 'sideways'" in err[0] and "'-y'" in err[0]
     with pytest.raises(SystemExit) as exc:
         main(["bench", "--help"])
     assert exc.value.code == 0

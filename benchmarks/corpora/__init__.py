@@ -22,7 +22,7 @@ from .base import (
     rescale,
     simplify,
 )
-from .folder import FolderCorpus, PSBSegCorpus, psb_seg_dir, read_cla
+from .folder import UP_AXES, FolderCorpus, PSBSegCorpus, psb_seg_dir, read_cla, up_axis
 from .novel import NovelCorpus
 from .synthetic import SyntheticCorpus
 from .ycb import YCB_HANDLED, YCB_OTHERS, YCBCorpus, ycb_dir
@@ -30,7 +30,7 @@ from .ycb import YCB_HANDLED, YCB_OTHERS, YCBCorpus, ycb_dir
 __all__ = [
     "BenchObject", "Corpus", "CORPORA", "register", "get_corpus", "corpus_names",
     "SyntheticCorpus", "NovelCorpus", "YCBCorpus", "PSBSegCorpus", "FolderCorpus", "read_cla",
-    "psb_seg_dir",
+    "psb_seg_dir", "UP_AXES", "up_axis",
     "ycb_dir", "YCB_HANDLED", "YCB_OTHERS", "CATEGORY_SIZES", "DEFAULT_SIZE", "MAX_FACES",
     "realistic_size", "rescale", "simplify",
 ]
@@ -56,14 +56,16 @@ def corpus_names() -> list[str]:
     return list(CORPORA)
 
 
-def get_corpus(name_or_dir: str | os.PathLike[str]) -> Corpus:
-    """The corpus registered as ``name_or_dir``, or a :class:`FolderCorpus` over that folder.
+def get_corpus(name_or_dir: str | os.PathLike[str], up: str | None = None) -> Corpus:
+    """The corpus registered as ``name_or_dir``, or a :class:`FolderCorpus` over that folder
+    whose meshes stand along ``up`` (an axis name of :data:`UP_AXES`; None: as stored). A
+    registered corpus keeps its own up axis.
 
     Raises
     ------
     BenchError
-        Neither a registered name nor an existing folder (the message lists the names), or a
-        registered corpus whose data is not on this machine.
+        Neither a registered name nor an existing folder (the message lists the names), a
+        registered corpus whose data is not on this machine, or an unknown ``up``.
     """
     key = os.fspath(name_or_dir)
     cls = CORPORA.get(key)
@@ -74,6 +76,6 @@ def get_corpus(name_or_dir: str | os.PathLike[str]) -> Corpus:
                              f"({cls.description})")
         return corpus
     if Path(key).is_dir():
-        return FolderCorpus(key)
+        return FolderCorpus(key, up=up)
     raise BenchError(f"unknown corpus {key!r}: not a folder of meshes and not one of "
                      f"{choices(CORPORA)}")

@@ -18,6 +18,7 @@ import numpy as np
 import trimesh
 
 from benchmarks.errors import BenchError
+from handlegrasp.errors import choices
 
 from .base import MAX_FACES, BenchObject, Corpus, realistic_size, rescale, simplify
 
@@ -61,6 +62,31 @@ def _interleave(groups: dict[str, list[Path]]) -> list[Path]:
     return out
 
 
+#: the up axes a folder corpus may be given (``--up``), as unit vectors
+UP_AXES: dict[str, tuple[float, float, float]] = {
+    "x": (1.0, 0.0, 0.0), "-x": (-1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0),
+    "-y": (0.0, -1.0, 0.0), "z": (0.0, 0.0, 1.0), "-z": (0.0, 0.0, -1.0),
+}
+
+
+def up_axis(name: str | None) -> tuple[float, float, float] | None:
+    """The unit vector of an up-axis name (``"y"``, ``"-z"``...), None for None.
+
+    Raises
+    ------
+    BenchError
+        Not one of :data:`UP_AXES` (the message lists them).
+    """
+    if name is None:
+        return None
+    key = str(name).strip().lower()
+    if key.startswith("+"):
+        key = key[1:]
+    if key not in UP_AXES:
+        raise BenchError(f"unknown up axis {name!r}: one of {choices(UP_AXES)}")
+    return UP_AXES[key]
+
+
 class FolderCorpus(Corpus):
     """Every mesh under a folder (searched recursively, ``.off .obj .stl .ply .glb .gltf``).
 
@@ -74,20 +100,26 @@ class FolderCorpus(Corpus):
         Longest extent (m) to scale every mesh to; None: by category (0.2 m when unknown).
     max_faces : int
         Larger meshes are simplified first.
+    up : str or None
+        The files' up axis (one of :data:`UP_AXES`, e.g. ``"y"`` for the +y-up convention of
+        OBJ and glTF exports); None: the class's :attr:`up`.
 
     Attributes
     ----------
     up : (3,) float or None
         The files' up axis, turned to the bench's +z (the table's normal) after rescaling; None
-        (any folder): as stored, since a folder of meshes states no convention.
+        (any folder, unless given): as stored, since a folder of meshes states no convention.
     """
 
     description = "a folder of meshes (Princeton .off layout with .cla classes, NTU .obj...)"
     up: tuple[float, float, float] | None = None
 
     def __init__(self, root: str | os.PathLike[str], name: str | None = None,
-                 size: float | None = None, max_faces: int = MAX_FACES) -> None:
+                 size: float | None = None, max_faces: int = MAX_FACES,
+                 up: str | None = None) -> None:
         self.root = Path(root)
+        if up is not None:
+            self.up = up_axis(up)
         if not self.root.is_dir():
             raise BenchError(f"{self.root}: not a folder of meshes")
         self.name = name or self.root.resolve().name  # type: ignore[misc]
