@@ -322,7 +322,10 @@ def run_task(task: TrialTask) -> dict[str, Any]:
             record["executed_normals"] = _json_array(normals)
             # the misplaced hand's grasp: a new Grasp, its normals divided by their length as
             # the harness divided the arrays it was passed before (a trial's last bits stay)
-            executed = Grasp.normalised(contacts, normals, error=BenchError)
+            # with the plan's flags: a contact on a fitted unseen side is a guess, whose finger
+            # the harness starts farther out (TrialConfig.guess_search)
+            executed = Grasp.normalised(contacts, normals, error=BenchError,
+                                        observed=grasp.grasp.observed)
             record["stage"] = "simulate"
             simulate = task.simulator
             if simulate is None:

@@ -113,6 +113,15 @@ class TrialConfig:
     base_mass: float = 0.5
     standoff: float = 0.004  # gap between fingertip surface and object surface at the start
     overtravel: float = 0.02  # how far past the contact point a finger may close
+    # The fingertip's start is the nearest clear one on the contact's normal line, searched up
+    # to start_search beyond the standoff. A contact the plan flags as a guess (on a fitted
+    # model of a side the camera did not see: Grasp.observed False) that has none there tries
+    # again up to guess_search, since the true surface may lie that far outside the guess: the
+    # finger starts clear and closes until it touches (ScriptedPolicy's latch). 8 cm covers the
+    # fits' depth errors measured on single views (9-60 mm inside the object, CHANGELOG issue
+    # 15); observed contacts (every full-mesh trial) keep start_search.
+    start_search: float = 0.03
+    guess_search: float = 0.08
     force_min: float = 15.0  # N; the finger force limit is max(force_min, force_weight * m g)
     force_weight: float = 4.0
     finger_stiffness_gap: float = 0.004  # m of position error at which the finger saturates
@@ -157,7 +166,8 @@ class TrialConfig:
     def __post_init__(self) -> None:
         positive = (
             "timestep", "control_dt", "density", "fingertip_mass", "base_mass", "standoff",
-            "overtravel", "force_min", "finger_stiffness_gap", "finger_omega_dt", "squeeze_depth",
+            "overtravel", "start_search", "guess_search", "force_min", "finger_stiffness_gap",
+            "finger_omega_dt", "squeeze_depth",
             "close_time",
             "squeeze_time",
             "lift_time", "shake_frequency", "max_displacement", "max_rotation", "scale",

@@ -121,7 +121,8 @@ class GraspEnv(dm_env.Environment):
 
         ``contacts`` is a :class:`handlegrasp.Grasp` (``normals`` None; used as it is), or
         (n, 3) contacts with (n, 3) normals, validated here (:func:`envs.scene.as_grasp`). The
-        contacts must lie within ``config.surface_tolerance`` of the surface.
+        contacts must lie within ``config.surface_tolerance`` of the surface (a guessed
+        contact, ``Grasp.observed`` False, within ``config.guess_search``).
 
         Warns :class:`DecompositionFallbackWarning` when the scene's object is the single-hull
         fallback (CoACD failed).
@@ -135,10 +136,14 @@ class GraspEnv(dm_env.Environment):
             raise TrialError("a task needs a mesh, contacts (n, 3) and normals (n, 3)")
         obj = load_object(mesh)
         grasp = as_grasp(contacts, normals)
-        check_on_surface(obj, grasp.contacts, self.config.surface_tolerance / self.config.scale)
+        cfg = self.config
+        seen = grasp.observed
+        # a guess (on a fitted unseen side) may lie as far from the surface as its start search
+        tolerance = np.where(seen, cfg.surface_tolerance, cfg.guess_search) / cfg.scale
+        check_on_surface(obj, grasp.contacts, tolerance)
         # the scene's normals are the grasp's divided by their length once more, as when the
         # scene validated its arrays itself: a trial's last bits stay what they were (CHANGELOG)
-        grasp = Grasp.normalised(*grasp)
+        grasp = Grasp.normalised(grasp.contacts, grasp.normals, observed=seen)
         scene = build_scene(obj, grasp, mu=mu, config=self.config, decomposition=decomposition)
         if decomposition is None:
             scene = self._refine(obj, grasp, mu, scene)
@@ -173,10 +178,12 @@ class GraspEnv(dm_env.Environment):
         cfg = self.config
         threshold = cfg.coacd_threshold
         for _ in range(cfg.refine_steps):
-            blocked = ~scene.meta["clear"]
+            # a start within start_search that the hulls block (a guess's far start counts as
+            # blocked: the finer hulls may open the near one, as for any contact)
+            blocked = ~scene.meta["clear"] | scene.meta["far_start"]
             if not blocked.any() or threshold <= cfg.refine_min_threshold:
                 break
-            stuck = Grasp(grasp.contacts[blocked], grasp.normals[blocked])
+            stuck = Grasp(grasp.contacts[blocked], grasp.normals[blocked])  # near starts only
             if not reachable(obj, stuck, config=cfg).any():
                 break  # blocked on the mesh itself: the trial reports penetration_at_start
             threshold = max(threshold / 2, cfg.refine_min_threshold)

@@ -25,6 +25,7 @@ __all__ = ["FingertipHand", "HandIds", "HandSpec", "clearances", "finger_drive"]
 # Collision bits: fingertips collide with the object (bit 0) and never with each other.
 TIP_CONTYPE = 2
 TIP_CONAFFINITY = 1
+GAP_STEP = 0.0005  # m between the start gaps :func:`clearances` tries
 
 
 @dataclass(frozen=True)
@@ -196,18 +197,20 @@ def finger_drive(force_limit: float, config: TrialConfig) -> tuple[float, float]
 
 def clearances(
     hulls: tuple[np.ndarray, ...], contacts: np.ndarray, normals: np.ndarray, radii: np.ndarray,
-    standoff: float, search: float = 0.03, samples: int = 61,
+    standoff: float, search: float = 0.03,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Gap (n,) between each fingertip's surface and its contact along the normal, and whether
     a clear start was found (n,) bool.
 
     The gap is the smallest one >= ``standoff`` for which the fingertip sphere (radius ``radii``)
     is clear of every hull by ``standoff`` (plane distances, a lower bound on the true distance,
-    so the test is conservative); ``standoff`` itself where no gap in ``search`` clears (the
-    trial's own penetration check then reports it).
+    so the test is conservative); ``standoff`` itself where no gap in ``search`` (m beyond the
+    standoff) clears (the trial's own penetration check then reports it). The gaps are tried
+    every :data:`GAP_STEP` (61 over 3 cm).
     """
     from scipy.spatial import ConvexHull
 
+    samples = round(search / GAP_STEP) + 1
     radii = np.asarray(radii, dtype=float).reshape(-1, 1)  # (n, 1)
     eqs = [ConvexHull(v).equations for v in hulls]  # a . x + d <= 0 inside, |a| = 1
     planes = np.concatenate(eqs)

@@ -17,7 +17,9 @@ from envs.config import TrialConfig
 from handlegrasp.fingertip import hand_radius, start_tries
 from handlegrasp.grasp import Grasp
 
-__all__ = ["reachable", "fingertip_radius"]
+__all__ = ["reachable", "fingertip_radius", "GAP_STEP"]
+
+GAP_STEP = 0.001  # m between the start gaps :func:`reachable` tries (the scene's: 0.5 mm)
 
 
 def fingertip_radius(extent: float, config: TrialConfig | None = None) -> float:
@@ -45,7 +47,9 @@ def reachable(
     Notes
     -----
     A start is clear when the sphere centre lies at least radius + standoff from the surface
-    (exact distance to the mesh) for some gap in [standoff, standoff + 3 cm], as in the scene.
+    (exact distance to the mesh) for some gap in [standoff, standoff + ``config.start_search``]
+    (1 mm steps), as in the scene; for a contact a :class:`handlegrasp.Grasp` flags as a guess
+    (``observed`` False), in [standoff, standoff + ``config.guess_search``].
 
     Raises
     ------
@@ -57,7 +61,8 @@ def reachable(
 
     config = config or TrialConfig()
     obj = load_object(mesh)
-    c, n = as_grasp(contacts, normals)
+    grasp = as_grasp(contacts, normals)
+    c, n = grasp
     s = config.scale
     c, ext = c * s, float(np.max(obj.extents)) * s
     radius = fingertip_radius(ext, config)
@@ -65,13 +70,16 @@ def reachable(
     scaled = obj.copy()
     scaled.apply_scale(s)
     ok = np.zeros(len(c), dtype=bool)
-    gaps = np.linspace(0.0, 0.03, 31)
-    for r, standoff in tries:
-        todo = np.flatnonzero(~ok)
-        if not len(todo):
-            break
-        centres = c[todo, None, :] + (r + standoff + gaps)[None, :, None] * n[todo, None, :]
-        clear = (signed_distance(scaled, centres.reshape(-1, 3)) >= r + standoff - 1e-9)
-        clear = clear.reshape(len(todo), len(gaps))
-        ok[todo[clear.any(axis=1)]] = True
+    search = np.where(grasp.observed, config.start_search, config.guess_search)
+    for reach in np.unique(search):
+        rows = np.flatnonzero(search == reach)
+        gaps = np.linspace(0.0, reach, round(reach / GAP_STEP) + 1)
+        for r, standoff in tries:
+            todo = rows[~ok[rows]]
+            if not len(todo):
+                break
+            centres = c[todo, None, :] + (r + standoff + gaps)[None, :, None] * n[todo, None, :]
+            clear = (signed_distance(scaled, centres.reshape(-1, 3)) >= r + standoff - 1e-9)
+            clear = clear.reshape(len(todo), len(gaps))
+            ok[todo[clear.any(axis=1)]] = True
     return ok

@@ -11,7 +11,9 @@ a task from entities (each owns its PyMJCF model and its element names; the aren
   with ``config.mass_distribution="shell"`` over the surface: ``envs.mass``);
 - the hand (:class:`envs.hand.FingertipHand`): its base sits at the contacts' centroid, welded
   softly to a mocap target there; each fingertip starts on the line of its contact normal,
-  ``config.standoff`` clear of every hull;
+  ``config.standoff`` clear of every hull, at the nearest such point within
+  ``config.start_search`` (``config.guess_search`` for a contact the grasp flags as a guess,
+  ``Grasp.observed`` False);
 - the arena (:func:`_arena`): the options, the light and the target, the two welds.
 """
 
@@ -68,17 +70,21 @@ def as_grasp(contacts: Grasp | Any, normals: Any = None) -> Grasp:
     return Grasp.normalised(contacts, normals, error=TrialError)
 
 
-def check_on_surface(mesh: trimesh.Trimesh, contacts: np.ndarray, tolerance: float) -> None:
+def check_on_surface(mesh: trimesh.Trimesh, contacts: np.ndarray,
+                     tolerance: float | np.ndarray) -> None:
     """Raise :class:`TrialError` unless every (n, 3) contact lies within ``tolerance`` (mesh
-    units) of the surface of ``mesh`` (the message says which contacts, and how far)."""
+    units; a float, or (n,) one per contact) of the surface of ``mesh`` (the message says which
+    contacts, and how far)."""
     from handlegrasp.geometry import closest_point
 
     _, dist, _ = closest_point(mesh, contacts)
-    far = np.flatnonzero(dist > tolerance)
+    tol = np.broadcast_to(np.asarray(tolerance, dtype=float), dist.shape)
+    far = np.flatnonzero(dist > tol)
     if len(far):
+        within = np.unique(tol[far])
         raise TrialError(
             f"contacts {far.tolist()} lie {np.round(dist[far], 4).tolist()} from the surface; "
-            f"they must be within {tolerance} of it"
+            f"they must be within {within[0] if len(within) == 1 else within.tolist()} of it"
         )
 
 
@@ -172,7 +178,8 @@ def build_scene(
     """
     if not (np.isfinite(mu) and mu > 0):
         raise TrialError(f"mu must be a finite number > 0, got {mu!r}")
-    contacts, normals = as_grasp(contacts, normals)
+    grasp = as_grasp(contacts, normals)
+    contacts, normals = grasp
     dec = decomposition if decomposition is not None else decompose(mesh, config)
     obj = ObjectEntity(mesh, dec, config, mu)
     hulls, mass, extent = obj.hulls, obj.mass, obj.extent
@@ -184,15 +191,20 @@ def build_scene(
     # the nominal start; then (config.adapt_radius) a thinner finger, then a closer start, where
     # it cannot start clear (one finger slid through a mug's handle); never below
     # radius_range[0] and 1 mm of standoff: the same starts envs.reach.reachable tries
-    (nominal, standoff), *fallback = start_tries(radius, config)
-    radii = np.full(len(c_w), nominal)
-    gap, clear = clearances(hulls, c_w, n_w, radii, standoff)
-    for r, standoff in fallback:
-        if clear.all():
-            break
-        todo = np.flatnonzero(~clear)
-        g, k = clearances(hulls, c_w[todo], n_w[todo], np.full(len(todo), r), standoff)
-        gap[todo[k]], radii[todo[k]], clear[todo[k]] = g[k], r, True
+    # within config.start_search; a contact flagged as a guess (Grasp.observed False) that finds
+    # none tries them all again out to config.guess_search (the fit may lie centimetres inside)
+    tries = start_tries(radius, config)
+    radii, gap = np.full(len(c_w), tries[0][0]), np.full(len(c_w), tries[0][1])
+    clear, far = np.zeros(len(c_w), dtype=bool), np.zeros(len(c_w), dtype=bool)
+    for reach, rows in ((config.start_search, np.ones(len(c_w), dtype=bool)),
+                        (config.guess_search, grasp.guessed)):
+        for r, standoff in tries:
+            todo = np.flatnonzero(rows & ~clear)
+            if not len(todo):
+                break
+            g, k = clearances(hulls, c_w[todo], n_w[todo], np.full(len(todo), r), standoff, reach)
+            gap[todo[k]], radii[todo[k]], clear[todo[k]] = g[k], r, True
+            far[todo[k]] = reach != config.start_search
     starts = c_w + (radii + gap)[:, None] * n_w - centre
     force_limit = config.force_limit(mass)
     armature, kv = finger_drive(force_limit, config)
@@ -233,7 +245,7 @@ def build_scene(
         finger_targets=gap + config.squeeze_depth,
         meta={"coacd_threshold": config.coacd_threshold, "radius": radius, "radii": radii,
               "force_limit": spec.force_limit, "gap": gap,
-              "clear": clear},
+              "clear": clear, "observed": grasp.observed, "far_start": far},
     )
 
 

@@ -234,7 +234,7 @@ def run_trial(
     if config.seed_perturbation > 0:
         c = grasp.contacts
         grasp = Grasp(c + rng.normal(scale=config.seed_perturbation / config.scale, size=c.shape),
-                      grasp.normals)
+                      grasp.normals, observed=grasp.observed)
     env = GraspEnv(mesh_or_path, grasp, mu=mu, config=config)
     scene = env.scene
     recorder = None

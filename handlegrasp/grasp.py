@@ -9,7 +9,7 @@ family; a :class:`Grasp` has passed it.
 from __future__ import annotations
 
 from collections.abc import Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -87,15 +87,21 @@ class Grasp:
         Contact points.
     normals : (n, 3) float
         Outward unit normals there.
+    observed : (n,) bool
+        Keyword-only. Per contact, whether it lies on a surface that was seen (a mesh, the
+        observed side of a depth view) rather than on a fitted guess at an unseen side; None
+        (the default) means all True. The harness starts a guessed contact's finger farther out
+        (``envs.TrialConfig.guess_search``) and lets it close until it touches.
 
     Raises
     ------
     InputError
-        Bad shapes, non-finite values, zero or non-unit normals.
+        Bad shapes, non-finite values, zero or non-unit normals, a bad ``observed``.
     """
 
     contacts: np.ndarray
     normals: np.ndarray
+    observed: np.ndarray | None = field(default=None, kw_only=True)
 
     def __post_init__(self) -> None:
         c, unit = check_contacts(self.contacts, self.normals)
@@ -106,13 +112,23 @@ class Grasp:
                              f"{off[:10].tolist()} do not: use Grasp.normalised")
         object.__setattr__(self, "contacts", c)
         object.__setattr__(self, "normals", n)
+        seen = np.ones(len(c), dtype=bool) if self.observed is None else np.asarray(self.observed)
+        if seen.shape != (len(c),) or seen.dtype != bool:
+            raise InputError(f"observed must be a ({len(c)},) bool array, one per contact, got "
+                             f"{seen.dtype} of shape {seen.shape}")
+        object.__setattr__(self, "observed", seen)
 
     @classmethod
     def normalised(cls, contacts: object, normals: object, *,
-                   error: type[InputError] = InputError) -> Grasp:
+                   error: type[InputError] = InputError, observed: object = None) -> Grasp:
         """A grasp of ``(n, 3)`` contacts and ``(n, 3)`` non-zero normals of any length (made
-        unit), the failures raised as ``error``."""
-        return cls(*check_contacts(contacts, normals, error=error))
+        unit), the failures raised as ``error``; ``observed`` as in the class."""
+        return cls(*check_contacts(contacts, normals, error=error), observed=observed)
+
+    @property
+    def guessed(self) -> np.ndarray:
+        """(n,) bool: the contacts on a fitted guess at an unseen side (``~observed``)."""
+        return ~self.observed
 
     def __iter__(self) -> Iterator[np.ndarray]:
         yield self.contacts

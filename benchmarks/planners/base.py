@@ -17,6 +17,7 @@ import numpy as np
 import trimesh
 
 from benchmarks.errors import BenchError
+from handlegrasp.errors import InputError
 from handlegrasp.grasp import Grasp
 from handlegrasp.synthesis.sampled import sample_sets, sample_surface
 
@@ -64,8 +65,13 @@ class PlannedGrasp:
         Seconds per stage, as the planner reports them.
     info : dict[str, Any]
         JSON-ready facts (sets drawn, epsilon, handle part...), recorded in the trial's line.
+    observed : (n,) bool or None
+        Per contact, whether it lies on the surface the planner saw (None: all); a contact on a
+        fitted unseen side is a guess, which the harness starts farther out
+        (:attr:`handlegrasp.Grasp.observed`).
     grasp : Grasp
-        The validated contacts and unit normals (``contacts`` and ``normals`` are its arrays).
+        The validated contacts, unit normals and ``observed`` flags (``contacts`` and
+        ``normals`` are its arrays).
 
     Raises
     ------
@@ -77,10 +83,18 @@ class PlannedGrasp:
     normals: np.ndarray
     timings: dict[str, float] = field(default_factory=dict)
     info: dict[str, Any] = field(default_factory=dict)
+    observed: np.ndarray | None = None
     grasp: Grasp = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        grasp = Grasp.normalised(self.contacts, self.normals, error=BenchError)
+        try:
+            grasp = Grasp.normalised(self.contacts, self.normals, error=BenchError,
+                                     observed=self.observed)
+        except BenchError:
+            raise
+        except InputError as exc:  # a bad ``observed``: as the bench's own error
+            raise BenchError(str(exc)) from exc
+        object.__setattr__(self, "observed", grasp.observed)
         object.__setattr__(self, "grasp", grasp)
         object.__setattr__(self, "contacts", grasp.contacts)
         object.__setattr__(self, "normals", grasp.normals)

@@ -46,4 +46,5 @@ class HandlePlanner(Planner):
         if plan.notes:
             info["notes"] = list(plan.notes)
         return PlannedGrasp(plan.contacts, plan.normals,
-                            {k: float(v) for k, v in plan.timings.items()}, info)
+                            {k: float(v) for k, v in plan.timings.items()}, info,
+                            observed=plan.observed)
