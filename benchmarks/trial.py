@@ -153,7 +153,8 @@ ROTATION_SIGMA = np.radians(2.0)
 
 def perturb_hand(mesh: trimesh.Trimesh, contacts: np.ndarray, normals: np.ndarray,
                  sigma: float, rng: np.random.Generator,
-                 rotation_sigma: float = ROTATION_SIGMA) -> tuple[np.ndarray, np.ndarray]:
+                 rotation_sigma: float = ROTATION_SIGMA,
+                 observed: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Misplace the whole hand a little: one rigid motion for every fingertip, as a real hand
     is misplaced (a translation of std ``sigma`` per axis, metres, and a rotation of std
     ``rotation_sigma`` about the contacts' centre).
@@ -162,6 +163,12 @@ def perturb_hand(mesh: trimesh.Trimesh, contacts: np.ndarray, normals: np.ndarra
     the surface (the crossing nearest the moved contact; where it misses, for instance off the
     side of a thin part, the nearest surface point). Opposing fingers stay opposed, so a pinch
     across a pencil stays a pinch, while independent offsets per finger would break it.
+
+    A contact that ``observed`` ((n,) bool; None: all) flags False is a guess at a side the
+    planner did not see. It moves with the hand and is not put on the surface: the harness
+    does not know better than the planner where the unseen surface is (it may lie centimetres
+    off the guess, on either side). That finger starts farther out and closes along its line
+    until it touches (``envs.TrialConfig.guess_search``).
 
     Returns (n, 3) contacts and (n, 3) unit approach directions (outward, the harness's
     ``normals``).
@@ -180,10 +187,15 @@ def perturb_hand(mesh: trimesh.Trimesh, contacts: np.ndarray, normals: np.ndarra
     moved = centre + (c - centre) @ rot.T + offset
     directions = n @ rot.T
     directions /= np.linalg.norm(directions, axis=1, keepdims=True)
-    hits, _ = line_crossings(mesh, moved, directions, reach=10.0 * max(sigma, 1e-3))
-    miss = np.isnan(hits).any(axis=1)
-    if miss.any():
-        hits[miss] = closest_faces(mesh, moved[miss])[0]
+    seen = np.ones(len(c), dtype=bool) if observed is None else np.asarray(observed, dtype=bool)
+    hits = moved.copy()
+    if seen.any():
+        on, _ = line_crossings(mesh, moved[seen], directions[seen],
+                               reach=10.0 * max(sigma, 1e-3))
+        miss = np.isnan(on).any(axis=1)
+        if miss.any():
+            on[miss] = closest_faces(mesh, moved[seen][miss])[0]
+        hits[seen] = on
     return hits, directions
 
 
@@ -320,13 +332,14 @@ def run_task(task: TrialTask) -> dict[str, Any]:
             record["handle_contact_rate"] = handle_contact_rate(obj, mesh, grasp.contacts)
             prng = np.random.default_rng([task.seed, 1])
             contacts, normals = perturb_hand(mesh, grasp.contacts, grasp.normals,
-                                             task.perturbation, prng)
+                                             task.perturbation, prng,
+                                             observed=grasp.grasp.observed)
             record["executed_contacts"] = _json_array(contacts)
             record["executed_normals"] = _json_array(normals)
             # the misplaced hand's grasp: a new Grasp, its normals divided by their length as
             # the harness divided the arrays it was passed before (a trial's last bits stay)
             # with the plan's flags: a contact on a fitted unseen side is a guess, whose finger
-            # the harness starts farther out (TrialConfig.guess_search)
+            # the harness starts farther out and closes farther (TrialConfig.guess_search)
             executed = Grasp.normalised(contacts, normals, error=BenchError,
                                         observed=grasp.grasp.observed)
             record["stage"] = "simulate"

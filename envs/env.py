@@ -122,7 +122,7 @@ class GraspEnv(dm_env.Environment):
         ``contacts`` is a :class:`handlegrasp.Grasp` (``normals`` None; used as it is), or
         (n, 3) contacts with (n, 3) normals, validated here (:func:`envs.scene.as_grasp`). The
         contacts must lie within ``config.surface_tolerance`` of the surface (a guessed
-        contact, ``Grasp.observed`` False, within ``config.guess_search``).
+        contact, ``Grasp.observed`` False, anywhere: its finger closes along its line).
 
         Warns :class:`DecompositionFallbackWarning` when the scene's object is the single-hull
         fallback (CoACD failed).
@@ -138,8 +138,9 @@ class GraspEnv(dm_env.Environment):
         grasp = as_grasp(contacts, normals)
         cfg = self.config
         seen = grasp.observed
-        # a guess (on a fitted unseen side) may lie as far from the surface as its start search
-        tolerance = np.where(seen, cfg.surface_tolerance, cfg.guess_search) / cfg.scale
+        # a guess (on a fitted unseen side) may lie anywhere off the surface: its finger closes
+        # along its line and touches the object or nothing, as a real hand's would
+        tolerance = np.where(seen, cfg.surface_tolerance / cfg.scale, np.inf)
         check_on_surface(obj, grasp.contacts, tolerance)
         # the scene's normals are the grasp's divided by their length once more, as when the
         # scene validated its arrays itself: a trial's last bits stay what they were (CHANGELOG)

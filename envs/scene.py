@@ -206,10 +206,13 @@ def build_scene(
             gap[todo[k]], radii[todo[k]], clear[todo[k]] = g[k], r, True
             far[todo[k]] = reach != config.start_search
     starts = c_w + (radii + gap)[:, None] * n_w - centre
+    # a guess's surface may lie beyond it: that finger may close on to guess_search (the policy)
+    over = np.where(grasp.observed, config.overtravel,
+                    max(config.overtravel, config.guess_search))
     force_limit = config.force_limit(mass)
     armature, kv = finger_drive(force_limit, config)
     spec = HandSpec(
-        starts=starts, directions=-n_w, travel=gap + config.overtravel, radius=radius, radii=radii,
+        starts=starts, directions=-n_w, travel=gap + over, radius=radius, radii=radii,
         force_limit=force_limit, stiffness_gap=config.finger_stiffness_gap, armature=armature,
         kv=kv, damping=config.finger_damping, tip_mass=config.fingertip_mass,
         base_mass=config.base_mass,

@@ -116,7 +116,9 @@ class ScriptedPolicy:
 
     Closing: every finger is at each moment the same distance ``D(t)`` short of its planned
     contact (``D`` ramps from the largest start gap to ``-overtravel``), so the fingers arrive
-    together. When ``env`` is passed to :meth:`__call__`, a finger that touches the object is
+    together; a finger whose contact is a guess (``observed`` False: on a fitted unseen side)
+    ramps on to ``-guess_search``, since the true surface may lie that far beyond the guess, and
+    closes until it touches. When ``env`` is passed to :meth:`__call__`, a finger that touches the object is
     latched: its target becomes its joint position at the touch plus ``squeeze_depth``, so each
     finger presses with the same preload measured from where the surface really is (the hulls
     may sit a little off the mesh), whatever its start gap. The shake's phases and rotation axis
@@ -128,11 +130,18 @@ class ScriptedPolicy:
         Distance of each fingertip from its contact along its closing direction at the start.
     config : TrialConfig
     seed : int
+    observed : (n,) bool or None
+        Per finger, whether its contact was seen (None: all).
     """
 
-    def __init__(self, gaps: np.ndarray, config: TrialConfig, seed: int = 0) -> None:
+    def __init__(self, gaps: np.ndarray, config: TrialConfig, seed: int = 0,
+                 observed: np.ndarray | None = None) -> None:
         self.gaps = np.asarray(gaps, dtype=float).reshape(-1)
-        self.travel = self.gaps + config.overtravel
+        seen = (np.ones(len(self.gaps), dtype=bool) if observed is None
+                else np.asarray(observed, dtype=bool).reshape(-1))
+        # a guessed contact's surface may lie beyond it: that finger closes on to guess_search
+        self.over = np.where(seen, config.overtravel, max(config.overtravel, config.guess_search))
+        self.travel = self.gaps + self.over
         self.latched = np.full(len(self.gaps), np.nan)
         self.config = config
         self.phases = config.phases
@@ -144,13 +153,13 @@ class ScriptedPolicy:
     @classmethod
     def from_env(cls, env: GraspEnv, seed: int = 0) -> ScriptedPolicy:
         """The policy for the task loaded in ``env``."""
-        return cls(env.scene.meta["gap"], env.config, seed)
+        return cls(env.scene.meta["gap"], env.config, seed, env.scene.meta.get("observed"))
 
     def fingers(self, t: float, env: GraspEnv | None = None) -> np.ndarray:
         """(n,) finger joint targets at time ``t`` (latching touches seen in ``env``)."""
         c = self.config
         start = float(self.gaps.max())
-        d = start - (start + c.overtravel) * _smooth(t / c.close_time)
+        d = start - (start + self.over) * _smooth(t / c.close_time)
         ramp = np.clip(self.gaps - d, 0.0, self.travel)
         if env is not None and t <= self.phases.gravity_on + 1e-9:
             new = env.fingers_in_contact() & np.isnan(self.latched)

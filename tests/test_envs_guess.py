@@ -24,7 +24,7 @@ GUESS_DEPTH = 0.04  # m
 # The start gap is found on a grid of GAP_STEP; the hulls may bulge a little off the box's faces.
 START_GAP_TOL = GAP_STEP + 0.5e-3  # m
 # A fit too deep: the guess lies this far outside the face; the finger closes past the guess
-# (TrialConfig.overtravel, 2 cm) until it touches.
+# (up to TrialConfig.guess_search) until it touches.
 TOO_DEEP_FIT = 0.015  # m
 # At the end of the closing phase the finger rests on the face: its joint has travelled the start
 # gap less the guess's depth, to the fingertip's sink into the soft contact and the 2.4 mm
@@ -81,13 +81,18 @@ def test_observed_contacts_keep_their_start(config) -> None:
                                   plain.hand.starts[1:] + plain.hand_start)
 
 
-def test_a_guess_too_far_off_the_surface_is_refused(config) -> None:
+def test_a_guess_far_off_the_surface_is_run_and_its_finger_may_close_past_it(config) -> None:
     contacts, normals = examples.box_pinch()
     contacts = contacts.copy()
     contacts[0] += (config.guess_search + 0.01) * normals[0]
     far = Grasp(contacts, normals, observed=np.array([False, True, True, True]))
-    with pytest.raises(TrialError, match=r"contacts \[0\]"):
-        envs.GraspEnv(examples.box(), far, mu=0.8, config=config)
+    scene = envs.GraspEnv(examples.box(), far, mu=0.8, config=config).scene
+    gap = scene.meta["gap"]
+    # the guessed finger may travel guess_search past its contact, the seen ones overtravel
+    np.testing.assert_allclose(scene.hand.travel, gap + np.array(
+        [config.guess_search, config.overtravel, config.overtravel, config.overtravel]))
+    with pytest.raises(TrialError, match=r"contacts \[0\]"):  # the same point seen: refused
+        envs.GraspEnv(examples.box(), Grasp(contacts, normals), mu=0.8, config=config)
 
 
 @pytest.mark.slow
@@ -140,3 +145,20 @@ def test_the_bench_passes_the_guess_flags_to_the_simulator() -> None:
                                 simulator=simulate, mass_model="volume"))
     assert record["status"] == "ok", record["error"]
     np.testing.assert_array_equal(seen[0].observed, [False, True, True, True])
+
+
+def test_the_misplaced_hand_puts_seen_contacts_on_the_surface_but_not_guesses() -> None:
+    from benchmarks.trial import perturb_hand
+    from handlegrasp.geometry import closest_point
+
+    box = examples.box()
+    g = _guessed_pinch()  # contact 0: 4 cm inside the box
+    moved, _ = perturb_hand(box, g.contacts, g.normals, 0.002, np.random.default_rng(3),
+                            observed=g.observed)
+    rigid, _ = perturb_hand(box, g.contacts, g.normals, 0.002, np.random.default_rng(3),
+                            observed=np.zeros(4, dtype=bool))  # nothing put on the surface
+    _, dist, _ = closest_point(box, moved)
+    assert dist[1:].max() < 1e-9  # seen contacts: on the true surface
+    # the guess moved with the hand only: the harness knows no better where the unseen side is
+    np.testing.assert_allclose(moved[0], rigid[0], atol=1e-12)
+    assert dist[0] > 0.01  # 4 cm along its line, 2 cm from the nearest face of the box
