@@ -142,7 +142,8 @@ def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *
     partial
         The mesh is one view's open surface (its parts seen from one side): the no-handle
         rule's bridges (:func:`handlegrasp.handle.nohandle.no_handle_reason`) take that into
-        account.
+        account, and a part's model that runs on past what was seen of it is cut back to its
+        points (:func:`handlegrasp.superquadric.parts.trim_to_seen`).
     fit_config
         The parts' :class:`~handlegrasp.superquadric.FitConfig` (None: the default; a single
         view's: :data:`handlegrasp.superquadric.parts.VIEW_FIT`).
@@ -166,7 +167,7 @@ def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *
                          f"{choices(HANDLE_METHODS)}")
     clock = clock or Clock()
     parts = take_apart(mesh_or_path, seed, segment=segment, fit_points=fit_points, load=load,
-                       clock=clock, fit_config=fit_config)
+                       clock=clock, fit_config=fit_config, partial=partial)
     mesh, frame, size, unit = parts.mesh, parts.frame, parts.size, parts.unit
     part_faces, areas, fitted = parts.part_faces, parts.areas, parts.fitted
     if not parts.usable:  # the whole object is one part: there is nothing to choose between

@@ -94,7 +94,7 @@ class Parts:
 def take_apart(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *,
                segment: dict | None = None, fit_points: int = FIT_POINTS,
                load: dict | None = None, clock: Clock | None = None,
-               fit_config: FitConfig | None = None) -> Parts:
+               fit_config: FitConfig | None = None, partial: bool = False) -> Parts:
     """Load, frame, segment and fit the object (stages ``load``, ``frame``, ``segment``,
     ``fit`` of ``clock``).
 
@@ -116,6 +116,10 @@ def take_apart(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *,
         ``max_bytes``).
     fit_config
         The parts' fit (None: the default; a single view's: :data:`VIEW_FIT`).
+    partial
+        The mesh is one view's open surface: a part's model that runs on past what was seen
+        of it is cut back to its points before the span test
+        (:func:`handlegrasp.superquadric.parts.trim_to_seen`).
 
     Raises
     ------
@@ -139,7 +143,8 @@ def take_apart(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *,
         part_faces = [np.flatnonzero(labels == i) for i in range(int(labels.max()) + 1)]
         areas = np.array([float(unit.area_faces[f].sum()) for f in part_faces])
     with clock.stage("fit"):
-        explained = fit_parts_explained(unit, part_faces, rng, int(fit_points), fit_config)
+        explained = fit_parts_explained(unit, part_faces, rng, int(fit_points), fit_config,
+                                        trim=partial)
     parts = Parts(mesh, body, frame, size, unit, part_faces, areas,
                   [sq for sq, _ in explained], [why for _, why in explained])
     if not parts.usable and len(part_faces) > 1:

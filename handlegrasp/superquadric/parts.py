@@ -20,8 +20,8 @@ from handlegrasp.superquadric.model import Superquadric
 if TYPE_CHECKING:
     import trimesh
 
-__all__ = ["FIT_POINTS", "MAX_MODEL_SPAN", "VIEW_FIT", "sample_part", "fit_parts",
-           "fit_parts_explained"]
+__all__ = ["FIT_POINTS", "MAX_MODEL_SPAN", "VIEW_FIT", "SEEN_MARGIN", "sample_part", "fit_parts",
+           "fit_parts_explained", "trim_to_seen"]
 
 FIT_POINTS = 1500  # points sampled on each part's surface for the superquadric fit
 # A fit whose surface spans more than this many times its points' bounding box is no model of
@@ -42,6 +42,12 @@ _SPAN_SAMPLES = 256
 # tests lost their fitted or their observed contacts).
 VIEW_FIT = FitConfig(arc_cost=None, refine_cost=None, select_margin=0.8,
                      arc_planes=((0, 1, 2),))
+# A one-sided part's radial fit is free to run on past the part's ends (the rays from its
+# centre to points on its side meet the side however long it is), and an elongated part seen
+# from one side, the camera seeing its side and not its end caps, comes out two to five times
+# its length (the synthetic hammer's handle strip: 3.5 times). :func:`trim_to_seen` cuts such
+# a model back to the points' reach along each of its axes, this much beyond the farthest point.
+SEEN_MARGIN = 0.05
 
 
 def sample_part(triangles: np.ndarray, n: int, rng: np.random.Generator) -> np.ndarray:
@@ -57,6 +63,28 @@ def sample_part(triangles: np.ndarray, n: int, rng: np.random.Generator) -> np.n
     if not area.sum() > 0:
         raise FitError(f"the {len(tri)} faces of the part have no area to sample points on")
     return sample_triangles(tri, n, rng, areas=area)[0]
+
+
+def trim_to_seen(sq: Superquadric, points: np.ndarray,
+                 margin: float = SEEN_MARGIN) -> Superquadric:
+    """The model ``sq`` no longer than the data ``points`` (n, 3) reach along its axes.
+
+    Each size ``a_i`` becomes at most ``(1 + margin)`` times the largest ``|c_i|`` of the points
+    in the model's canonical (undeformed) frame: a model axis along which the points reach the
+    surface on either side (the seen face of a part whose back the camera missed lies at
+    ``-a_i``) keeps its size; one along which no point comes near either end (the unseen
+    continuation of a handle strip past its ends) is cut back to the points, never below the
+    model's smallest size (its thickness: points in a plane through its centre do not make it
+    a sheet). The tapering is
+    rescaled with ``a3`` so the section at every seen height stays the same; position,
+    orientation, exponents and bending are kept (bending within its limit, which a shorter
+    part only loosens).
+    """
+    reach = np.abs(sq.to_canonical(points)).max(axis=0) * (1.0 + margin)
+    size = np.minimum(sq.size, np.maximum(reach, sq.size.min()))
+    if np.array_equal(size, sq.size):
+        return sq
+    return sq.replace(size=size, taper=sq.taper * size[2] / sq.size[2])
 
 
 def fit_parts(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray], rng: np.random.Generator,
@@ -82,9 +110,12 @@ def fit_parts(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray], rng: np.r
 
 def fit_parts_explained(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
                         rng: np.random.Generator, n_points: int = FIT_POINTS,
-                        config: FitConfig | None = None,
+                        config: FitConfig | None = None, trim: bool = False,
                         ) -> list[tuple[Superquadric | None, str | None]]:
     """:func:`fit_parts` with the reason for each missing superquadric.
+
+    With ``trim`` (a single view's parts), a model that fails the span test is cut back to its
+    points' reach (:func:`trim_to_seen`) and tested again: kept when it passes.
 
     Returns
     -------
@@ -102,6 +133,11 @@ def fit_parts_explained(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
             fitted.append((None, f"the fit failed: {exc}"))
             continue
         model_span = _span(sq.sample_surface(_SPAN_SAMPLES, np.random.default_rng(0)))
+        if trim and model_span > MAX_MODEL_SPAN * _span(points):
+            trimmed = trim_to_seen(sq, points)
+            trimmed_span = _span(trimmed.sample_surface(_SPAN_SAMPLES, np.random.default_rng(0)))
+            if trimmed_span <= MAX_MODEL_SPAN * _span(points):
+                sq, model_span = trimmed, trimmed_span
         if model_span <= MAX_MODEL_SPAN * _span(points):
             fitted.append((sq, None))
         else:
