@@ -2,7 +2,9 @@
 
 The single view's radial fit of a strip seen from one side (a handle whose side the camera saw
 and whose end caps it did not) runs on past the strip's ends; :func:`trim_to_seen` cuts it back
-to the points, keeping the seen face's depth and the section at every seen height.
+to the points, keeping the seen face's depth and the section at every seen height, and a
+hammer seen from one side is grasped on its handle (without the trim, its handle had no model
+and the plan went to the head).
 """
 
 from __future__ import annotations
@@ -10,23 +12,39 @@ from __future__ import annotations
 import numpy as np
 import trimesh
 
+from benchmarks.trial import closest_faces
+from benchmarks.views import NoiseModel, render_view
+from handlegrasp import plan_grasp
 from handlegrasp.superquadric import Superquadric
-from handlegrasp.superquadric.parts import (SEEN_MARGIN, VIEW_FIT, fit_parts_explained,
-                                            trim_to_seen)
+from handlegrasp.superquadric.parts import (CURVED_SHARE, SEEN_MARGIN, VIEW_FIT,
+                                            fit_parts_explained, trim_to_seen)
 
 RADIUS, LENGTH = 0.02, 0.4
 # A recovered size is within this share of the true one (the fit's own error on clean points).
 SIZE_RTOL = 0.1
+# A trimmed fit's length is within this share of the strip's: SEEN_MARGIN past the farthest
+# point, and the fit's centre off along the strip by up to 3% of its length on clean points.
+LENGTH_RTOL = SEEN_MARGIN + 0.06
+# Of a plan's 4 contacts on the seen hammer, at least this share lie on its true handle.
+HANDLE_CONTACTS = 0.75
 # The trimmed model's section at a seen height moves by at most this (the same tapering).
 SECTION_ATOL = 1e-9
 
 
-def _front_strip(radius: float = RADIUS, length: float = LENGTH) -> trimesh.Trimesh:
-    """The half of a cylinder along x that a camera on -y sees: an open strip, no end caps."""
-    bar = trimesh.creation.cylinder(radius=radius, height=length, sections=64)
+def _front_strip(arc_deg: float = 160.0) -> trimesh.Trimesh:
+    """The side of a cylinder along x that a camera on -y sees, ``arc_deg`` of its section
+    round the line of sight: an open strip, no end caps."""
+    bar = trimesh.creation.cylinder(radius=RADIUS, height=LENGTH, sections=128)
     bar = bar.subdivide().subdivide()
     bar.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, [0, 1, 0]))
-    return bar.submesh([np.flatnonzero(bar.face_normals[:, 1] < -0.2)], append=True)
+    facing = -bar.face_normals[:, 1] > np.cos(np.radians(arc_deg / 2))
+    return bar.submesh([np.flatnonzero(facing)], append=True)
+
+
+def _fit(mesh: trimesh.Trimesh, trim: bool) -> tuple[Superquadric | None, str | None]:
+    (sq, why), = fit_parts_explained(mesh, [np.arange(len(mesh.faces))],
+                                     np.random.default_rng(0), config=VIEW_FIT, trim=trim)
+    return sq, why
 
 
 def _cylinder(a3: float, taper: tuple[float, float] = (0.0, 0.0)) -> Superquadric:
@@ -66,12 +84,35 @@ def test_a_model_its_points_reach_on_every_axis_is_kept() -> None:
 
 def test_a_strip_seen_from_one_side_keeps_a_model_of_its_length() -> None:
     strip = _front_strip()
-    faces = [np.arange(len(strip.faces))]
-    (untrimmed, why), = fit_parts_explained(strip, faces, np.random.default_rng(0),
-                                            config=VIEW_FIT)
+    untrimmed, why = _fit(strip, trim=False)
     assert untrimmed is None and "spans" in why  # the radial fit runs on past the ends
-    (sq, why), = fit_parts_explained(strip, faces, np.random.default_rng(0), config=VIEW_FIT,
-                                     trim=True)
+    sq, why = _fit(strip, trim=True)
     assert sq is not None, why
-    assert abs(2 * sq.size.max() - LENGTH) <= SIZE_RTOL * LENGTH
-    assert abs(np.sort(sq.size)[0] - RADIUS) <= SIZE_RTOL * RADIUS * 2
+    assert LENGTH <= 2 * sq.size.max() <= (1 + LENGTH_RTOL) * LENGTH
+    np.testing.assert_allclose(np.sort(sq.size)[:2], RADIUS, rtol=SIZE_RTOL)
+
+
+def test_only_a_strip_seen_curved_across_is_trimmed() -> None:
+    # the sagitta over the chord of a 60-degree arc is the threshold: 90 degrees seen is a
+    # round part's side, a flat patch is no evidence of what lies behind it
+    assert np.isclose(CURVED_SHARE, (1 - np.cos(np.radians(30))) / (2 * np.sin(np.radians(30))))
+    sq, why = _fit(_front_strip(90.0), trim=True)
+    assert sq is not None, why
+    flat = trimesh.creation.box((LENGTH, 4 * RADIUS, 0.001)).subdivide().subdivide()
+    top = flat.submesh([np.flatnonzero(flat.face_normals[:, 2] > 0.9)], append=True)
+    kept, _ = _fit(top, trim=False)
+    trimmed, _ = _fit(top, trim=True)
+    assert (kept is None) == (trimmed is None)
+    if kept is not None:
+        np.testing.assert_array_equal(kept.params, trimmed.params)
+
+
+def test_a_hammer_seen_from_one_side_is_grasped_on_its_handle() -> None:
+    from handlegrasp.synth import make_object
+
+    hammer = make_object("hammer", 0)
+    view = render_view(hammer.mesh, np.random.default_rng(0), NoiseModel())
+    plan = plan_grasp(view, seed=0)
+    assert plan.handle_found and plan.parts[plan.handle].superquadric is not None
+    _, faces = closest_faces(hammer.mesh, plan.contacts)
+    assert np.mean(hammer.face_labels[faces] == hammer.handle) >= HANDLE_CONTACTS

@@ -20,8 +20,8 @@ from handlegrasp.superquadric.model import Superquadric
 if TYPE_CHECKING:
     import trimesh
 
-__all__ = ["FIT_POINTS", "MAX_MODEL_SPAN", "VIEW_FIT", "SEEN_MARGIN", "sample_part", "fit_parts",
-           "fit_parts_explained", "trim_to_seen"]
+__all__ = ["FIT_POINTS", "MAX_MODEL_SPAN", "VIEW_FIT", "SEEN_MARGIN", "CURVED_SHARE",
+           "sample_part", "fit_parts", "fit_parts_explained", "trim_to_seen"]
 
 FIT_POINTS = 1500  # points sampled on each part's surface for the superquadric fit
 # A fit whose surface spans more than this many times its points' bounding box is no model of
@@ -48,6 +48,12 @@ VIEW_FIT = FitConfig(arc_cost=None, refine_cost=None, select_margin=0.8,
 # its length (the synthetic hammer's handle strip: 3.5 times). :func:`trim_to_seen` cuts such
 # a model back to the points' reach along each of its axes, this much beyond the farthest point.
 SEEN_MARGIN = 0.05
+# Only a part seen curved across is cut back: its points' thickness (least principal extent)
+# at least this share of their width (the middle one), the sagitta over the chord of an arc of
+# 60 degrees, tan(15 deg) / 2: the side of a round or rounded part, of which a camera sees up
+# to 180 degrees. A flat patch (a blade or a box's side seen face on, its thickness the depth
+# noise) is no evidence of the volume a model guesses behind it, and stays without one.
+CURVED_SHARE = float(np.tan(np.radians(15.0)) / 2)
 
 
 def sample_part(triangles: np.ndarray, n: int, rng: np.random.Generator) -> np.ndarray:
@@ -114,8 +120,9 @@ def fit_parts_explained(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
                         ) -> list[tuple[Superquadric | None, str | None]]:
     """:func:`fit_parts` with the reason for each missing superquadric.
 
-    With ``trim`` (a single view's parts), a model that fails the span test is cut back to its
-    points' reach (:func:`trim_to_seen`) and tested again: kept when it passes.
+    With ``trim`` (a single view's parts), a model of a part seen curved across
+    (:data:`CURVED_SHARE`) that fails the span test is cut back to its points' reach
+    (:func:`trim_to_seen`) and tested again: kept when it passes.
 
     Returns
     -------
@@ -133,7 +140,7 @@ def fit_parts_explained(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
             fitted.append((None, f"the fit failed: {exc}"))
             continue
         model_span = _span(sq.sample_surface(_SPAN_SAMPLES, np.random.default_rng(0)))
-        if trim and model_span > MAX_MODEL_SPAN * _span(points):
+        if trim and model_span > MAX_MODEL_SPAN * _span(points) and _curved(points):
             trimmed = trim_to_seen(sq, points)
             trimmed_span = _span(trimmed.sample_surface(_SPAN_SAMPLES, np.random.default_rng(0)))
             if trimmed_span <= MAX_MODEL_SPAN * _span(points):
@@ -150,3 +157,11 @@ def fit_parts_explained(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
 
 def _span(points: np.ndarray) -> float:
     return float(np.linalg.norm(np.ptp(points, axis=0)))
+
+
+def _curved(points: np.ndarray) -> bool:
+    """Whether points (n, 3) are at least :data:`CURVED_SHARE` as thick as they are wide."""
+    centred = points - points.mean(axis=0)
+    axes = np.linalg.svd(centred, full_matrices=False)[2]
+    extent = np.ptp(centred @ axes.T, axis=0)  # largest first
+    return bool(extent[2] >= CURVED_SHARE * extent[1])
