@@ -16,8 +16,13 @@ from benchmarks.trial import closest_faces
 from benchmarks.views import NoiseModel, render_view
 from handlegrasp import plan_grasp
 from handlegrasp.superquadric import Superquadric
-from handlegrasp.superquadric.parts import (CURVED_SHARE, SEEN_MARGIN, VIEW_FIT,
-                                            fit_parts_explained, trim_to_seen)
+from handlegrasp.superquadric.parts import (
+    CURVED_SHARE,
+    SEEN_MARGIN,
+    VIEW_FIT,
+    fit_parts_explained,
+    trim_to_seen,
+)
 
 RADIUS, LENGTH = 0.02, 0.4
 # A recovered size is within this share of the true one (the fit's own error on clean points).
