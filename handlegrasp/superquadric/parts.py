@@ -20,8 +20,8 @@ from handlegrasp.superquadric.model import Superquadric
 if TYPE_CHECKING:
     import trimesh
 
-__all__ = ["FIT_POINTS", "MAX_MODEL_SPAN", "VIEW_FIT", "sample_part", "fit_parts",
-           "fit_parts_explained"]
+__all__ = ["FIT_POINTS", "MAX_MODEL_SPAN", "VIEW_FIT", "SEEN_MARGIN", "CURVED_SHARE",
+           "sample_part", "fit_parts", "fit_parts_explained", "trim_to_seen"]
 
 FIT_POINTS = 1500  # points sampled on each part's surface for the superquadric fit
 # A fit whose surface spans more than this many times its points' bounding box is no model of
@@ -42,6 +42,18 @@ _SPAN_SAMPLES = 256
 # tests lost their fitted or their observed contacts).
 VIEW_FIT = FitConfig(arc_cost=None, refine_cost=None, select_margin=0.8,
                      arc_planes=((0, 1, 2),))
+# A one-sided part's radial fit is free to run on past the part's ends (the rays from its
+# centre to points on its side meet the side however long it is), and an elongated part seen
+# from one side, the camera seeing its side and not its end caps, comes out two to five times
+# its length (the synthetic hammer's handle strip: 3.5 times). :func:`trim_to_seen` cuts such
+# a model back to the points' reach along each of its axes, this much beyond the farthest point.
+SEEN_MARGIN = 0.05
+# Only a part seen curved across is cut back: its points' thickness (least principal extent)
+# at least this share of their width (the middle one), the sagitta over the chord of an arc of
+# 60 degrees, tan(15 deg) / 2: the side of a round or rounded part, of which a camera sees up
+# to 180 degrees. A flat patch (a blade or a box's side seen face on, its thickness the depth
+# noise) is no evidence of the volume a model guesses behind it, and stays without one.
+CURVED_SHARE = float(np.tan(np.radians(15.0)) / 2)
 
 
 def sample_part(triangles: np.ndarray, n: int, rng: np.random.Generator) -> np.ndarray:
@@ -57,6 +69,28 @@ def sample_part(triangles: np.ndarray, n: int, rng: np.random.Generator) -> np.n
     if not area.sum() > 0:
         raise FitError(f"the {len(tri)} faces of the part have no area to sample points on")
     return sample_triangles(tri, n, rng, areas=area)[0]
+
+
+def trim_to_seen(sq: Superquadric, points: np.ndarray,
+                 margin: float = SEEN_MARGIN) -> Superquadric:
+    """The model ``sq`` no longer than the data ``points`` (n, 3) reach along its axes.
+
+    Each size ``a_i`` becomes at most ``(1 + margin)`` times the largest ``|c_i|`` of the points
+    in the model's canonical (undeformed) frame: a model axis along which the points reach the
+    surface on either side (the seen face of a part whose back the camera missed lies at
+    ``-a_i``) keeps its size; one along which no point comes near either end (the unseen
+    continuation of a handle strip past its ends) is cut back to the points, never below the
+    model's smallest size (its thickness: points in a plane through its centre do not make it
+    a sheet). The tapering is
+    rescaled with ``a3`` so the section at every seen height stays the same; position,
+    orientation, exponents and bending are kept (bending within its limit, which a shorter
+    part only loosens).
+    """
+    reach = np.abs(sq.to_canonical(points)).max(axis=0) * (1.0 + margin)
+    size = np.minimum(sq.size, np.maximum(reach, sq.size.min()))
+    if np.array_equal(size, sq.size):
+        return sq
+    return sq.replace(size=size, taper=sq.taper * size[2] / sq.size[2])
 
 
 def fit_parts(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray], rng: np.random.Generator,
@@ -82,9 +116,13 @@ def fit_parts(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray], rng: np.r
 
 def fit_parts_explained(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
                         rng: np.random.Generator, n_points: int = FIT_POINTS,
-                        config: FitConfig | None = None,
+                        config: FitConfig | None = None, trim: bool = False,
                         ) -> list[tuple[Superquadric | None, str | None]]:
     """:func:`fit_parts` with the reason for each missing superquadric.
+
+    With ``trim`` (a single view's parts), a model of a part seen curved across
+    (:data:`CURVED_SHARE`) that fails the span test is cut back to its points' reach
+    (:func:`trim_to_seen`) and tested again: kept when it passes.
 
     Returns
     -------
@@ -102,6 +140,11 @@ def fit_parts_explained(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
             fitted.append((None, f"the fit failed: {exc}"))
             continue
         model_span = _span(sq.sample_surface(_SPAN_SAMPLES, np.random.default_rng(0)))
+        if trim and model_span > MAX_MODEL_SPAN * _span(points) and _curved(points):
+            trimmed = trim_to_seen(sq, points)
+            trimmed_span = _span(trimmed.sample_surface(_SPAN_SAMPLES, np.random.default_rng(0)))
+            if trimmed_span <= MAX_MODEL_SPAN * _span(points):
+                sq, model_span = trimmed, trimmed_span
         if model_span <= MAX_MODEL_SPAN * _span(points):
             fitted.append((sq, None))
         else:
@@ -114,3 +157,11 @@ def fit_parts_explained(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
 
 def _span(points: np.ndarray) -> float:
     return float(np.linalg.norm(np.ptp(points, axis=0)))
+
+
+def _curved(points: np.ndarray) -> bool:
+    """Whether points (n, 3) are at least :data:`CURVED_SHARE` as thick as they are wide."""
+    centred = points - points.mean(axis=0)
+    axes = np.linalg.svd(centred, full_matrices=False)[2]
+    extent = np.ptp(centred @ axes.T, axis=0)  # largest first
+    return bool(extent[2] >= CURVED_SHARE * extent[1])
