@@ -105,3 +105,39 @@ def test_the_bucket_cannot_hang_from_two_pinches_on_its_bail() -> None:
         ratios[name] = s.ratio
     assert ratios["loop"] < 0.2
     assert ratios["braced"] > 1.0
+
+
+def test_the_whole_shake_score_asks_friction_for_the_moment_about_the_wire() -> None:
+    """Two pinches across a wire, the centre of mass on the wire: about the wire only friction
+    at its radius turns the object, so a large inertia about the wire bounds the score by
+    ``4 mu rho`` over the moment asked (per weight); without inertia only the weight and the
+    linear shake are asked, which the pinches' friction carries several times over."""
+    from envs.config import TrialConfig
+
+    tool = _tool()
+    cfg = TrialConfig()
+    c, n = _wire_pinches()
+    mass, com = 0.5, np.zeros(3)
+    omega = 2 * np.pi * cfg.shake_frequency
+    alpha = cfg.shake_rotation * omega ** 2
+    light = tool.shake_score(c, n, MU, mass, com, np.zeros((3, 3)), cfg)
+    heavy_i = 2e-3  # kg m^2 about the wire: a broom head's width
+    heavy = tool.shake_score(c, n, MU, mass, com, np.diag([heavy_i, 0.0, 0.0]), cfg)
+    bound = 4 * MU * RHO * mass * 9.81 / (heavy_i * alpha)
+    assert heavy <= bound * (1 + 1e-6)
+    assert heavy < 0.5 * light
+    # the weight alone, horizontal normals: friction mu per unit normal force on 4 fingers
+    # carries 4 mu = 2 weights; the linear shake (0.8 g on every axis) asks more than that
+    assert light < 4 * MU
+    assert light > 0.5
+
+
+def test_the_hand_squeezes_each_finger_with_2_4_weights_of_a_heavy_object() -> None:
+    from envs.config import TrialConfig
+
+    tool = _tool()
+    cfg = TrialConfig()
+    heavy = 10 * cfg.force_min / (cfg.force_weight * 9.81)  # its limit is force_weight weights
+    assert tool.squeeze_weights(heavy, cfg) == pytest.approx(
+        cfg.force_weight * cfg.squeeze_depth / cfg.finger_stiffness_gap, rel=1e-12)
+    assert tool.squeeze_weights(heavy, cfg) == pytest.approx(2.4, rel=1e-12)

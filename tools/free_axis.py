@@ -19,7 +19,11 @@ swings about the line.
 The mass, centre of mass and inertia are the harness's (``envs.objects.mass_properties`` with
 the bench's mass model); a mesh that is not watertight and not a shell is taken as its convex
 hull here. Trials whose grasp is not two pinches (two pairs of fingers, each pair's line
-inside both its friction cones) are skipped.
+inside both its friction cones) get no ratio.
+
+The last column (every trial) is :func:`shake_score` times the squeeze each finger gets, in
+weights: the share of the whole shake (weight, linear and angular, about every axis at once,
+the same friction carrying all of it) the hand's squeeze holds; below 1 it cannot.
 """
 
 from __future__ import annotations
@@ -157,6 +161,43 @@ def swing(points: np.ndarray, normals: np.ndarray, mu: float, force: float, mass
     return Swing(a, u, float(np.linalg.norm(r - (r @ u) * u)), cap, linear, angular)
 
 
+def shake_score(points: np.ndarray, normals: np.ndarray, mu: float, mass: float,
+                com: np.ndarray, inertia: np.ndarray, config: Any, edges: int = 8) -> float:
+    """Largest multiple of the harness's whole lift-and-shake demand that ``(n, 3)`` contacts
+    hold at once with unit normal force per finger, in weights (world metres, +z up).
+
+    The demand is the wrench the fingers must give, about the centre of mass ``com``: the
+    weight plus the linear shake (``shake_amplitude * omega^2`` along every world axis at
+    once) as a force, and the angular shake (``shake_rotation * omega^2``) on the (3, 3)
+    inertia ``inertia`` as a moment. Each trial draws its rotation axis; this asks for the
+    cube of angular accelerations that contains every axis (up to sqrt(3) too much on a
+    diagonal), so the demand set is a product of two cubes and holding its 64 vertices holds
+    it all (:func:`handlegrasp.forceclosure.quality.finger_limited_reach`, friction pyramids
+    of ``edges`` sides). Unlike :func:`swing` it asks the same friction to carry the weight,
+    the shake and the moments together, about every axis. Multiply by the squeeze each finger
+    gets, in weights, for the margin: below 1 the hand's squeeze cannot hold the demand.
+    """
+    from handlegrasp.forceclosure.quality import finger_limited_reach
+
+    omega = 2.0 * math.pi * config.shake_frequency
+    weight = mass * 9.81
+    linear = config.shake_amplitude * omega ** 2 / 9.81  # in g
+    angular = config.shake_rotation * omega ** 2
+    cube = np.array([[x, y, z] for x in (-1.0, 1.0) for y in (-1.0, 1.0) for z in (-1.0, 1.0)])
+    moments = (cube * angular) @ np.asarray(inertia, dtype=float).T / weight  # (8, 3) m
+    dirs = np.array([np.r_[np.array([0.0, 0.0, 1.0]) + linear * c, m]
+                     for c in cube for m in moments])  # (64, 6): force in weights, moment in m
+    return finger_limited_reach(np.asarray(points, dtype=float), np.asarray(normals, dtype=float),
+                                mu, edges, np.asarray(com, dtype=float), 1.0, dirs)
+
+
+def squeeze_weights(mass: float, config: Any) -> float:
+    """Each finger's squeeze in weights: ``force_limit * squeeze_depth / finger_stiffness_gap``
+    over ``m g`` (2.4 for an object heavy enough that its limit is ``force_weight`` weights)."""
+    return (config.force_limit(mass) * config.squeeze_depth / config.finger_stiffness_gap
+            / (mass * 9.81))
+
+
 def _world(mesh: Any, contacts: np.ndarray, normals: np.ndarray, cfg: Any,
            ) -> tuple[Any, np.ndarray, np.ndarray]:
     """The mesh, contacts and normals as the harness places them (scaled, up along +z)."""
@@ -192,7 +233,7 @@ def main() -> None:
     cache: dict[str, Any] = {}
     totals: dict[str, list[float]] = {}
     print("object                        seed       strategy  reason            offset   "
-          "capacity  linear  angular  ratio")
+          "capacity  linear  angular  ratio  shake@squeeze")
     for rec in records:
         uid = f"{rec['corpus']}/{rec['object']}"
         if uid not in cache:
@@ -210,14 +251,16 @@ def main() -> None:
         s = swing(c, n, float(rec["sim"].get("mu", 0.5)), cfg.force_limit(mass), mass, com,
                   inertia, cfg)
         strategy = (rec.get("plan_info") or {}).get("strategy")
+        margin = shake_score(c, n, float(rec["sim"].get("mu", 0.5)), mass, com, inertia,
+                             cfg) * squeeze_weights(mass, cfg)
         if s is None:
             print(f"{uid:29s} {rec['seed']:10d} {strategy!s:9s} {rec['reason']!s:17s} "
-                  "not two pinches")
+                  f"not two pinches {'':37s} {margin:6.2f}")
             continue
         totals.setdefault(uid, []).extend([s.ratio, float(rec["success"])])
         print(f"{uid:29s} {rec['seed']:10d} {strategy!s:9s} {rec['reason']!s:17s} "
               f"{s.offset * 100:5.1f} cm {s.capacity:7.3f} {s.linear:7.3f} {s.angular:8.3f} "
-              f"{s.ratio:6.2f}")
+              f"{s.ratio:6.2f} {margin:6.2f}")
     print("\nper object: median ratio, held")
     for uid, vals in totals.items():
         ratios, held = vals[0::2], vals[1::2]
