@@ -118,8 +118,8 @@ class ScriptedPolicy:
     contact (``D`` ramps from the largest start gap to ``-overtravel``), so the fingers arrive
     together; a finger whose contact is a guess (``observed`` False: on a fitted unseen side)
     ramps on to ``-guess_search``, since the true surface may lie that far beyond the guess, and
-    closes until it touches. When ``env`` is passed to :meth:`__call__`, a finger that touches the object is
-    latched: its target becomes its joint position at the touch plus ``squeeze_depth``, so each
+    closes until it touches. When ``env`` is passed to :meth:`__call__`, a finger that touches
+    the object is latched: its target becomes its joint position at the touch plus ``squeeze_depth``, so each
     finger presses with the same preload measured from where the surface really is (the hulls
     may sit a little off the mesh), whatever its start gap. The shake's phases and rotation axis
     are drawn from ``seed``.
