@@ -119,10 +119,10 @@ class ScriptedPolicy:
     together; a finger whose contact is a guess (``observed`` False: on a fitted unseen side)
     ramps on to ``-guess_search``, since the true surface may lie that far beyond the guess, and
     closes until it touches. When ``env`` is passed to :meth:`__call__`, a finger that touches
-    the object is latched: its target becomes its joint position at the touch plus ``squeeze_depth``, so each
-    finger presses with the same preload measured from where the surface really is (the hulls
-    may sit a little off the mesh), whatever its start gap. The shake's phases and rotation axis
-    are drawn from ``seed``.
+    the object is latched: its target becomes its joint position at the touch plus
+    ``squeeze_depth``, so each finger presses with the same preload measured from where the
+    surface really is (the hulls may sit a little off the mesh), whatever its start gap. The
+    shake's phases and rotation axis are drawn from ``seed``.
 
     Parameters
     ----------
