@@ -87,15 +87,20 @@ def test_a_grasp_runs_the_trial_its_arrays_run(config) -> None:
 
 
 class _BoxPinch(Planner):
-    """The box pinch, whatever the mesh."""
+    """The box pinch, whatever the mesh; ``observed`` flags its contacts (None: all seen)."""
 
     name = "test-box-pinch"
 
+    def __init__(self, observed: np.ndarray | None = None) -> None:
+        self.observed = observed
+
     def plan(self, mesh, **kw) -> PlannedGrasp:  # noqa: ANN001
-        return PlannedGrasp(*examples.box_pinch())
+        return PlannedGrasp(*examples.box_pinch(), observed=self.observed)
 
 
-def test_the_bench_passes_the_executed_grasp_to_the_simulator() -> None:
+# a contact on a fitted unseen side is a guess: the flags reach the simulator (issue 15)
+@pytest.mark.parametrize("observed", [None, np.array([False, True, True, True])])
+def test_the_bench_passes_the_executed_grasp_to_the_simulator(observed) -> None:
     box = examples.box()
     obj = BenchObject(corpus="test", name="box", category="box", vertices=box.vertices,
                       faces=box.faces)
@@ -106,11 +111,13 @@ def test_the_bench_passes_the_executed_grasp_to_the_simulator() -> None:
         return envs.TrialResult(success=True, lifted=True, reason="held", displacement=0.0,
                                 rotation=0.0, sim_time=0.0, wall_time=0.0)
 
-    record = run_task(TrialTask(key="k", obj=obj, planner=_BoxPinch(), trial=0, seed=1,
+    record = run_task(TrialTask(key="k", obj=obj, planner=_BoxPinch(observed), trial=0, seed=1,
                                 simulator=simulate, mass_model="volume"))
     assert record["status"] == "ok", record["error"]
     (grasp,) = seen
     assert isinstance(grasp, Grasp)
+    np.testing.assert_array_equal(grasp.observed, np.ones(4, bool) if observed is None
+                                  else observed)
     np.testing.assert_allclose(grasp.contacts, record["executed_contacts"], atol=RECORD_ROUNDING)
     np.testing.assert_allclose(grasp.normals, record["executed_normals"], atol=RECORD_ROUNDING)
     assert not np.allclose(grasp.contacts, examples.box_pinch()[0])  # the hand was misplaced

@@ -8,9 +8,6 @@ import numpy as np
 import pytest
 
 import envs
-from benchmarks.corpora.base import BenchObject
-from benchmarks.planners import PlannedGrasp, Planner
-from benchmarks.trial import TrialTask, run_task
 from envs import examples
 from envs.errors import TrialError
 from envs.hand import GAP_STEP
@@ -120,31 +117,6 @@ def test_a_guessed_pinch_holds_and_the_same_contact_seen_is_refused(config) -> N
     assert envs.run_trial(box, g, mu=0.8, seed=0, config=config).reason == "held"
     with pytest.raises(TrialError, match="within 0.01 of it"):  # 2 cm from the nearest face
         envs.run_trial(box, Grasp(g.contacts, g.normals), mu=0.8, seed=0, config=config)
-
-
-class _GuessedPinch(Planner):
-    name = "test-guessed-pinch"
-
-    def plan(self, mesh, **kw) -> PlannedGrasp:  # noqa: ANN001
-        g = _guessed_pinch()
-        return PlannedGrasp(g.contacts, g.normals, observed=g.observed)
-
-
-def test_the_bench_passes_the_guess_flags_to_the_simulator() -> None:
-    box = examples.box()
-    obj = BenchObject(corpus="test", name="box", category="box", vertices=box.vertices,
-                      faces=box.faces)
-    seen: list[Grasp] = []
-
-    def simulate(mesh, grasp, **kw) -> envs.TrialResult:  # noqa: ANN001
-        seen.append(grasp)
-        return envs.TrialResult(success=True, lifted=True, reason="held", displacement=0.0,
-                                rotation=0.0, sim_time=0.0, wall_time=0.0)
-
-    record = run_task(TrialTask(key="k", obj=obj, planner=_GuessedPinch(), trial=0, seed=1,
-                                simulator=simulate, mass_model="volume"))
-    assert record["status"] == "ok", record["error"]
-    np.testing.assert_array_equal(seen[0].observed, [False, True, True, True])
 
 
 def test_the_misplaced_hand_puts_seen_contacts_on_the_surface_but_not_guesses() -> None:
