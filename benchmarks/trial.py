@@ -331,17 +331,23 @@ def run_task(task: TrialTask) -> dict[str, Any]:
             record["stage"] = "evaluate"
             record["handle_contact_rate"] = handle_contact_rate(obj, mesh, grasp.contacts)
             prng = np.random.default_rng([task.seed, 1])
+            observed = grasp.grasp.observed
+            if view != "full":  # a hull baseline's contacts off the visible points are guesses
+                from .view_mode import seen_on_hull
+
+                on_view = seen_on_hull(seen, grasp.contacts)
+                if on_view is not None:
+                    observed = observed & on_view
+                    record["plan_info"] = {**grasp.info, "guessed": int((~observed).sum())}
             contacts, normals = perturb_hand(mesh, grasp.contacts, grasp.normals,
-                                             task.perturbation, prng,
-                                             observed=grasp.grasp.observed)
+                                             task.perturbation, prng, observed=observed)
             record["executed_contacts"] = _json_array(contacts)
             record["executed_normals"] = _json_array(normals)
             # the misplaced hand's grasp: a new Grasp, its normals divided by their length as
             # the harness divided the arrays it was passed before (a trial's last bits stay)
             # with the plan's flags: a contact on a fitted unseen side is a guess, whose finger
             # the harness starts farther out and closes farther (TrialConfig.guess_search)
-            executed = Grasp.normalised(contacts, normals, error=BenchError,
-                                        observed=grasp.grasp.observed)
+            executed = Grasp.normalised(contacts, normals, error=BenchError, observed=observed)
             record["stage"] = "simulate"
             simulate = task.simulator
             if simulate is None:

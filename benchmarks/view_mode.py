@@ -30,7 +30,7 @@ from handlegrasp.depth import DepthView
 from handlegrasp.errors import choices
 
 __all__ = ["VIEW_MODES", "SINGLE_SUFFIX", "views_of", "planner_label", "planning_mesh",
-           "HULL_PLANNERS", "VIEW_PLANNERS", "side_by_side"]
+           "HULL_PLANNERS", "VIEW_PLANNERS", "HULL_SEEN_TOL", "seen_on_hull", "side_by_side"]
 
 VIEW_MODES = ("full", "single", "both")
 SINGLE_SUFFIX = "@single"
@@ -38,6 +38,9 @@ SINGLE_SUFFIX = "@single"
 HULL_PLANNERS = ("hull-random", "hull-best")
 #: planners that get the depth view itself (``plan_grasp`` reconstructs and completes it)
 VIEW_PLANNERS = ("handle",)
+#: a hull baseline's contact this close to a visible point was seen (the views' axial noise is
+#: 1.2 mm at 0.4 m, their pixels about 1 mm apart at 0.6 m)
+HULL_SEEN_TOL = 0.003  # m
 
 
 def views_of(mode: str) -> tuple[str, ...]:
@@ -65,7 +68,9 @@ def planning_mesh(mesh: trimesh.Trimesh, planner: str, seed: int
     info: dict[str, Any] = {"view": "single", "pixels": int(view.valid.sum()),
                             "camera": np.round(view.camera, 4).tolist()}
     if planner in HULL_PLANNERS:
-        hull = trimesh.convex.convex_hull(view.point_cloud().points)
+        points = view.point_cloud().points
+        hull = trimesh.convex.convex_hull(points)
+        hull.metadata["view_points"] = points  # for seen_on_hull: which contacts were seen
         info["surface"] = "convex hull of the visible points"
         return hull, info
     if planner in VIEW_PLANNERS:
@@ -74,6 +79,21 @@ def planning_mesh(mesh: trimesh.Trimesh, planner: str, seed: int
     surface = grid_mesh(view)
     info["surface"] = f"open depth-grid surface, {len(surface.faces)} faces"
     return surface, info
+
+
+def seen_on_hull(seen: trimesh.Trimesh | DepthView, contacts: np.ndarray) -> np.ndarray | None:
+    """(n,) bool: which of the ``(n, 3)`` contacts a hull baseline planned on the convex hull of
+    a view's points (``planning_mesh``) lie within :data:`HULL_SEEN_TOL` of a visible point;
+    None for any other planning surface. The others lie on hull faces that bridge what the
+    camera did not see: guesses, as a ``handle`` contact on a fitted unseen side is, and the
+    trial treats them alike (``benchmarks.trial.perturb_hand``, ``TrialConfig.guess_search``)."""
+    points = getattr(seen, "metadata", {}).get("view_points")
+    if points is None:
+        return None
+    from scipy.spatial import cKDTree
+
+    dist, _ = cKDTree(points).query(np.asarray(contacts, dtype=float).reshape(-1, 3))
+    return dist <= HULL_SEEN_TOL
 
 
 def side_by_side(records: list[dict[str, Any]]) -> str:

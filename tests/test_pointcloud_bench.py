@@ -10,7 +10,7 @@ import trimesh
 
 from benchmarks.errors import BenchError
 from benchmarks.runner import BenchConfig, make_tasks
-from benchmarks.view_mode import planning_mesh, side_by_side, views_of
+from benchmarks.view_mode import planning_mesh, seen_on_hull, side_by_side, views_of
 from benchmarks.views import (
     DISTANCE_M,
     ELEVATION_DEG,
@@ -85,6 +85,14 @@ def test_single_view_is_drawn_from_the_trial_seed() -> None:
     hull, info = planning_mesh(mesh, "hull-best", seed=7)
     assert hull.is_watertight and info["surface"] == "convex hull of the visible points"
     assert hull.volume < mesh.volume * 1.01   # the hull of what was seen, within the object
+    # its contacts on visible points were seen; those on faces bridging the unseen side are
+    # guesses, as the handle planner's on a fitted unseen side (executed alike)
+    points = hull.metadata["view_points"]
+    far_side = hull.vertices[np.argmax((hull.vertices - points.mean(axis=0)) @ -np.asarray(
+        info["camera"]))]  # the hull vertex farthest from the camera: a visible point
+    flags = seen_on_hull(hull, np.stack([points[0], far_side, points.mean(axis=0)]))
+    assert flags.tolist() == [True, True, False]  # the points' centroid: behind what was seen
+    assert seen_on_hull(a, points[:2]) is None  # the open view surface: all seen
 
 
 def test_view_modes_make_paired_tasks(tmp_path) -> None:
