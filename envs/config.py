@@ -20,6 +20,8 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
+import numpy as np
+
 from envs.errors import TrialError
 from handlegrasp.fingertip import RADIUS_FRACTION, RADIUS_RANGE
 
@@ -260,6 +262,13 @@ class TrialConfig:
     def force_limit(self, mass: float) -> float:
         """Finger force limit (N) for an object of ``mass`` kg: max(force_min, force_weight m g)."""
         return max(self.force_min, self.force_weight * mass * GRAVITY)
+
+    def overtravels(self, observed: np.ndarray) -> np.ndarray:
+        """(n,) how far past its contact each finger may close, from the contacts' (n,) bool
+        ``observed`` flags: ``overtravel``, and for a guess at least ``guess_search`` (its
+        surface may lie that far beyond it)."""
+        seen = np.asarray(observed, dtype=bool).reshape(-1)
+        return np.where(seen, self.overtravel, max(self.overtravel, self.guess_search))
 
     def replace(self, **changes: Any) -> TrialConfig:
         """A copy with some fields changed (validated again)."""

@@ -206,9 +206,7 @@ def build_scene(
             gap[todo[k]], radii[todo[k]], clear[todo[k]] = g[k], r, True
             far[todo[k]] = reach != config.start_search
     starts = c_w + (radii + gap)[:, None] * n_w - centre
-    # a guess's surface may lie beyond it: that finger may close on to guess_search (the policy)
-    over = np.where(grasp.observed, config.overtravel,
-                    max(config.overtravel, config.guess_search))
+    over = config.overtravels(grasp.observed)  # as far as ScriptedPolicy closes each finger
     force_limit = config.force_limit(mass)
     armature, kv = finger_drive(force_limit, config)
     spec = HandSpec(

@@ -137,10 +137,8 @@ class ScriptedPolicy:
     def __init__(self, gaps: np.ndarray, config: TrialConfig, seed: int = 0,
                  observed: np.ndarray | None = None) -> None:
         self.gaps = np.asarray(gaps, dtype=float).reshape(-1)
-        seen = (np.ones(len(self.gaps), dtype=bool) if observed is None
-                else np.asarray(observed, dtype=bool).reshape(-1))
-        # a guessed contact's surface may lie beyond it: that finger closes on to guess_search
-        self.over = np.where(seen, config.overtravel, max(config.overtravel, config.guess_search))
+        self.over = config.overtravels(np.ones(len(self.gaps), dtype=bool) if observed is None
+                                       else observed)
         self.travel = self.gaps + self.over
         self.latched = np.full(len(self.gaps), np.nan)
         self.config = config
