@@ -23,8 +23,12 @@ assertion, so :func:`decompose`
 
 from __future__ import annotations
 
+import sys
 import time
+import warnings
+from os import PathLike
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import trimesh
@@ -47,7 +51,7 @@ from handlegrasp.decomposition.prepare import CLUSTER_ROUNDS
 from handlegrasp.errors import HandleGraspWarning, InputError
 
 __all__ = ["Decomposition", "DecompositionFallbackWarning", "decompose", "cache_dir", "simplify",
-           "tool_versions", "fallback_message", "TOOLS"]
+           "tool_versions", "fallback_message", "warn_fallback", "TOOLS"]
 
 # this process's fallbacks by cache key and the time and attempts CoACD was given (never written
 # to disk; see the module docstring): a caller who allows CoACD longer or more tries retries
@@ -69,6 +73,39 @@ def fallback_message(mesh: str, decomposition: Decomposition) -> str:
     return (f"CoACD failed on {mesh}, so ONE convex hull of the whole mesh stands in "
             f"for the object: its concavities (a handle's loop) are filled and the trial does "
             f"not test the planned grasp. CoACD errors: {why}")
+
+
+_ENVS_DIR = str(Path(__file__).resolve().parent)
+
+
+def _mesh_label(mesh_or_path: Any, mesh: Any) -> str:
+    """How a warning names a mesh: its path, else its file name, else its size (the
+    decomposition's cache key is added by the caller where it helps)."""
+    if isinstance(mesh_or_path, str | PathLike):
+        return str(mesh_or_path)
+    meta = getattr(mesh_or_path, "metadata", None) or {}  # the caller's own mesh's names
+    for key in ("file_path", "file_name", "name"):
+        if meta.get(key):
+            return str(meta[key])
+    faces = getattr(mesh, "faces", None)
+    return f"a mesh of {0 if faces is None else len(faces)} faces"
+
+
+def _stacklevel() -> int:
+    """The ``stacklevel`` that points a warning at the first caller outside ``envs``."""
+    level, frame = 1, sys._getframe(1)  # noqa: SLF001 - the frame of the function that warns
+    while frame is not None and frame.f_code.co_filename.startswith(_ENVS_DIR):
+        level, frame = level + 1, frame.f_back
+    return level
+
+
+def warn_fallback(mesh_or_path: Any, mesh: Any, decomposition: Decomposition) -> None:
+    """Issue the :class:`DecompositionFallbackWarning` of a scene loaded from ``mesh_or_path``
+    (the caller's mesh or path; ``mesh`` is the loaded mesh), pointed at the first caller
+    outside ``envs``."""
+    label = f"{_mesh_label(mesh_or_path, mesh)} (decomposition {decomposition.key or 'not cached'})"
+    warnings.warn(fallback_message(label, decomposition), DecompositionFallbackWarning,
+                  stacklevel=_stacklevel())
 
 
 def cache_dir(config: TrialConfig | None = None) -> Path:

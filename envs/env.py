@@ -28,10 +28,6 @@ is 1 while at least two fingertips touch the object, else 0.
 
 from __future__ import annotations
 
-import sys
-import warnings
-from os import PathLike
-from pathlib import Path
 from typing import Any
 
 import dm_env
@@ -40,38 +36,16 @@ import numpy as np
 from dm_env import specs
 
 from envs.config import GRAVITY, TrialConfig
-from envs.decompose import Decomposition, DecompositionFallbackWarning, fallback_message
+from envs.contacts import TipContacts
+from envs.decompose import Decomposition, warn_fallback
 from envs.errors import TrialError
+from envs.refine import refine_scene
 from envs.scene import Scene, as_grasp, build_scene, check_on_surface, load_object
-from handlegrasp.decomposition import DecompositionError
 from handlegrasp.grasp import Grasp
 
 __all__ = ["GraspEnv", "UNSTABLE_WARNINGS", "HAND_REACH"]
 
 HAND_REACH = 1.0  # m: the hand target stays within this of its start along each axis
-
-_ENVS_DIR = str(Path(__file__).resolve().parent)
-
-
-def _mesh_label(mesh_or_path: Any, mesh: Any) -> str:
-    """How a warning names a mesh: its path, else its file name, else its size (the
-    decomposition's cache key is added by the caller where it helps)."""
-    if isinstance(mesh_or_path, str | PathLike):
-        return str(mesh_or_path)
-    meta = getattr(mesh_or_path, "metadata", None) or {}  # the caller's own mesh's names
-    for key in ("file_path", "file_name", "name"):
-        if meta.get(key):
-            return str(meta[key])
-    faces = getattr(mesh, "faces", None)
-    return f"a mesh of {0 if faces is None else len(faces)} faces"
-
-
-def _stacklevel() -> int:
-    """The ``stacklevel`` that points a warning at the first caller outside ``envs``."""
-    level, frame = 1, sys._getframe(1)  # noqa: SLF001 - the frame of the function that warns
-    while frame is not None and frame.f_code.co_filename.startswith(_ENVS_DIR):
-        level, frame = level + 1, frame.f_back
-    return level
 
 UNSTABLE_WARNINGS = (
     mujoco.mjtWarning.mjWARN_BADQACC,
@@ -147,56 +121,15 @@ class GraspEnv(dm_env.Environment):
         grasp = Grasp.normalised(grasp.contacts, grasp.normals, observed=seen)
         scene = build_scene(obj, grasp, mu=mu, config=self.config, decomposition=decomposition)
         if decomposition is None:
-            scene = self._refine(obj, grasp, mu, scene)
+            scene = refine_scene(obj, grasp, mu, scene, cfg)
         dec = scene.decomposition
         if dec.fallback:
-            label = f"{_mesh_label(mesh, obj)} (decomposition {dec.key or 'not cached'})"
-            warnings.warn(fallback_message(label, dec), DecompositionFallbackWarning,
-                          stacklevel=_stacklevel())
+            warn_fallback(mesh, obj, dec)
         self._scene = scene
         self._data = mujoco.MjData(self._scene.model)
-        model = self._scene.model
-        self._tip_of_geom = np.full(model.ngeom, -1, dtype=np.int64)
-        self._tip_of_geom[self._scene.tip_geoms] = np.arange(self._scene.n_fingers)
-        self._is_object = np.zeros(model.ngeom, dtype=bool)
-        self._is_object[self._scene.object_geoms] = True
-        self._force6 = np.zeros(6)
+        self._contacts = TipContacts(scene)
         self._reset_next_step = True
         return self._scene
-
-    def _refine(self, obj: Any, grasp: Grasp, mu: float, scene: Scene) -> Scene:
-        """Decompose more finely while a fingertip is blocked by the hulls but not by the mesh
-        (the hulls fill a gap of the object, such as a handle's loop); see TrialConfig.
-
-        A finer decomposition is only taken when CoACD really made it: it is asked for without
-        the single-hull fallback, and when it fails the scene keeps the coarser CoACD hulls
-        (the failure is recorded in ``scene.meta["refine_errors"]``) instead of one hull that
-        would fill the gap completely.
-        """
-        from envs.decompose import decompose
-        from envs.reach import reachable
-
-        cfg = self.config
-        threshold = cfg.coacd_threshold
-        for _ in range(cfg.refine_steps):
-            # a start within start_search that the hulls block (a guess's far start counts as
-            # blocked: the finer hulls may open the near one, as for any contact)
-            blocked = ~scene.meta["clear"] | scene.meta["far_start"]
-            if not blocked.any() or threshold <= cfg.refine_min_threshold:
-                break
-            stuck = Grasp(grasp.contacts[blocked], grasp.normals[blocked])  # near starts only
-            if not reachable(obj, stuck, config=cfg).any():
-                break  # blocked on the mesh itself: the trial reports penetration_at_start
-            threshold = max(threshold / 2, cfg.refine_min_threshold)
-            finer = cfg.replace(coacd_threshold=threshold, allow_fallback=False)
-            try:
-                dec = decompose(obj, finer)
-            except DecompositionError as exc:
-                scene.meta["refine_errors"] = [f"threshold {threshold:g}: {exc}"]
-                break
-            scene = build_scene(obj, grasp, mu=mu, config=cfg, decomposition=dec)
-            scene.meta["coacd_threshold"] = threshold
-        return scene
 
     @property
     def scene(self) -> Scene:
@@ -347,53 +280,21 @@ class GraspEnv(dm_env.Environment):
             "gravity": np.array(float(self.model.opt.gravity[2] != 0.0)),
         }
 
-    def _tip_object_contacts(self) -> tuple[np.ndarray, np.ndarray]:
-        """Indices of the active fingertip-object contacts and their finger index."""
-        data = self.data
-        if data.ncon == 0:
-            return np.zeros(0, np.int64), np.zeros(0, np.int64)
-        g = data.contact.geom[: data.ncon]
-        tip = np.maximum(self._tip_of_geom[g[:, 0]], self._tip_of_geom[g[:, 1]])
-        obj = self._is_object[g[:, 0]] | self._is_object[g[:, 1]]
-        idx = np.flatnonzero((tip >= 0) & obj)
-        return idx, tip[idx]
-
     def finger_forces(self) -> np.ndarray:
         """(n,) float: normal force (N) each fingertip applies to the object."""
-        idx, tip = self._tip_object_contacts()
-        out = np.zeros(self.scene.n_fingers)
-        for i, k in zip(idx.tolist(), tip.tolist(), strict=True):
-            mujoco.mj_contactForce(self.model, self.data, i, self._force6)
-            out[k] += self._force6[0]
-        return out
+        return self._contacts.forces(self.model, self.data)
 
     def fingers_in_contact(self) -> np.ndarray:
         """(n,) bool: which fingertips touch the object now (no force computation)."""
-        _, tip = self._tip_object_contacts()
-        out = np.zeros(self.scene.n_fingers, dtype=bool)
-        out[tip] = True
-        return out
+        return self._contacts.touching(self.data)
 
     def contact_points(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Fingertip-object contacts: points (k, 3), forces on the object (k, 3), finger (k,)."""
-        idx, tip = self._tip_object_contacts()
-        data = self.data
-        points = data.contact.pos[idx].copy() if len(idx) else np.zeros((0, 3))
-        forces = np.zeros((len(idx), 3))
-        for row, i in enumerate(idx.tolist()):
-            mujoco.mj_contactForce(self.model, data, i, self._force6)
-            frame = data.contact.frame[i].reshape(3, 3)  # rows: normal, tangent 1, tangent 2
-            f = frame.T @ self._force6[:3]  # on geom2, from geom1 along the normal
-            forces[row] = f if self._is_object[data.contact.geom[i][1]] else -f
-        return points, forces, tip
+        return self._contacts.points(self.model, self.data)
 
     def penetrations(self) -> np.ndarray:
         """(n,) float: deepest penetration (m, >= 0) of each fingertip into the object now."""
-        idx, tip = self._tip_object_contacts()
-        out = np.zeros(self.scene.n_fingers)
-        if len(idx):
-            np.maximum.at(out, tip, -self.data.contact.dist[idx])
-        return np.maximum(out, 0.0)
+        return self._contacts.penetrations(self.data)
 
     def _check_unstable(self) -> bool:
         data = self.data
