@@ -82,7 +82,7 @@ def handle_visible(obj, view) -> float:  # type: ignore[no-untyped-def]
 def handle_contacts(corpora: list[str], limit: int, views: int, seed: int) -> str:
     """Per object: views, views with the handle half visible, plans, handle-contact rate."""
     from benchmarks.corpora import get_corpus
-    from benchmarks.trial import handle_contact_rate
+    from benchmarks.placement import handle_contact_rate
     from handlegrasp import plan_grasp
     from handlegrasp.errors import HandleGraspError
 

@@ -7,8 +7,9 @@ import pytest
 
 from benchmarks.corpora import get_corpus
 from benchmarks.errors import BenchError
+from benchmarks.placement import closest_faces, handle_contact_rate, perturb_hand
 from benchmarks.planners import PLANNERS, Budget, get_planner, planner_names
-from benchmarks.trial import closest_faces, handle_contact_rate, perturb_hand, trial_seed
+from benchmarks.trial import trial_seed
 from envs.examples import box, box_pinch
 from handlegrasp import forceclosure as fc
 from handlegrasp.geometry import closest_point, line_crossings

@@ -10,8 +10,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from benchmarks.placement import handle_contact_rate
 from benchmarks.runner import BenchConfig, run_bench
-from benchmarks.trial import handle_contact_rate
 from handlegrasp.cli import main
 
 CUP_AREA_TOL = 0.02  # handle area share on the simplified mesh vs handles.json's fraction

@@ -120,7 +120,7 @@ def test_a_guessed_pinch_holds_and_the_same_contact_seen_is_refused(config) -> N
 
 
 def test_the_misplaced_hand_puts_seen_contacts_on_the_surface_but_not_guesses() -> None:
-    from benchmarks.trial import perturb_hand
+    from benchmarks.placement import perturb_hand
     from handlegrasp.geometry import closest_point
 
     box = examples.box()

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 import trimesh
 
-from benchmarks.trial import closest_faces
+from benchmarks.placement import closest_faces
 from benchmarks.views import NoiseModel, render_view
 from handlegrasp import plan_grasp
 from handlegrasp.superquadric import Superquadric
