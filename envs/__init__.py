@@ -26,10 +26,11 @@ if TYPE_CHECKING:  # pragma: no cover
     from envs.decompose import Decomposition, DecompositionFallbackWarning, cache_dir
     from envs.env import GraspEnv
     from envs.errors import TrialError
+    from envs.policy import ScriptedPolicy
     from envs.reach import fingertip_radius, reachable
     from envs.replay import open_replay, snapshot
     from envs.scene import Scene, build_scene, check_grasp
-    from envs.trial import REASONS, ScriptedPolicy, TrialResult, run_trial
+    from envs.trial import REASONS, TrialResult, run_trial
     from handlegrasp.decomposition import DecompositionError
     from handlegrasp.geometry import closest_point, signed_distance, surface_normals, winding_number
 
@@ -37,7 +38,7 @@ _WHERE = {
     "run_trial": "envs.trial",
     "TrialResult": "envs.trial",
     "REASONS": "envs.trial",
-    "ScriptedPolicy": "envs.trial",
+    "ScriptedPolicy": "envs.policy",
     "TrialConfig": "envs.config",
     "Phases": "envs.config",
     "GraspEnv": "envs.env",

@@ -11,7 +11,7 @@ import envs
 from envs import examples
 from envs.errors import TrialError
 from envs.hand import GAP_STEP
-from envs.trial import ScriptedPolicy
+from envs.policy import ScriptedPolicy
 from handlegrasp.errors import InputError
 from handlegrasp.grasp import Grasp
 
