@@ -113,7 +113,8 @@ def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *
                 weights: Any = None, load: dict | None = None,
                 clock: Clock | None = None, handle_method: str = DEFAULT_METHOD,
                 partial: bool = False,
-                fit_config: FitConfig | None = None) -> Analysis:
+                fit_config: FitConfig | None = None,
+                fingertip_radius: float | str | None = "rule") -> Analysis:
     """Load, frame, segment, fit and code the object, and choose its handle.
 
     A mesh that holds several separate bodies is taken apart on loading and only its largest
@@ -147,6 +148,11 @@ def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *
     fit_config
         The parts' :class:`~handlegrasp.superquadric.FitConfig` (None: the default; a single
         view's: :data:`handlegrasp.superquadric.parts.VIEW_FIT`).
+    fingertip_radius
+        The fingertips that will grasp it (mesh units; ``"rule"``: the default fingertip rule,
+        the mesh taken to be in metres; None: none): on an object much bigger than the hand,
+        parts as big as a grip are kept and compete although they are a small share of its
+        surface (:func:`handlegrasp.parts.take_apart`).
 
     Raises
     ------
@@ -167,7 +173,8 @@ def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *
                          f"{choices(HANDLE_METHODS)}")
     clock = clock or Clock()
     parts = take_apart(mesh_or_path, seed, segment=segment, fit_points=fit_points, load=load,
-                       clock=clock, fit_config=fit_config, partial=partial)
+                       clock=clock, fit_config=fit_config, partial=partial,
+                       fingertip_radius=fingertip_radius)
     mesh, frame, size, unit = parts.mesh, parts.frame, parts.size, parts.unit
     part_faces, areas, fitted = parts.part_faces, parts.areas, parts.fitted
     if not parts.usable:  # the whole object is one part: there is nothing to choose between

@@ -32,8 +32,11 @@ from handlegrasp.errors import InputError
 
 __all__ = ["RADIUS_FRACTION", "RADIUS_RANGE", "THINNER_STEPS", "MIN_TIGHT_STANDOFF",
            "fingertip_radius", "thinner_radii", "tight_standoff", "fallback_tries",
-           "HandSettings", "hand_radius", "start_tries"]
+           "HandSettings", "hand_radius", "start_tries", "hand_area_scale", "METRES_HINT_EXTENT"]
 
+#: Largest extent (mesh units) above which the default fingertip rule, stated in metres, is
+#: probably applied to a mesh in other units (millimetres, inches).
+METRES_HINT_EXTENT = 3.0
 RADIUS_FRACTION = 0.08  # nominal radius / the object's largest extent
 RADIUS_RANGE = (0.004, 0.012)  # m: the nominal radius is clipped to this
 THINNER_STEPS = 4  # radii from the nominal down to RADIUS_RANGE[0], geometric, nominal included
@@ -80,6 +83,24 @@ def fingertip_radius(
     e = _positive(extent, "extent")
     lo, hi = radius_range
     return float(np.clip(fraction * (e * s), lo, hi)) / s
+
+
+def hand_area_scale(extent: float, radius: float, fraction: float = RADIUS_FRACTION) -> float:
+    """How much the part-area thresholds shrink for a hand of fingertip ``radius`` on an object
+    of largest extent ``extent`` (both in mesh units): ``min(1, (radius / (fraction *
+    extent))^2)``.
+
+    Segmentation merges away parts under a share of the surface area, and the handle choice
+    ignores them, since on a hand-sized object a part that small is a bump or noise. The rule's
+    fingertip grows with the object only up to :data:`RADIUS_RANGE`'s top (objects over 15 cm),
+    while a hand's grip does not grow at all: a suitcase's handle is under 1% of its surface yet
+    as big as a mug's. The thresholds follow the fingertip's area share instead: 1 while the
+    radius is ``fraction`` of the extent, ``(radius / (fraction * extent))^2`` beyond (1/16 on a
+    60 cm case with 12 mm fingertips).
+    """
+    e = _positive(extent, "extent")
+    r = _positive(radius, "radius")
+    return float(min(1.0, (r / (fraction * e)) ** 2))
 
 
 def thinner_radii(radius: float, smallest: float = RADIUS_RANGE[0],

@@ -19,7 +19,9 @@ from typing import Any
 import numpy as np
 import trimesh
 
-from handlegrasp.errors import PlanError
+from handlegrasp.errors import InputError, PlanError
+from handlegrasp.fingertip import METRES_HINT_EXTENT, hand_area_scale
+from handlegrasp.fingertip import fingertip_radius as default_radius
 from handlegrasp.frame import ObjectFrame, normalised
 from handlegrasp.mesh import MeshSource, load_mesh
 from handlegrasp.superquadric.fit import FitConfig
@@ -55,6 +57,9 @@ class Parts:
         Each part's superquadric in the normalised frame (None where there is none).
     fit_errors : list of str or None
         Per part, why it has no superquadric (None where it has one).
+    area_scale : float
+        The factor on :data:`MIN_CHOICE_AREA` (and on the segmenter's ``min_area``) for the
+        hand that grasps the object (:func:`handlegrasp.fingertip.hand_area_scale`; 1: none).
     """
 
     mesh: trimesh.Trimesh
@@ -66,6 +71,7 @@ class Parts:
     areas: np.ndarray
     fitted: list[Any]
     fit_errors: list[str | None]
+    area_scale: float = 1.0
 
     @property
     def usable(self) -> list[int]:
@@ -85,16 +91,43 @@ class Parts:
 
     def candidates(self) -> list[int]:
         """The parts that compete to be the handle: fitted, and at least
-        :data:`MIN_CHOICE_AREA` of the surface (every fitted part when none is that big)."""
+        :data:`MIN_CHOICE_AREA` times :attr:`area_scale` of the surface (every fitted part when
+        none is that big)."""
         usable = self.usable
-        return [i for i in usable
-                if self.areas[i] >= MIN_CHOICE_AREA * self.areas.sum()] or usable
+        floor = MIN_CHOICE_AREA * self.area_scale * self.areas.sum()
+        return [i for i in usable if self.areas[i] >= floor] or usable
+
+
+def _area_scale(extent: float, fingertip_radius: float | str | None) -> float:
+    """:func:`hand_area_scale` for ``take_apart``'s ``fingertip_radius`` (see there)."""
+    if fingertip_radius is None or extent <= 0:
+        return 1.0
+    if isinstance(fingertip_radius, str):
+        if fingertip_radius != "rule":
+            raise InputError(f"fingertip_radius must be a radius, 'rule' or None, got "
+                             f"{fingertip_radius!r}")
+        if extent > METRES_HINT_EXTENT:
+            return 1.0
+        return hand_area_scale(extent, default_radius(extent))
+    return hand_area_scale(extent, float(fingertip_radius)) if fingertip_radius > 0 else 1.0
+
+
+def _scaled_min_area(options: dict, area_scale: float) -> dict:
+    """Segmentation ``options`` with the segmenter's ``min_area`` times ``area_scale`` (options
+    that set ``min_area`` themselves are kept as they are)."""
+    if area_scale >= 1.0 or "min_area" in options:
+        return options
+    from handlegrasp.segmentation import segmenter
+
+    base = getattr(segmenter(**options), "min_area", None)
+    return options if base is None else {**options, "min_area": base * area_scale}
 
 
 def take_apart(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *,
                segment: dict | None = None, fit_points: int = FIT_POINTS,
                load: dict | None = None, clock: Clock | None = None,
-               fit_config: FitConfig | None = None, partial: bool = False) -> Parts:
+               fit_config: FitConfig | None = None, partial: bool = False,
+               fingertip_radius: float | str | None = None) -> Parts:
     """Load, frame, segment and fit the object (stages ``load``, ``frame``, ``segment``,
     ``fit`` of ``clock``).
 
@@ -120,6 +153,14 @@ def take_apart(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *,
         The mesh is one view's open surface: a part's model that runs on past what was seen
         of it is cut back to its points before the span test
         (:func:`handlegrasp.superquadric.parts.trim_to_seen`).
+    fingertip_radius
+        The radius (mesh units) of the fingertips that will grasp the object: parts are kept
+        and compete down to :func:`handlegrasp.fingertip.hand_area_scale` times the usual
+        area shares (the segmenter's ``min_area`` unless ``segment`` sets it, and
+        :data:`MIN_CHOICE_AREA`). ``"rule"``: the default fingertip rule's radius
+        (:func:`handlegrasp.fingertip.fingertip_radius`, the mesh taken to be in metres; none
+        when its largest extent is over :data:`handlegrasp.fingertip.METRES_HINT_EXTENT`).
+        None: the usual shares, scale-free.
 
     Raises
     ------
@@ -137,8 +178,9 @@ def take_apart(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *,
         mesh, body = choose_body(load_mesh(mesh_or_path, **dict(load or {})))
     with clock.stage("frame"):
         frame, size, unit = normalised(mesh)
+    area_scale = _area_scale(float(np.max(mesh.extents)), fingertip_radius)
     with clock.stage("segment"):
-        raw = np.asarray(segment_mesh(unit, **dict(segment or {})))
+        raw = np.asarray(segment_mesh(unit, **_scaled_min_area(dict(segment or {}), area_scale)))
         _, labels = np.unique(raw, return_inverse=True)
         part_faces = [np.flatnonzero(labels == i) for i in range(int(labels.max()) + 1)]
         areas = np.array([float(unit.area_faces[f].sum()) for f in part_faces])
@@ -146,7 +188,7 @@ def take_apart(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *,
         explained = fit_parts_explained(unit, part_faces, rng, int(fit_points), fit_config,
                                         trim=partial)
     parts = Parts(mesh, body, frame, size, unit, part_faces, areas,
-                  [sq for sq, _ in explained], [why for _, why in explained])
+                  [sq for sq, _ in explained], [why for _, why in explained], area_scale)
     if not parts.usable and len(part_faces) > 1:
         raise PlanError(f"no superquadric could be fitted to any of the {len(part_faces)} parts "
                         f"(each fit failed or spanned more than {MAX_MODEL_SPAN} times its part's "

@@ -23,6 +23,7 @@ from handlegrasp.analysis import find_handle
 from handlegrasp.brace import brace
 from handlegrasp.config import OPTIONS, PlanConfig
 from handlegrasp.errors import GraspError, InputError, PlanError
+from handlegrasp.fingertip import METRES_HINT_EXTENT
 from handlegrasp.gravity import unit_gravity
 from handlegrasp.mesh import MeshSource
 from handlegrasp.plan import GraspPlan, Part
@@ -32,9 +33,6 @@ from handlegrasp.timing import Clock
 __all__ = ["plan_grasp", "OPTIONS"]
 
 
-#: Largest extent (mesh units) above which the default fingertip rule, stated in metres, is
-#: probably applied to a mesh in other units (millimetres, inches): the plan then says so.
-METRES_HINT_EXTENT = 3.0
 
 
 def _check_args(fingers: int, mu: float, gravity: object, config: PlanConfig | None,
@@ -144,7 +142,9 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
                         fit_points=config.fit_points, weights=config.weights, load=config.load,
                         clock=clock, handle_method=config.handle_method,
                         partial=camera is not None,
-                        fit_config=VIEW_FIT if camera is not None else None)
+                        fit_config=VIEW_FIT if camera is not None else None,
+                        fingertip_radius=("rule" if config.fingertip_radius is None
+                                          else config.fingertip_radius))
     frame, size, unit, part_faces = found.frame, found.size, found.unit, found.part_faces
     handle, scores = found.handle, found.scores
     face_index = np.asarray(found.mesh.metadata.get("face_index", np.arange(len(unit.faces))))
