@@ -161,16 +161,20 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
     radius, radius_source = _fingertip(config.fingertip_radius, found.mesh, notes, extent)
     order = found.part_order()
     search = search_regions(found, radius / size)
-    surface, completion = unit, None
+    surface, completion, searches = unit, None, [search]
     if camera is not None:  # one view: each part's fitted unseen side joins its observed faces
         from handlegrasp.view_completion import complete_view
 
-        with clock.stage("complete"):
-            completion = complete_view(unit, part_faces, found.fitted,
-                                       frame.to_local(np.asarray(camera)[None])[0] / size,
-                                       radius / size if radius > 0 else None)
+        def completed(slabs: bool) -> Any:
+            with clock.stage("complete"):
+                return complete_view(unit, part_faces, found.fitted,
+                                     frame.to_local(np.asarray(camera)[None])[0] / size,
+                                     radius / size if radius > 0 else None, slabs=slabs)
+
+        completion = completed(False)
         surface = completion.mesh
-        search = search.completed(completion, len(part_faces))
+        searches = [search.completed(completion, len(part_faces)), None]  # None: with slabs
+        search = searches[0]
     pieces, loop, body = found.pieces, search.loop, search.body
     tried: list[str] = []
     grasp, grasp_part = None, handle
@@ -185,18 +189,28 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
                              **constraint)
 
     with clock.stage("grasp"):
-        for part, faces, where in ((r.part, r.faces, r.where) for r in search.regions):
-            try:
-                grasp, grasp_part = synth(surface, faces), part
-                if len(pieces) > 1 and len(np.setdiff1d(grasp.faces, part_faces[handle])):
-                    notes.append(f"the handle (part {handle}) was cut into pieces that stand "
-                                 f"out of the body together (parts {pieces}); the contacts "
-                                 "are on their free stretch")
+        for regions in searches:
+            if grasp is not None:
                 break
-            except GraspError as exc:
-                if completion is not None:
-                    where += f", {int((~completion.observed[faces]).sum())} of them fitted"
-                tried.append(f"part {part} ({len(faces)} faces{where}): {exc}")
+            if regions is None:  # one view, nothing closed: thin parts' backs as slabs
+                slabbed = completed(True)
+                if not slabbed.slabs:
+                    break
+                completion, surface = slabbed, slabbed.mesh
+                regions = search = searches[0].completed(slabbed, len(part_faces))
+            for part, faces, where in ((r.part, r.faces, r.where) for r in regions.regions):
+                try:
+                    grasp, grasp_part = synth(surface, faces), part
+                    if len(pieces) > 1 and len(np.setdiff1d(grasp.faces, part_faces[handle])):
+                        notes.append(f"the handle (part {handle}) was cut into pieces that "
+                                     f"stand out of the body together (parts {pieces}); the "
+                                     "contacts are on their free stretch")
+                    break
+                except GraspError as exc:
+                    if completion is not None:
+                        where += f", {int((~completion.observed[faces]).sum())} of them fitted"
+                        where += ", thin parts as slabs" if completion.slabs else ""
+                    tried.append(f"part {part} ({len(faces)} faces{where}): {exc}")
         if grasp is None and completion is not None:  # one view: the whole of it, fitted once
             from handlegrasp.view_completion import whole_view
 
@@ -234,6 +248,10 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
                 else "braced" if braced else "loop" if loop else "bar")
     observed = None
     if completion is not None:
+        if completion.slabs:
+            notes.append(f"single view: no grasp closed on the parts' fitted unseen sides; the "
+                         f"thin parts {list(completion.slabs)} (fitted by sheets on their seen "
+                         "side) got the back of a slab instead (handlegrasp.view_slab)")
         observed = completion.observed[np.asarray(grasp.faces)]
         notes.append(f"single view: {int(observed.sum())} of {len(observed)} contacts on the "
                      f"observed surface, {int((~observed).sum())} on the fitted superquadric's "

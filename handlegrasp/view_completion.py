@@ -72,6 +72,9 @@ class ViewCompletion:
         The camera's position.
     length : float
         The length the margins were measured in.
+    slabs : tuple of int
+        The thin parts whose unseen side is the back of a slab (:mod:`handlegrasp.view_slab`),
+        not their superquadric's kept faces.
     """
 
     mesh: trimesh.Trimesh
@@ -80,6 +83,7 @@ class ViewCompletion:
     observed_faces: int
     camera: np.ndarray
     length: float
+    slabs: tuple[int, ...] = ()
 
     def __post_init__(self) -> None:
         n = len(self.mesh.faces)
@@ -135,18 +139,24 @@ def hidden_faces(candidate: trimesh.Trimesh, seen: np.ndarray, seen_normals: np.
     ``behind`` (facing away from the camera) or ``occluded`` (facing it) further along the ray
     than the observed surface.
     """
-    centres = np.asarray(candidate.triangles_center, dtype=float)
-    normals = np.asarray(candidate.face_normals, dtype=float)
-    ray = centres - camera
+    depth = _ray_depths(np.asarray(candidate.triangles_center, dtype=float), seen,
+                        seen_normals, camera)
+    return _hidden(candidate, depth, camera, behind, occluded)
+
+
+def _hidden(candidate: trimesh.Trimesh, depth: np.ndarray, camera: np.ndarray, behind: float,
+            occluded: float) -> np.ndarray:
+    """:func:`hidden_faces` given ``depth`` (F,), the observed distance on each face centre's
+    ray (inf: none)."""
+    ray = np.asarray(candidate.triangles_center, dtype=float) - camera
     dist = np.linalg.norm(ray, axis=1)
-    away = np.einsum("ij,ij->i", normals, ray) > 0
-    depth = _ray_depths(centres, seen, seen_normals, camera)
+    away = np.einsum("ij,ij->i", np.asarray(candidate.face_normals, dtype=float), ray) > 0
     return np.isfinite(depth) & (dist > depth + np.where(away, behind, occluded))
 
 
 def complete_view(observed: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
                   fitted: Sequence[Any], camera: np.ndarray,
-                  length: float | None = None) -> ViewCompletion:
+                  length: float | None = None, slabs: bool = False) -> ViewCompletion:
     """The observed surface with each fitted part's unseen side (see the module docstring).
 
     Parameters
@@ -162,6 +172,9 @@ def complete_view(observed: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
     length : float or None
         The length the margins are measured in (the fingertip radius); None:
         :data:`DEFAULT_LENGTH` of ``observed``'s bounding-box diagonal.
+    slabs : bool
+        Give a thin part (its model a sheet on its observed face, or no model) the back of a
+        slab instead (:mod:`handlegrasp.view_slab`); False: only the fits' kept faces.
 
     Returns
     -------
@@ -183,22 +196,46 @@ def complete_view(observed: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
     for i, faces_i in enumerate(part_faces):
         owner[0][np.asarray(faces_i, dtype=np.int64)] = i
     offset = len(seen)
+    slabbed: list[int] = []
     for i, sq in enumerate(fitted):
-        if sq is None:
+        if sq is None and not slabs:
             continue
-        candidate = sq.to_mesh(SQ_RESOLUTION)
-        keep = hidden_faces(candidate, seen, seen_normals, cam, BEHIND_MARGIN * length,
-                            OCCLUDED_MARGIN * length)
-        if not keep.any():
+        part_vertices, part_faces_i, slab = _unseen_side(observed, part_faces[i], sq, seen,
+                                                         seen_normals, cam, length, slabs)
+        slabbed += [i] if slab else []
+        if len(part_faces_i) == 0:
             continue
-        vertices.append(np.asarray(candidate.vertices, dtype=float))
-        faces.append(np.asarray(candidate.faces, dtype=np.int64)[keep] + offset)
-        owner.append(np.full(int(keep.sum()), i, dtype=np.int64))
-        offset += len(candidate.vertices)
+        vertices.append(part_vertices)
+        faces.append(part_faces_i + offset)
+        owner.append(np.full(len(part_faces_i), i, dtype=np.int64))
+        offset += len(part_vertices)
     mesh = trimesh.Trimesh(np.vstack(vertices), np.vstack(faces), process=False)
     n_seen = len(observed.faces)
     return ViewCompletion(mesh, np.arange(len(mesh.faces)) < n_seen, np.concatenate(owner),
-                          n_seen, cam, float(length))
+                          n_seen, cam, float(length), tuple(slabbed))
+
+
+def _unseen_side(observed: trimesh.Trimesh, faces: np.ndarray, sq: Any, seen: np.ndarray,
+                 seen_normals: np.ndarray, camera: np.ndarray, length: float,
+                 slabs: bool) -> tuple[np.ndarray, np.ndarray, bool]:
+    """One part's guessed unseen side: the kept faces of its superquadric ``sq``, or, with
+    ``slabs``, for a thin part (``sq`` a sheet on its observed side, or None: no model,
+    :mod:`handlegrasp.view_slab`) its observed ``faces`` pushed
+    :data:`~handlegrasp.view_slab.THIN_BACK` margins back. Returns vertices (k, 3), faces
+    (f, 3) indexing them, and whether they are a slab's back."""
+    from handlegrasp.view_slab import THIN_BACK, back_gap, slab_back
+
+    thickness = THIN_BACK * length
+    if sq is None:  # with slabs: a part too flat for a model of its own is thin
+        return (*slab_back(observed, faces, camera, thickness), len(faces) > 0)
+    candidate = sq.to_mesh(SQ_RESOLUTION)
+    depth = _ray_depths(np.asarray(candidate.triangles_center, dtype=float), seen,
+                        seen_normals, camera)
+    if slabs and len(faces) and not back_gap(candidate, depth, camera) >= thickness:
+        return (*slab_back(observed, faces, camera, thickness), True)
+    keep = _hidden(candidate, depth, camera, BEHIND_MARGIN * length, OCCLUDED_MARGIN * length)
+    return (np.asarray(candidate.vertices, dtype=float),
+            np.asarray(candidate.faces, dtype=np.int64)[keep], False)
 
 
 def whole_view(observed: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
@@ -229,12 +266,13 @@ def whole_view(observed: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
     largest = int(np.argmax(areas))
     cam = np.asarray(completion.camera, dtype=float)
     whole_parts = list(part_faces) + [np.zeros(0, dtype=np.int64)]
-    done = complete_view(observed, whole_parts, [*fitted, sq], cam, completion.length)
+    done = complete_view(observed, whole_parts, [*fitted, sq], cam, completion.length,
+                         slabs=bool(completion.slabs))
     extra = done.fitted_faces(len(part_faces))
     if len(extra) == 0:
         return None
     part = done.part.copy()
     part[extra] = largest
     done = ViewCompletion(done.mesh, done.observed, part, done.observed_faces, cam,
-                          completion.length)
+                          completion.length, done.slabs)
     return done, largest, np.concatenate([np.arange(done.observed_faces), extra])
