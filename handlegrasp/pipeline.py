@@ -160,7 +160,7 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
     extent = None if camera is None else float(np.ptp(unit.vertices, axis=0).max()) * size
     radius, radius_source = _fingertip(config.fingertip_radius, found.mesh, notes, extent)
     order = found.part_order()
-    search = search_regions(found, radius / size)
+    search = base = search_regions(found, radius / size)
     surface, completion, searches = unit, None, [search]
     if camera is not None:  # one view: each part's fitted unseen side joins its observed faces
         from handlegrasp.view_completion import complete_view
@@ -173,8 +173,8 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
 
         completion = completed(False)
         surface = completion.mesh
-        searches = [search.completed(completion, len(part_faces)), None]  # None: with slabs
-        search = searches[0]
+        search = base.completed(completion, len(part_faces))
+        searches = [search, None]  # None: then again with slabs
     pieces, loop, body = found.pieces, search.loop, search.body
     tried: list[str] = []
     grasp, grasp_part = None, handle
@@ -197,7 +197,7 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
                 if not slabbed.slabs:
                     break
                 completion, surface = slabbed, slabbed.mesh
-                regions = search = searches[0].completed(slabbed, len(part_faces))
+                regions = base.completed(slabbed, len(part_faces))
             for part, faces, where in ((r.part, r.faces, r.where) for r in regions.regions):
                 try:
                     grasp, grasp_part = synth(surface, faces), part
