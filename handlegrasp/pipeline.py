@@ -178,6 +178,8 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
 
     def synth(mesh: Any, faces: np.ndarray, **constraint: Any) -> Any:
         constraint.setdefault("config", config.synthesis)  # the brace passes its own
+        if completion is not None and mesh is completion.mesh:  # a view: its guessed faces
+            constraint["guessed"] = np.flatnonzero(~completion.observed)
         return fc.synthesize(mesh, faces, int(fingers), float(mu), rng, gravity=g_local,
                              center=np.zeros(3), edges=edges,
                              fingertip_radius=radius / size if radius > 0 else None,

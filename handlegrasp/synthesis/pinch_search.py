@@ -27,6 +27,7 @@ from handlegrasp.forceclosure.sufficient import is_force_closure_sufficient
 from .config import SynthesisConfig
 from .contacts import sample_contacts
 from .generators import Candidate, Proposal
+from .guess_risk import robust_limited_reach
 from .pinch import (
     balanced_sets,
     edge_points,
@@ -171,6 +172,13 @@ def pinch_candidates(problem: Problem, rng: np.random.Generator) -> tuple[Candid
         scored = [(load, load, idx, both) for load, idx, both in
                   ((finger_limited_reach(pts[idx], nrm[idx], mu, edges, center, scale, forces),
                     idx, both) for _, _, idx, both in scored[:cfg.limited_sets])]
+        if problem.guess is not None:  # a view: rank by the load held when the guesses are off
+            guess = problem.guess[rows]
+            robust = [(robust_limited_reach(pts[idx], nrm[idx], guess[idx], mu, edges, center,
+                                            scale, forces) if guess[idx].any() else load,
+                       load, idx, both) for load, _, idx, both in scored]
+            if max(sc[0] for sc in robust) > 0:  # else none holds so: the nominal ranking
+                scored = robust
     # scores within score_slack of the best are as good: sets of opposed pinches go first
     # (each squeeze balanced where it acts: pinch.opposed), the widest along the axis first
     top = max(sc[0] for sc in scored)

@@ -63,6 +63,10 @@ class Problem:
         region searched); None: no such constraint.
     count_on : int
         Exactly how many contacts of every grasp lie on ``on`` (0 without it).
+    guess : (m,) bool or None
+        The rows of ``face_ids`` on a fitted guess at a single view's unseen side; the pinch
+        search then ranks by the reach that holds when those contacts' normals are off
+        (:mod:`.guess_risk`). None: every face is observed (a mesh).
     """
 
     mesh: trimesh.Trimesh
@@ -81,15 +85,17 @@ class Problem:
     config: SynthesisConfig
     on: np.ndarray | None = None
     count_on: int = 0
+    guess: np.ndarray | None = None
 
 
 def check_synthesis(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: float,
                     rng: np.random.Generator, *, gravity: object, center: object, edges: int,
                     fingertip_radius: float | None, config: SynthesisConfig,
-                    on: object = None, count_on: int = 0) -> Problem:
+                    on: object = None, count_on: int = 0, guessed: object = None) -> Problem:
     """Validate :func:`~handlegrasp.synthesis.synthesize`'s arguments into a :class:`Problem`.
 
     The reach filter draws its surface samples from ``rng`` (first, before any search).
+    ``guessed`` (None or (g,) int faces of ``mesh``) marks the guessed faces (``Problem.guess``).
 
     Raises
     ------
@@ -150,8 +156,14 @@ def check_synthesis(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: floa
                              f"got {count_on!r}")
     elif count_on:
         raise InputError(f"count_on={count_on!r} needs `on`, the faces it counts contacts on")
+    guess = None
+    if guessed is not None:
+        ids = np.asarray(guessed)
+        guess = np.isin(face_ids, _face_ids(ids, "guessed", len(mesh.faces))) if ids.size \
+            else np.zeros(len(face_ids), dtype=bool)
     return Problem(mesh, face_ids, tri, fn, int(fingers), mu, edges, c, scale, g_hat, radius,
-                   spacing, reach, config, mask, int(count_on) if mask is not None else 0)
+                   spacing, reach, config, mask, int(count_on) if mask is not None else 0,
+                   guess)
 
 
 def _face_ids(value: object, name: str, n_faces: int) -> np.ndarray:

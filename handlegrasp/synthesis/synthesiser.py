@@ -90,7 +90,7 @@ def synthesize(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: float,
                edges: int = 8, fingertip_radius: float | None = None,
                budget: int | None = None,
                config: SynthesisConfig | None = None, on: object = None,
-               count_on: int = 0) -> SynthesizedGrasp:
+               count_on: int = 0, guessed: object = None) -> SynthesizedGrasp:
     """A force-closure grasp of ``fingers`` contacts on the given faces of ``mesh``.
 
     Parameters
@@ -120,6 +120,10 @@ def synthesize(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: float,
         contacts; every search honours it (the random one samples ``on`` and the rest apart).
     count_on : int
         With ``on``: how many contacts, in ``[1, fingers]``.
+    guessed : (g,) int or None
+        Faces of ``mesh`` that are a fitted guess at a single view's unseen side: the pinch
+        search ranks its sets by the reach that holds when those contacts' normals are off
+        (:mod:`.guess_risk`). None (a mesh): no face is a guess.
 
     Returns
     -------
@@ -141,7 +145,7 @@ def synthesize(mesh: trimesh.Trimesh, faces: object, fingers: int, mu: float,
             config = replace(config, budget=int(budget))
     problem = check_synthesis(mesh, faces, fingers, mu, rng, gravity=gravity, center=center,
                               edges=edges, fingertip_radius=fingertip_radius, config=config,
-                              on=on, count_on=count_on)
+                              on=on, count_on=count_on, guessed=guessed)
     why = ""
     for name in config.searches:
         proposal = GENERATORS[name]().propose(problem, rng)
