@@ -9,17 +9,20 @@ finger whose push leaves the true friction cone slips.
 A contact whose normal is known only to within an angle ``tilt`` transmits, whatever the true
 normal within that angle is, the forces of the planned cone shrunk by ``tilt``: the cone of
 half-angle ``atan(mu) - tilt`` about the planned normal (the worst case).
-:func:`robust_limited_reach` is the finger-limited task reach (:func:`handlegrasp.forceclosure.quality.finger_limited_reach`) with the guessed
-contacts' cones so shrunk: it ranks a set whose weight is held by its observed contacts and
+:func:`robust_limited_reach` is the finger-limited task reach
+(:func:`handlegrasp.forceclosure.quality.finger_limited_reach`) with the guessed contacts'
+cones so shrunk: it ranks a set whose weight is held by its observed contacts and
 its guessed fingers' squeeze above one that leans on friction at a guess. It is the ranking
 key of the pinch search when the problem marks guessed faces (``Problem.guess``); the grasp's
 ``quality`` stays the nominal reach.
 
-:data:`GUESS_TRUST` is the share of its friction cone a guess is trusted with: 0.5, a fitted
-normal taken to be known within half the cone's half-angle (13 degrees at ``mu = 0.5``; the
-fitted normals of the benchmark's views are off by a median of about 25 degrees, so this is the
-error the ranking can still tell grasps apart under, not a bound). A model parameter stated
-here, not fitted to the benchmark's outcomes.
+:data:`GUESS_TRUST` is the share of its cone's half-angle a guess keeps: 0, a guess taken to
+push along its normal only. The fitted normals of the benchmark's views are off by a median of
+about 25 degrees (measured against the true meshes: CHANGELOG.md), about the whole cone of ``mu = 0.5`` (26.6
+degrees), so a guess's friction cannot be counted on; a guess's normal push can, the closing
+finger taking up the depth error. With share 0.5 (13 degrees of error) the ranking changed
+too few plans to matter (CHANGELOG.md). A model parameter stated here, not fitted to the
+benchmark's outcomes.
 """
 
 from __future__ import annotations
@@ -33,7 +36,7 @@ from handlegrasp.forceclosure.wrenches import edge_wrenches
 __all__ = ["GUESS_TRUST", "robust_mu", "robust_limited_reach"]
 
 #: The share of its friction cone's half-angle a guessed contact keeps in the ranking.
-GUESS_TRUST = 0.5
+GUESS_TRUST = 0.0
 #: The least friction coefficient a shrunk cone keeps (a nearly frictionless contact; 0 would
 #: make the pyramid's edges coincide).
 MU_FLOOR = 1e-3
@@ -101,3 +104,4 @@ def robust_limited_reach(points: np.ndarray, normals: np.ndarray, guess: np.ndar
     result = linprog(cost, A_ub=a_ub, b_ub=limit, A_eq=a_eq, b_eq=np.zeros(6 * k),
                      bounds=(0, None), method="highs")
     return float(max(result.x[-1], 0.0)) if result.status == 0 else 0.0
+
