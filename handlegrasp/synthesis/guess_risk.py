@@ -18,11 +18,10 @@ key of the pinch search when the problem marks guessed faces (``Problem.guess``)
 
 :data:`GUESS_TRUST` is the share of its cone's half-angle a guess keeps: 0, a guess taken to
 push along its normal only. The fitted normals of the benchmark's views are off by a median of
-about 25 degrees (measured against the true meshes: CHANGELOG.md), about the whole cone of ``mu = 0.5`` (26.6
-degrees), so a guess's friction cannot be counted on; a guess's normal push can, the closing
-finger taking up the depth error. With share 0.5 (13 degrees of error) the ranking changed
-too few plans to matter (CHANGELOG.md). A model parameter stated here, not fitted to the
-benchmark's outcomes.
+about 25 degrees (measured against the true meshes: CHANGELOG.md), about the whole cone of
+``mu = 0.5`` (26.6 degrees), so a guess's friction cannot be counted on; a guess's normal push
+can, the closing finger taking up the depth error. Two shares were measured on the view bench
+(CHANGELOG.md): 0.5 (13 degrees of error) moved too few plans to matter, 0 is kept.
 """
 
 from __future__ import annotations
