@@ -86,7 +86,8 @@ def seen_on_hull(seen: trimesh.Trimesh | DepthView, contacts: np.ndarray) -> np.
     a view's points (``planning_mesh``) lie within :data:`HULL_SEEN_TOL` of a visible point;
     None for any other planning surface. The others lie on hull faces that bridge what the
     camera did not see: guesses, as a ``handle`` contact on a fitted unseen side is, and the
-    trial treats them alike (``benchmarks.placement.perturb_hand``, ``TrialConfig.guess_search``)."""
+    trial treats them alike (``benchmarks.placement.perturb_hand``,
+    ``TrialConfig.guess_search``)."""
     points = getattr(seen, "metadata", {}).get("view_points")
     if points is None:
         return None
