@@ -15,11 +15,12 @@ fingers), so the guess need not be the true thickness, only behind the front.
 
 A part is thin when the facing-away faces of its fitted model that lie on the camera's rays
 through the observed surface lie, in the median, less than :data:`THIN_BACK` margins behind it
-(:func:`back_gap`), or when it has no model (too flat for one: the span test). A flat face of
-a bulky object (a box's or a can's side seen face on) is fitted by a sheet too, and a slab's back inside such an object is no place for a finger (its
-finger finds no clear start behind it), so ``plan_grasp`` offers the slabs only when no grasp
-closes on the parts' fitted unseen sides (measured: with slabs first, a can and a pitcher lost
-a held grasp each, to ``penetration_at_start``).
+(:func:`back_gap`), or when it has no model (too flat for one: the span test). A flat face of a
+bulky object (a box's or a can's side seen face on) is fitted by a sheet too, and a slab's back
+inside such an object is no place for a finger (its finger finds no clear start behind it), so
+``plan_grasp`` offers the slabs only when no grasp closes on the parts' fitted unseen sides
+(measured: with slabs first, a can and a pitcher lost a held grasp each, to
+``penetration_at_start``).
 """
 
 from __future__ import annotations
