@@ -94,6 +94,15 @@ class SynthesisConfig:
         A cloud sample facing away from a contact's normal by more than ``acos(other_side)``
         and ``sheet_depth`` patch radii behind its tangent plane is on the far side of a thin
         part, and does not count against the patch's flatness.
+    tip_angle : float
+        A pinch sample's contact normal is the mean face normal of the patch under the
+        fingertip (``flat_radius`` radii, faces within ``sharp_angle``:
+        :mod:`.tipnormal`) where that differs from its face normal by more than this angle
+        (radians; a ridge of a low-poly surface under the fingertip); ``pi`` turns it off.
+    tip_flatness : bool
+        With a fingertip radius, a pinch sample's flatness is that of the patch its
+        fingertip's centre sees (:func:`.tipnormal.centre_flatness`: the samples whose
+        fingertip centres lie within the patch radius), not of the surface around it.
     draws : int
         Random endpoint sets drawn for the balanced pinch sets.
     reach_slack : float
@@ -156,6 +165,8 @@ class SynthesisConfig:
     flat_min: float = math.cos(math.radians(30.0))
     other_side: float = -0.5
     sheet_depth: float = 0.15
+    tip_angle: float = math.pi
+    tip_flatness: bool = True
     draws: int = 4000
     reach_slack: float = 0.1
     approach: tuple[float, ...] = (0.0, 0.5, 1.0)
@@ -183,6 +194,11 @@ class SynthesisConfig:
                 if isinstance(value, bool) or not isinstance(value, int) or value < 1:
                     raise InputError(f"SynthesisConfig.{f.name} must be an integer >= 1, got "
                                      f"{value!r}")
+            elif f.type == "bool":
+                if not isinstance(value, bool):
+                    raise InputError(f"SynthesisConfig.{f.name} must be True or False, got "
+                                     f"{value!r}")
+                object.__setattr__(self, f.name, bool(value))
             elif f.type == "float":
                 if isinstance(value, bool) or not isinstance(value, int | float) or \
                         not math.isfinite(value):
@@ -210,7 +226,7 @@ _RANGES = (
     ("end_margin", 0.0, 0.5), ("edge_margin", 0.0, math.inf), ("edge_step", 1e-6, math.inf),
     ("sharp_angle", 0.0, math.pi), ("min_inside", 0.0, 1.0), ("tip_margin", 0.0, math.inf),
     ("flat_radius", 0.0, math.inf), ("flat_min", -1.0, 1.0), ("other_side", -1.0, 1.0),
-    ("sheet_depth", 0.0, math.inf), ("reach_slack", 0.0, 1.0),
+    ("sheet_depth", 0.0, math.inf), ("tip_angle", 0.0, math.pi), ("reach_slack", 0.0, 1.0),
     ("brace_below", 0.0, math.inf), ("brace_gain", 1.0, math.inf),
     ("brace_enough", 0.0, math.inf),
 )

@@ -38,6 +38,7 @@ from .pinch import (
     pinch_pairs,
     principal_axis,
 )
+from .tipnormal import centre_flatness, fingertip_normals
 
 if TYPE_CHECKING:
     from .problem import Problem
@@ -113,13 +114,19 @@ def pinch_candidates(problem: Problem, rng: np.random.Generator) -> tuple[Candid
         inside[mine] = _clear(problem, pts[mine], face_ids[own], axis, mean, span, ends)
         more = sample_contacts(tri[own], fn[own], cfg.flat_cloud, rng)
         cloud, cloud_n = np.vstack([cloud, more[0]]), np.vstack([cloud_n, more[1]])
-    pts, nrm, rows = pts[inside], nrm[inside], rows[inside]
+    pts, faced, rows = pts[inside], nrm[inside], rows[inside]
+    cloud, cloud_n, patch = np.vstack([cloud, pts]), np.vstack([cloud_n, faced]), \
+        cfg.flat_radius * spacing / 2
+    # the normal the fingertip sees: the patch's mean across a low-poly ridge (.tipnormal)
+    nrm = fingertip_normals(pts, faced, tri, fn, patch, config=cfg)
     if radius is None:
         tips, gap = pts, spacing
     else:
         tips, gap = pts + radius * nrm, 2.0 * radius * (1.0 + cfg.tip_margin)
-    flat = flatness(pts, nrm, np.vstack([cloud, pts]), np.vstack([cloud_n, nrm]),
-                    cfg.flat_radius * spacing / 2, config=cfg)
+    if radius is not None and cfg.tip_flatness:  # the patch seen from the fingertip's centre
+        flat = centre_flatness(pts, nrm, cloud, cloud_n, radius, patch, config=cfg)
+    else:
+        flat = flatness(pts, nrm, cloud, cloud_n, patch, config=cfg)
     # a pinch's two tips face each other across the part: they only must not overlap
     pairs, _ = pinch_pairs(pts, nrm, tips, mu, gap / (1.0 + cfg.tip_margin), flat=flat,
                            config=cfg)
