@@ -104,7 +104,10 @@ def flatness(points: np.ndarray, normals: np.ndarray, cloud: np.ndarray,
     Only samples of the same sheet count: one that faces away (``n . n_c <
     config.other_side``) and lies more than ``config.sheet_depth * radius`` behind the tangent
     plane is the far side of a thin part (a spoon's handle, a wire), which a fingertip on this
-    side never touches."""
+    side never touches.
+
+    With a fingertip radius the pinch search asks it of the fingertips' centres instead
+    (:func:`.tipnormal.centre_flatness`): how much the normal turns as the fingertip moves."""
     from scipy.spatial import cKDTree
 
     near = cKDTree(cloud).query_ball_point(points, radius)
