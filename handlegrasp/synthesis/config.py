@@ -102,7 +102,9 @@ class SynthesisConfig:
     tip_flatness : bool
         With a fingertip radius, a pinch sample's flatness is that of the patch its
         fingertip's centre sees (:func:`.tipnormal.centre_flatness`: the samples whose
-        fingertip centres lie within the patch radius), not of the surface around it.
+        fingertip centres lie within the patch radius), not of the surface around it. Off
+        by default: it pinches thin faceted rims (teacups) but the default bench measured
+        82/90 held against 83/90 (CHANGELOG).
     draws : int
         Random endpoint sets drawn for the balanced pinch sets.
     reach_slack : float
@@ -166,7 +168,7 @@ class SynthesisConfig:
     other_side: float = -0.5
     sheet_depth: float = 0.15
     tip_angle: float = math.pi
-    tip_flatness: bool = True
+    tip_flatness: bool = False
     draws: int = 4000
     reach_slack: float = 0.1
     approach: tuple[float, ...] = (0.0, 0.5, 1.0)

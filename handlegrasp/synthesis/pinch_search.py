@@ -75,10 +75,11 @@ def pinch_candidates(problem: Problem, rng: np.random.Generator) -> tuple[Candid
     first (the moment arm against torques the task directions underestimate), then the rest by
     score; the first whose contacts a fingertip reaches on the exact surface
     (:meth:`.contacts.ReachFilter.exact`) and that the sufficient test certifies (at most
-    ``pinch_certify`` tried) wins. A sample's flatness is that of the patch its fingertip's
-    centre sees (:func:`.tipnormal.centre_flatness`, with a fingertip radius and
-    ``tip_flatness``); its normal is the patch's mean across a ridge wider than ``tip_angle``
-    (:func:`.tipnormal.fingertip_normals`, off by default). With ``problem.on`` (a braced
+    ``pinch_certify`` tried) wins. With ``tip_flatness`` and a fingertip radius, a sample's
+    flatness is that of the patch its fingertip's centre sees
+    (:func:`.tipnormal.centre_flatness`); with ``tip_angle`` below pi, its normal is the
+    patch's mean across a ridge (:func:`.tipnormal.fingertip_normals`); both are off by
+    default. With ``problem.on`` (a braced
     grasp's handle), the handle gets samples, flatness samples and pairs of its own, its
     samples are kept clear of its own edges only, and only sets with exactly
     ``problem.count_on`` contacts on it are scored.
