@@ -102,9 +102,10 @@ class SynthesisConfig:
     tip_flatness : bool
         With a fingertip radius, a pinch sample's flatness is that of the patch its
         fingertip's centre sees (:func:`.tipnormal.centre_flatness`: the samples whose
-        fingertip centres lie within the patch radius), not of the surface around it. Off
-        by default: it pinches thin faceted rims (teacups) but the default bench measured
-        82/90 held against 83/90 (CHANGELOG).
+        fingertip centres lie within the patch radius), not of the surface around it: a
+        fingertip much bigger than a thin rim (a teacup's handle) rests on it stably, though
+        the rim turns under it. On by default (CHANGELOG: the hollow containers' handle
+        contacts, and the default bench within a trial).
     draws : int
         Random endpoint sets drawn for the balanced pinch sets.
     reach_slack : float
@@ -168,7 +169,7 @@ class SynthesisConfig:
     other_side: float = -0.5
     sheet_depth: float = 0.15
     tip_angle: float = math.pi
-    tip_flatness: bool = False
+    tip_flatness: bool = True
     draws: int = 4000
     reach_slack: float = 0.1
     approach: tuple[float, ...] = (0.0, 0.5, 1.0)
