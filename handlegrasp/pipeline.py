@@ -180,10 +180,8 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
     grasp, grasp_part = None, handle
     whole_fit = False  # a view's grasp on one superquadric fitted to all of it
 
-    synthesis = config.synthesis if camera is None else _view_synthesis(config.synthesis)
-
     def synth(mesh: Any, faces: np.ndarray, **constraint: Any) -> Any:
-        constraint.setdefault("config", synthesis)  # the brace passes its own
+        constraint.setdefault("config", config.synthesis)  # the brace passes its own
         if completion is not None and mesh is completion.mesh:  # a view: its guessed faces
             constraint["guessed"] = np.flatnonzero(~completion.observed)
         return fc.synthesize(mesh, faces, int(fingers), float(mu), rng, gravity=g_local,
@@ -235,7 +233,7 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
         if (grasp is not None and grasp_part == handle and not body and not whole_fit
                 and len(part_faces) > 1 and grasp.gravity):
             grasp, braced, note = brace(grasp, synth, unit, part_faces, pieces, completion,
-                                        int(fingers), synthesis)
+                                        int(fingers), config.synthesis)
             notes += [note] if note else []
     if grasp is None:
         raise PlanError(f"no {fingers}-finger force-closure grasp (mu {mu}) on any of the "
@@ -290,21 +288,6 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
                      strategy=strategy,
                      input_path=str(mesh_or_path) if isinstance(mesh_or_path, str | PathLike)
                      else None, handle_method=found.method, config=config, observed=observed)
-
-
-def _view_synthesis(synthesis: Any) -> Any:
-    """The contact search's settings on a single view: ``tip_flatness`` off.
-
-    Centre flatness follows the fingertip's centre ``p + r n`` over the surface, so it is only
-    as good as the normals: a view's observed normals are smoothed from depth noise and its
-    fitted sides' are off by about a friction cone (CHANGELOG, ``guessrisk``). Measured on the
-    views bench (72 paired trials): 48 held with it off, 44 with it on.
-    """
-    from dataclasses import replace
-
-    from handlegrasp.synthesis import SynthesisConfig
-
-    return replace(synthesis or SynthesisConfig(), tip_flatness=False)
 
 
 def _fingertip(given: float | None, mesh: Any, notes: list[str],

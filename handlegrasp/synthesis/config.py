@@ -102,10 +102,11 @@ class SynthesisConfig:
     tip_flatness : bool
         With a fingertip radius, a pinch sample's flatness is that of the patch its
         fingertip's centre sees (:func:`.tipnormal.centre_flatness`: the samples whose
-        fingertip centres lie within the patch radius), not of the surface around it: a
-        fingertip much bigger than a thin rim (a teacup's handle) rests on it stably, though
-        the rim turns under it. On by default (CHANGELOG: the hollow containers' handle
-        contacts, and the default bench within a trial).
+        fingertip centres lie within the patch radius), not of the surface around it: a thin
+        rim (a teacup's handle) that turns under a big fingertip passes. Off by default: it
+        puts contacts on the hollow teacups' thin handles, but the pinches it admits hold
+        less (fresh clone, paired: default
+        bench 83 -> 82 of 90, novel 44 -> 40 of 60, single views 48 -> 44 of 72; CHANGELOG).
     draws : int
         Random endpoint sets drawn for the balanced pinch sets.
     reach_slack : float
@@ -169,7 +170,7 @@ class SynthesisConfig:
     other_side: float = -0.5
     sheet_depth: float = 0.15
     tip_angle: float = math.pi
-    tip_flatness: bool = True
+    tip_flatness: bool = False
     draws: int = 4000
     reach_slack: float = 0.1
     approach: tuple[float, ...] = (0.0, 0.5, 1.0)
