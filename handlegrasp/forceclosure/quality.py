@@ -27,6 +27,8 @@ measurement is in CHANGELOG.md).
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from handlegrasp.errors import InputError
@@ -36,6 +38,7 @@ from .exact import HULL_TOL, SolverError, hull_epsilon, hull_equations, ray_exit
 from .wrenches import edge_wrenches, reference
 
 __all__ = ["SHAKE", "epsilon_quality", "task_quality", "task_directions", "finger_limited_reach",
+           "limited_reach_program",
            "sub_hull_reaches", "balance"]
 
 #: shake acceleration (in g) added to the weight along every axis at once in the task directions.
@@ -183,6 +186,46 @@ def balance(points: np.ndarray, normals: np.ndarray, cand_points: np.ndarray,
 
 
 
+def limited_reach_program(w: np.ndarray, directions: np.ndarray, n: int, edges: int,
+                          limits: np.ndarray) -> Any:
+    """The linear program of :func:`finger_limited_reach`, solved by HiGHS.
+
+    Maximise ``t`` such that, for every task wrench ``d_j``, non-negative edge forces ``a_j``
+    give ``w a_j = t d_j`` with each finger's edge forces summing to at most its limit.
+
+    Parameters
+    ----------
+    w : (6, n * edges) float
+        The edge wrenches, finger-major.
+    directions : (d, 6) float
+        Task wrenches.
+    n, edges : int
+        Fingers and pyramid sides.
+    limits : (n,) float
+        Per finger, the edge-force sum at which its normal force is one.
+
+    Returns
+    -------
+    scipy.optimize.OptimizeResult
+        ``x[-1]`` is ``t`` where ``status`` is 0.
+    """
+    from scipy.optimize import linprog
+
+    dirs = np.asarray(directions, dtype=float).reshape(-1, 6)
+    k, ne = len(dirs), w.shape[1]
+    a_eq = np.zeros((6 * k, k * ne + 1))  # dense: a few hundred columns, faster than sparse
+    a_ub = np.zeros((k * n, k * ne + 1))
+    finger_sum = np.kron(np.eye(n), np.ones(edges))  # (n, nE): each finger's edge forces
+    for j in range(k):
+        a_eq[6 * j:6 * j + 6, j * ne:(j + 1) * ne] = w
+        a_eq[6 * j:6 * j + 6, -1] = -dirs[j]
+        a_ub[j * n:(j + 1) * n, j * ne:(j + 1) * ne] = finger_sum
+    cost = np.zeros(k * ne + 1)
+    cost[-1] = -1.0
+    return linprog(cost, A_ub=a_ub, b_ub=np.tile(np.asarray(limits, dtype=float), k), A_eq=a_eq,
+                   b_eq=np.zeros(6 * k), bounds=(0, None), method="highs")
+
+
 def finger_limited_reach(points: np.ndarray, normals: np.ndarray, mu: float, edges: int,
                          center: np.ndarray, scale: float, directions: np.ndarray) -> float:
     """Largest multiple of every task wrench the grasp holds with unit normal force per finger.
@@ -211,22 +254,9 @@ def finger_limited_reach(points: np.ndarray, normals: np.ndarray, mu: float, edg
     SolverError
         HiGHS failed on the program (not merely found it infeasible).
     """
-    from scipy.optimize import linprog
-
     w = edge_wrenches(points, normals, mu, edges, center, scale).reshape(-1, 6).T  # (6, nE)
-    dirs = np.asarray(directions, dtype=float).reshape(-1, 6)
-    k, n, ne = len(dirs), len(points), w.shape[1]
-    a_eq = np.zeros((6 * k, k * ne + 1))  # dense: a few hundred columns, faster than sparse
-    a_ub = np.zeros((k * n, k * ne + 1))
-    finger_sum = np.kron(np.eye(n), np.ones(edges))  # (n, nE): each finger's edge forces
-    for j in range(k):
-        a_eq[6 * j:6 * j + 6, j * ne:(j + 1) * ne] = w
-        a_eq[6 * j:6 * j + 6, -1] = -dirs[j]
-        a_ub[j * n:(j + 1) * n, j * ne:(j + 1) * ne] = finger_sum
-    cost = np.zeros(k * ne + 1)
-    cost[-1] = -1.0
-    result = linprog(cost, A_ub=a_ub, b_ub=np.full(k * n, np.sqrt(1.0 + mu * mu)), A_eq=a_eq,
-                     b_eq=np.zeros(6 * k), bounds=(0, None), method="highs")
+    result = limited_reach_program(w, directions, len(points), edges,
+                                   np.full(len(points), np.sqrt(1.0 + mu * mu)))
     if result.status == 0:
         return float(max(result.x[-1], 0.0))
     if result.status == 2:  # infeasible cannot happen (t = 0, a = 0 is feasible); be explicit

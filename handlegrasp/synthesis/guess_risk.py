@@ -30,6 +30,7 @@ import math
 
 import numpy as np
 
+from handlegrasp.forceclosure.quality import limited_reach_program
 from handlegrasp.forceclosure.wrenches import edge_wrenches
 
 __all__ = ["GUESS_TRUST", "robust_mu", "robust_limited_reach"]
@@ -78,29 +79,14 @@ def robust_limited_reach(points: np.ndarray, normals: np.ndarray, guess: np.ndar
     float
         ``t >= 0``; 0 when some direction cannot be held at all (or HiGHS fails).
     """
-    from scipy.optimize import linprog
-
     guess = np.asarray(guess, dtype=bool)
     mus = np.where(guess, robust_mu(mu, trust), mu)
     w = np.empty((len(points), edges, 6))
     for value in np.unique(mus):
         rows = mus == value
         w[rows] = edge_wrenches(points[rows], normals[rows], float(value), edges, center, scale)
-    w = w.reshape(-1, 6).T  # (6, nE)
-    dirs = np.asarray(directions, dtype=float).reshape(-1, 6)
-    k, n, ne = len(dirs), len(points), w.shape[1]
-    a_eq = np.zeros((6 * k, k * ne + 1))
-    a_ub = np.zeros((k * n, k * ne + 1))
-    finger_sum = np.kron(np.eye(n), np.ones(edges))  # (n, nE): each finger's edge forces
-    for j in range(k):
-        a_eq[6 * j:6 * j + 6, j * ne:(j + 1) * ne] = w
-        a_eq[6 * j:6 * j + 6, -1] = -dirs[j]
-        a_ub[j * n:(j + 1) * n, j * ne:(j + 1) * ne] = finger_sum
-    cost = np.zeros(k * ne + 1)
-    cost[-1] = -1.0
     # a unit edge force pushes its normal by 1 / sqrt(1 + mu_i^2): the normal limit per finger
-    limit = np.tile(np.sqrt(1.0 + mus * mus), k)
-    result = linprog(cost, A_ub=a_ub, b_ub=limit, A_eq=a_eq, b_eq=np.zeros(6 * k),
-                     bounds=(0, None), method="highs")
+    result = limited_reach_program(w.reshape(-1, 6).T, directions, len(points), edges,
+                                   np.sqrt(1.0 + mus * mus))
     return float(max(result.x[-1], 0.0)) if result.status == 0 else 0.0
 
