@@ -33,8 +33,6 @@ from handlegrasp.timing import Clock
 __all__ = ["plan_grasp", "OPTIONS"]
 
 
-
-
 def _check_args(fingers: int, mu: float, gravity: object, config: PlanConfig | None,
                 opts: dict) -> tuple[PlanConfig, np.ndarray | None]:
     if config is None:
