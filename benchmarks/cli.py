@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from pathlib import Path
 from typing import Any
 
 __all__ = ["register", "config_from_args", "cmd_bench"]
@@ -93,7 +94,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--retry-errors", action="store_true",
                    help="re-run trials recorded as crashed or timed out")
     p.add_argument("--report-only", action="store_true",
-                   help="write the report from the trials already in --out; run nothing")
+                   help="write the report from the trials already in --out; run nothing (the "
+                   "run's corpora, planners, limits, trials and view come from --out/run.json "
+                   "unless --corpus, --corpus-if-present, --planner, --limit, --corpus-limit "
+                   "or --object is given)")
     p.add_argument("--gates", nargs="?", const="", metavar="TOML",
                    help="check the success-rate gates (default: benchmarks/gates.toml, "
                    "section [full]) and exit 1 when one fails")
@@ -109,11 +113,36 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.set_defaults(handler=cmd_bench)
 
 
+#: the run's selection, which ``--report-only`` reads from ``run.json`` when none is given
+SELECTION = ("corpora", "optional_corpora", "corpus_limits", "planners", "trials", "limit",
+             "objects", "view")
+
+
+def _recorded_selection(args: argparse.Namespace) -> dict[str, Any]:
+    """With ``--report-only`` and no selection on the command line, the selection the run in
+    ``--out`` recorded (``run.json``), so its report is rebuilt from its own objects; else {}."""
+    from .runner import RUN_FILE
+
+    given = (args.corpus, args.corpus_if_present, args.planner, args.limit, args.corpus_limit,
+             args.object)
+    path = Path(args.out) / RUN_FILE
+    if not args.report_only or any(v is not None for v in given) or not path.is_file():
+        return {}
+    recorded = json.loads(path.read_text()).get("config", {})
+    out = {k: recorded[k] for k in SELECTION if k in recorded}
+    for key in ("corpora", "optional_corpora", "planners", "objects"):
+        if key in out:
+            out[key] = tuple(out[key])
+    return out
+
+
 def config_from_args(args: argparse.Namespace) -> Any:
     """A :class:`~benchmarks.runner.BenchConfig` from parsed ``bench`` arguments."""
+    import dataclasses
+
     from .runner import DEFAULT_CORPORA, HARNESS_DEFAULTS, BenchConfig
 
-    return BenchConfig(
+    config = BenchConfig(
         corpora=tuple(args.corpus or (() if args.corpus_if_present else DEFAULT_CORPORA)),
         optional_corpora=tuple(args.corpus_if_present or ()),
         corpus_limits=dict(args.corpus_limit or []), planners=tuple(args.planner or ()),
@@ -126,6 +155,8 @@ def config_from_args(args: argparse.Namespace) -> Any:
         report_only=args.report_only, mass_model=args.mass_model, view=args.view,
         folder_up=args.up,
     )
+    recorded = _recorded_selection(args)
+    return dataclasses.replace(config, **recorded) if recorded else config
 
 
 def cmd_bench(args: argparse.Namespace) -> int:

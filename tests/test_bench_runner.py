@@ -137,6 +137,23 @@ def test_resume_skips_done_and_survives_torn_line(run, tmp_path: Path) -> None:
 
 
 @pytest.mark.slow
+def test_report_only_reads_the_runs_own_selection(run, tmp_path: Path,
+                                                  capsys: pytest.CaptureFixture) -> None:
+    out, first = run
+    copy = tmp_path / "reported"
+    shutil.copytree(out, copy)
+    # no corpus, planner or limit on the command line: the run's own (run.json), not the
+    # bench's defaults (every planner over synthetic and YCB, no limit)
+    assert main(["bench", "--report-only", "--quiet", "--gallery", "0", "--out", str(copy)]) == 0
+    recorded = json.loads((copy / "run.json").read_text())["config"]
+    assert recorded["corpora"] == ["synthetic"] and recorded["planners"] == ["random"]
+    assert recorded["limit"] == OBJECTS
+    summary = json.loads((copy / "summary.json").read_text())
+    assert summary["trials_done"] == summary["trials_expected"] == len(first.records)
+    assert f"{len(first.records)} trials (0 run now" in capsys.readouterr().out
+
+
+@pytest.mark.slow
 def test_resume_refuses_other_settings(run, tmp_path: Path) -> None:
     out, _ = run
     copy = tmp_path / "other"
