@@ -76,6 +76,9 @@ class Analysis:
         The handle and the touching parts that stand out of the body with it, the handle first
         (:mod:`handlegrasp.handle.pieces`: a handle the segmentation cut apart);
         ``[handle]`` when it is in one piece.
+    shells : ShellFusion or None
+        The body's closed shells fused into one surface before segmentation
+        (:mod:`handlegrasp.shells`); None when it was used as loaded.
     """
 
     mesh: trimesh.Trimesh
@@ -95,6 +98,7 @@ class Analysis:
     shapes: Any = None
     no_handle: str | None = None
     pieces: list[int] = field(default_factory=list)
+    shells: Any = None
 
     def __post_init__(self) -> None:
         if not self.pieces:
@@ -180,7 +184,7 @@ def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *
     if not parts.usable:  # the whole object is one part: there is nothing to choose between
         return Analysis(mesh, frame, size, unit, part_faces, areas, fitted,
                         np.full((1, 8), np.nan), np.full(1, np.nan), [0], 0, parts.fit_errors,
-                        parts.body, handle_method)
+                        parts.body, handle_method, shells=parts.shells)
     with clock.stage("handle"):
         codes = parts.codes()
         big = parts.candidates()
@@ -199,4 +203,4 @@ def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *
                     no_handle_reason(unit, part_faces, areas, codes, big, handle, partial,
                                      None if shapes is None or shapes.knobs is None
                                      else bool(shapes.knobs[handle])),
-                    pieces)
+                    pieces, parts.shells)

@@ -60,6 +60,9 @@ class Parts:
     area_scale : float
         The factor on :data:`MIN_CHOICE_AREA` (and on the segmenter's ``min_area``) for the
         hand that grasps the object (:func:`handlegrasp.fingertip.hand_area_scale`; 1: none).
+    shells : ShellFusion or None
+        The closed shells of the body fused into one surface (:mod:`handlegrasp.shells`);
+        None when the body was used as loaded.
     """
 
     mesh: trimesh.Trimesh
@@ -72,6 +75,7 @@ class Parts:
     fitted: list[Any]
     fit_errors: list[str | None]
     area_scale: float = 1.0
+    shells: Any = None
 
     @property
     def usable(self) -> list[int]:
@@ -132,7 +136,9 @@ def take_apart(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *,
     ``fit`` of ``clock``).
 
     A mesh that holds several separate bodies is taken apart on loading and only its largest
-    is analysed (:func:`handlegrasp.bodies.choose_body`; ``Parts.body`` says which).
+    is analysed (:func:`handlegrasp.bodies.choose_body`; ``Parts.body`` says which). A body of
+    closed shells that pass into each other is fused into one surface first
+    (:func:`handlegrasp.shells.fuse_shells`; ``Parts.shells`` says so).
 
     Parameters
     ----------
@@ -171,11 +177,13 @@ def take_apart(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *,
     """
     from handlegrasp.bodies import choose_body
     from handlegrasp.segmentation import segment as segment_mesh
+    from handlegrasp.shells import fuse_shells
 
     rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
     clock = clock or Clock()
     with clock.stage("load"):
         mesh, body = choose_body(load_mesh(mesh_or_path, **dict(load or {})))
+        mesh, shells = (mesh, None) if partial else fuse_shells(mesh)
     with clock.stage("frame"):
         frame, size, unit = normalised(mesh)
     area_scale = _area_scale(float(np.max(mesh.extents)), fingertip_radius)
@@ -188,7 +196,8 @@ def take_apart(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *,
         explained = fit_parts_explained(unit, part_faces, rng, int(fit_points), fit_config,
                                         trim=partial)
     parts = Parts(mesh, body, frame, size, unit, part_faces, areas,
-                  [sq for sq, _ in explained], [why for _, why in explained], area_scale)
+                  [sq for sq, _ in explained], [why for _, why in explained], area_scale,
+                  shells)
     if not parts.usable and len(part_faces) > 1:
         raise PlanError(f"no superquadric could be fitted to any of the {len(part_faces)} parts "
                         f"(each fit failed or spanned more than {MAX_MODEL_SPAN} times its part's "

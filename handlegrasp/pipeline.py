@@ -151,6 +151,8 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
 
     g_local = None if g_world is None else frame.directions_to_local(g_world[None])[0]
     notes: list[str] = [] if found.body is None or found.body.note is None else [found.body.note]
+    if found.shells is not None:
+        notes.append(found.shells.note)
     if len(part_faces) > 1:  # a part without a superquadric can never be chosen: say so
         notes += [f"part {i} ({len(part_faces[i])} faces) has no superquadric, so it could not "
                   f"be chosen as the handle: {why}"
@@ -276,7 +278,7 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
             "epsilon": float(fc.epsilon_quality(contacts, normals, mu, edges=edges)),
         }
     parts = [
-        Part(faces=face_index[faces],
+        Part(faces=np.unique(face_index[faces]),
              superquadric=None if found.fitted[i] is None
              else found.fitted[i].scaled(size).transformed(frame.matrix),
              code=np.nan_to_num(found.codes[i]), area=float(found.areas[i] * size**2),

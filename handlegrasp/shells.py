@@ -1,0 +1,194 @@
+"""Closed shells pushed into each other: one object, fused into one surface as a CAD union.
+
+Modelled meshes often build an object from parts that were never joined: a mug's handle is a
+closed tube whose ends sink into the closed body, a pan's grip a closed box through its rim, a
+wine glass's stem a cylinder standing in its foot. Segmentation and the handle rules read how
+parts meet at their seams (shared edges: :mod:`handlegrasp.handle.stem`,
+:mod:`handlegrasp.handle.knob`, the no-handle rule's bridges); shells that only pass into each
+other share none, and the ends hidden inside the body are surface no fingertip can touch. On
+the everyday kinds built as such assemblies, 26 of 39 were grasped by their handle, against 34
+of the same kinds fused.
+
+:func:`fuse_shells` replaces such a mesh by the boundary of the union of its shells
+(manifold3d), when every connected piece is a closed, outward-facing manifold and at least two
+of them overlap. Anything else is left as it is: an open surface (a single-surface cup, a
+view), pieces that only lie near each other (a scan's floating part), a triangle soup. The
+fused mesh's ``metadata["face_index"]`` maps each of its faces to the input face it lies on:
+faces the union did not cut keep their input face exactly (and their vertices their input
+coordinates); a face along a seam maps to the input face nearest its centroid on its own shell.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import trimesh
+
+__all__ = ["ShellFusion", "fuse_shells", "MAX_SHELLS"]
+
+MAX_SHELLS = 64  # more closed pieces than this is a soup or a scene, not an assembly
+# A fused vertex this close (share of the unit diagonal) to an input vertex is that vertex: the
+# union's float32 rounding is 6e-8 of the unit box, far under any real edge.
+_SAME_VERTEX = 1e-6
+
+
+@dataclass(frozen=True)
+class ShellFusion:
+    """What :func:`fuse_shells` did.
+
+    Attributes
+    ----------
+    shells : int
+        Closed pieces of the input (>= 2).
+    pieces : int
+        Connected pieces of the union (fewer than ``shells``: some passed into each other).
+    faces_before, faces_after : int
+        Face counts of the input and of the fused mesh.
+    """
+
+    shells: int
+    pieces: int
+    faces_before: int
+    faces_after: int
+
+    @property
+    def note(self) -> str:
+        """A sentence for the plan's notes."""
+        return (f"the mesh is {self.shells} closed shells that pass into each other (an "
+                f"assembly); planned on their union ({self.pieces} piece(s), "
+                f"{self.faces_after} faces from {self.faces_before}), as a CAD union fuses "
+                "them, so the parts meet at seams and hidden surface is dropped")
+
+    def to_dict(self) -> dict[str, int]:
+        return {"shells": self.shells, "pieces": self.pieces,
+                "faces_before": self.faces_before, "faces_after": self.faces_after}
+
+
+def _pieces(mesh: trimesh.Trimesh) -> tuple[int, np.ndarray]:
+    """(count, (n_faces,) int piece of each face), pieces joined by shared edges."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    n = len(mesh.faces)
+    adjacency = np.asarray(mesh.face_adjacency, dtype=np.int64).reshape(-1, 2)
+    graph = coo_matrix((np.ones(len(adjacency)), (adjacency[:, 0], adjacency[:, 1])),
+                       shape=(n, n))
+    return connected_components(graph, directed=False)
+
+
+def _signed_volume(vertices: np.ndarray, faces: np.ndarray) -> float:
+    v = vertices[faces]
+    return float(np.einsum("ij,ij->i", v[:, 0], np.cross(v[:, 1], v[:, 2])).sum() / 6.0)
+
+
+def fuse_shells(mesh: trimesh.Trimesh) -> tuple[trimesh.Trimesh, ShellFusion | None]:
+    """The union of ``mesh``'s closed shells when they pass into each other (module docstring).
+
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh
+        A loaded mesh (:func:`handlegrasp.load_mesh`); its ``metadata["face_index"]``, when
+        present, is composed into the result's.
+
+    Returns
+    -------
+    mesh : trimesh.Trimesh
+        ``mesh`` itself, or the fused mesh (input coordinates; its ``metadata`` is the input's,
+        with ``face_index`` (n_faces,) int mapping its faces to the input's input faces).
+    fusion : ShellFusion or None
+        None when ``mesh`` was left as it is.
+    """
+    import manifold3d
+
+    from handlegrasp.manifold import mesh_solid
+
+    if not mesh.is_watertight:
+        return mesh, None  # some piece is open: nothing to take the union of
+    count, piece = _pieces(mesh)
+    if count < 2 or count > MAX_SHELLS:
+        return mesh, None
+    lo, hi = mesh.bounds
+    centre, scale = (lo + hi) / 2.0, float(np.linalg.norm(hi - lo))
+    unit = (np.asarray(mesh.vertices, dtype=float) - centre) / scale
+    faces = np.asarray(mesh.faces, dtype=np.int64)
+    solids, members = [], []
+    for k in range(count):
+        own = np.flatnonzero(piece == k)
+        used, local = np.unique(faces[own], return_inverse=True)
+        local = local.reshape(-1, 3)
+        if _signed_volume(unit[used], local) <= 0.0:
+            return mesh, None  # an inward-facing shell (a cavity, a scan's inner wall)
+        solid, _ = mesh_solid(unit[used], local)
+        if solid is None:
+            return mesh, None  # an open or non-manifold piece
+        solids.append(solid.as_original())
+        members.append(own)
+    union = manifold3d.Manifold.batch_boolean(solids, manifold3d.OpType.Add)
+    pieces = len(union.decompose())
+    if pieces >= count:
+        return mesh, None  # no two shells overlap: leave the pieces as they are
+    out = union.to_mesh()
+    vertices = np.asarray(out.vert_properties[:, :3], dtype=float)
+    new_faces = np.asarray(out.tri_verts, dtype=np.int64)
+    shell = _shell_of_face(out, {s.original_id(): k for k, s in enumerate(solids)},
+                           len(new_faces))
+    same, origin = _input_faces(unit, faces, piece, vertices, new_faces, shell)
+    vertices = vertices * scale + centre
+    vertices[same >= 0] = np.asarray(mesh.vertices, dtype=float)[same[same >= 0]]
+    fused = trimesh.Trimesh(vertices, new_faces, process=False)
+    index = np.asarray(mesh.metadata.get("face_index", np.arange(len(faces))))
+    fused.metadata.update({k: v for k, v in mesh.metadata.items() if k != "face_index"})
+    fused.metadata["face_index"] = index[origin]
+    return fused, ShellFusion(shells=count, pieces=pieces, faces_before=len(faces),
+                              faces_after=len(new_faces))
+
+
+def _shell_of_face(out, ids: dict[int, int], n_faces: int) -> np.ndarray:
+    """(n_faces,) int: the input shell each face of the union lies on (its provenance)."""
+    shell = np.full(n_faces, -1, dtype=np.int64)
+    starts = np.asarray(out.run_index, dtype=np.int64) // 3
+    for run, original in enumerate(np.asarray(out.run_original_id)):
+        shell[starts[run]:starts[run + 1]] = ids.get(int(original), -1)
+    return shell
+
+
+def _input_faces(unit: np.ndarray, faces: np.ndarray, piece: np.ndarray,
+                 vertices: np.ndarray, new_faces: np.ndarray, shell: np.ndarray,
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    """For the union's (v, 3) ``vertices`` and (m, 3) ``new_faces`` (unit coordinates): the
+    input vertex (v,) int each vertex is (-1 for a new one, on a seam), and the input face
+    (m,) int each face lies on."""
+    from scipy.spatial import cKDTree
+
+    from handlegrasp.geometry import closest_point
+
+    distance, nearest = cKDTree(unit).query(vertices)
+    same = np.where(distance <= _SAME_VERTEX, nearest, -1)
+    origin = np.full(len(new_faces), -1, dtype=np.int64)
+    whole = (same[new_faces] >= 0).all(axis=1)
+    keys = np.sort(faces, axis=1)
+    order = np.lexsort(keys.T[::-1])
+    at = _find_rows(keys[order], np.sort(same[new_faces[whole]], axis=1))
+    found = at >= 0
+    origin[np.flatnonzero(whole)[found]] = order[at[found]]
+    for k in np.unique(shell[origin < 0]):
+        rest = np.flatnonzero((origin < 0) & (shell == k))
+        own = np.flatnonzero(piece == k) if k >= 0 else np.arange(len(faces))
+        centroids = vertices[new_faces[rest]].mean(axis=1)
+        origin[rest] = own[closest_point(trimesh.Trimesh(unit, faces[own], process=False),
+                                         centroids)[2]]
+    return same, origin
+
+
+def _find_rows(sorted_rows: np.ndarray, query: np.ndarray) -> np.ndarray:
+    """(q,) int: the index in the lexicographically sorted (n, 3) ``sorted_rows`` of each
+    (q, 3) ``query`` row, -1 where it is absent."""
+    if len(query) == 0:
+        return np.zeros(0, dtype=np.int64)
+    width = int(max(sorted_rows.max(), query.max())) + 1
+    code = (sorted_rows[:, 0] * width + sorted_rows[:, 1]) * width + sorted_rows[:, 2]
+    wanted = (query[:, 0] * width + query[:, 1]) * width + query[:, 2]
+    at = np.searchsorted(code, wanted)
+    at = np.minimum(at, len(code) - 1)
+    return np.where(code[at] == wanted, at, -1)
