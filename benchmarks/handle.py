@@ -1,9 +1,9 @@
 """Handle-choice benchmark: HandleNet on the synthetic set, on fitted and segmented parts, on
 novel objects, on YCB scans, on hollow containers (and there: are all contacts on the handle?,
 benchmarks/handle_hollow.py), on everyday objects built as CAD models are (the same question,
-benchmarks/handle_everyday.py); real objects (Princeton cups, YCB handle objects: are all contacts
-on the handle?) and the stability of the choice under perturbations; plan_grasp time on a
-20k-face mesh; training time.
+benchmarks/handle_everyday.py: fused, assembled of closed shells, and low-poly at a coarse factor
+of 2); real objects (Princeton cups, YCB handle objects: are all contacts on the handle?) and the
+stability of the choice under perturbations; plan_grasp time on a 20k-face mesh; training time.
 
 Each accuracy row is the share of objects whose chosen part is the labelled one; a segment
 counts as the labelled part when most of its area lies on it. The columns are the handle
@@ -243,7 +243,7 @@ def main(argv: list[str] | None = None) -> int:
         ycb_table(ycb), "", *real_parts(args),
         *([] if args.no_hollow_contacts else
           [hollow_section(args.hollow_per_kind, args.hollow_defect_per_kind)]),
-        *([] if args.no_everyday else [everyday_section()]),
+        *([] if args.no_everyday else [everyday_section(assembled=True, coarse=(2,))]),
         "## plan_grasp time (one process, CoACD not used)", "", times, "",
     ]
     if not args.no_train:

@@ -13,11 +13,16 @@ contacts are on it), ``plan failed`` (``plan_grasp`` raised).
 A measuring set only: not trained on, not tuned to. The 16 kinds marked ``probe`` are the
 session-7 probe's (exp/s7/everyday.py). Optional variants (``benchmarks.everyday.variants``)
 tell a kind's outcome from luck: the same surface in small triangles (``--fine``), the same
-mesh in other face and vertex orders (``--shuffle``), other proportions (``--stretch``).
+mesh in other face and vertex orders (``--shuffle``), other proportions (``--stretch``). Two
+other builds hold the kinds as real model sets do: ``--assembled``, each solid its own closed
+shell pushed into the others and never fused (as modelled sets hold them; a contact inside
+another shell is buried, not on the handle), and ``--coarse F``, every primitive with about
+1/F of its sections (a low-poly game asset); both together add the low-poly assemblies. Each
+build is its own table, against the fused one; the other variants stay on the fused build.
 
     python -m benchmarks.handle_everyday [--kinds NAME ...] [--seed N] [--fine SHARE]
-        [--method paper|thin-part|geometric] [--stretch N]
-        [--shuffle N]
+        [--method paper|thin-part|geometric] [--stretch N] [--shuffle N] [--assembled]
+        [--coarse F [F ...]]
 """
 
 from __future__ import annotations
@@ -29,12 +34,14 @@ from collections.abc import Sequence
 import numpy as np
 
 from benchmarks.everyday.measure import STAGES, measure_one
-from benchmarks.everyday.objects import KINDS, build
+from benchmarks.everyday.objects import KINDS, assemble, build
+from benchmarks.everyday.shapes import FULL, Detail
 from benchmarks.everyday.variants import (
     STRETCH,
     flips,
     shuffle_records,
     stretch_records,
+    summary_table,
     variant_table,
 )
 from handlegrasp.methods import HANDLE_METHODS
@@ -43,12 +50,15 @@ __all__ = ["STAGES", "measure", "tables", "everyday_section", "main"]
 
 
 def measure(names: Sequence[str] | None = None, seed: int = 0,
-            fine: float | None = None, method: str | None = None) -> list[dict]:
-    """One record per kind (all of :data:`KINDS`, or those ``names``), in table order; with
-    ``fine``, each mesh subdivided first to edges of at most ``fine`` of its bounding-box
-    diagonal (the same surface in small triangles, as a remesher or a scan would give it)."""
+            fine: float | None = None, method: str | None = None, detail: Detail = FULL,
+            assembled: bool = False) -> list[dict]:
+    """One record per kind (all of :data:`KINDS`, or those ``names``), in table order, built at
+    ``detail`` (fused, or ``assembled`` of closed shells); with ``fine``, each mesh subdivided
+    first to edges of at most ``fine`` of its bounding-box diagonal (the same surface in small
+    triangles, as a remesher or a scan would give it)."""
     kinds = [k for k in KINDS if names is None or k.name in names]
-    objects = (build(k) for k in kinds)
+    make = assemble if assembled else build
+    objects = (make(k, detail) for k in kinds)
     if fine is not None:
         objects = (o.subdivided(fine * float(np.linalg.norm(o.mesh.extents))) for o in objects)
     return [measure_one(o, seed, method) for o in objects]
@@ -100,24 +110,32 @@ def tables(records: Sequence[dict]) -> list[str]:
     return lines
 
 
+def _build_name(coarse: int, assembled: bool) -> str:
+    return (("assembled" if assembled else "fused")
+            + (f", coarse {coarse}" if coarse > 1 else ""))
+
+
 def everyday_section(names: Sequence[str] | None = None, seed: int = 0,
                      fine: float | None = None, method: str | None = None,
-                     stretch: int = 0, shuffle: int = 0) -> str:
+                     stretch: int = 0, shuffle: int = 0, assembled: bool = False,
+                     coarse: Sequence[int] = ()) -> str:
     """The markdown section: per-object results, summary, stages, the misses in words; with
-    ``fine``, the same again on the subdivided meshes and the objects whose stage changed."""
+    ``fine``, the same again on the subdivided meshes and the objects whose stage changed;
+    with ``assembled`` and each factor of ``coarse``, the same on those builds (both: also the
+    low-poly assemblies), each against the fused one, and a summary of the builds."""
     start = time.perf_counter()
-    coarse = measure(names, seed, method=method)
+    fused = measure(names, seed, method=method)
     lines = ["## Everyday objects (benchmarks.everyday): chosen part and contacts"
              + (f" (handle method {method})" if method else ""), "",
              " ".join(__doc__.split("\n\n")[1].split()), "",
              "As fused (the union's own triangles, long slivers as a CAD export has them):", "",
-             *tables(coarse)]
+             *tables(fused)]
     if fine is not None:
         subdivided = measure(names, seed, fine, method)
         lines += ["", f"The same surfaces subdivided to edges under {fine:g} of each object's "
                   "diagonal (small triangles, as a remesher or a scan gives them):", "",
                   *tables(subdivided), "", "Objects whose stage changed with the triangles:",
-                  "", *flips(coarse, subdivided)]
+                  "", *flips(fused, subdivided)]
     if stretch > 0:
         stretched = stretch_records(names, stretch, seed)
         lines += ["", f"{stretch} other proportions of each kind (every axis scaled within "
@@ -125,7 +143,23 @@ def everyday_section(names: Sequence[str] | None = None, seed: int = 0,
     if shuffle > 0:
         lines += ["", f"{shuffle} other face and vertex orders of each mesh (the same "
                   "triangles):", "", *variant_table(shuffle_records(names, shuffle, seed))]
-    n = len(coarse) * (1 + (fine is not None) + stretch + shuffle)
+    builds = [(f, a) for f in (1, *coarse) for a in (False, True)
+              if (f, a) != (1, False) and (assembled or not a)]
+    runs = [("fused", fused)]
+    for factor, shells in builds:
+        name = _build_name(factor, shells)
+        records = measure(names, seed, method=method, detail=Detail(factor), assembled=shells)
+        what = ("each solid its own closed shell (minus the hollows), pushed into the others, "
+                "not fused" if shells else "fused")
+        if factor > 1:
+            what += f", every primitive with about 1/{factor} of its sections (low-poly)"
+        lines += ["", f"Build {name}: {what}:", "", *tables(records), "",
+                  f"Objects whose stage differs from the fused build's ({name}):", "",
+                  *flips(fused, records, ("fused", name))]
+        runs.append((name, records))
+    if len(runs) > 1:
+        lines += ["", "The builds side by side:", "", *summary_table(runs)]
+    n = len(fused) * (1 + (fine is not None) + stretch + shuffle + len(builds))
     lines += ["", f"{n} plans in {time.perf_counter() - start:.0f} s."]
     return "\n".join(lines) + "\n"
 
@@ -144,9 +178,16 @@ def main(argv: list[str] | None = None) -> int:
                              f"{100 * STRETCH:.0f}%% of 1)")
     parser.add_argument("--shuffle", type=int, default=0, metavar="N",
                         help="also N other face and vertex orders of each mesh")
+    parser.add_argument("--assembled", action="store_true",
+                        help="also each kind as an assembly of closed shells, not fused")
+    parser.add_argument("--coarse", type=int, nargs="+", default=[], metavar="F",
+                        help="also each kind low-poly, every primitive with about 1/F of its "
+                             "sections (F >= 2; with --assembled, the assemblies too)")
     args = parser.parse_args(argv)
+    if any(f < 2 for f in args.coarse):
+        parser.error(f"--coarse factors must be integers >= 2, got {args.coarse}")
     print(everyday_section(args.kinds, args.seed, args.fine, args.method, args.stretch,
-                           args.shuffle))
+                           args.shuffle, args.assembled, tuple(dict.fromkeys(args.coarse))))
     return 0
 
 

@@ -1,28 +1,77 @@
 """One everyday object planned and scored: did the plan choose the grasped part, are all its
 contacts on it, and, when not, which stage lost it (``benchmarks.handle_everyday``'s
-docstring defines the stages) and which parts competed, in words."""
+docstring defines the stages) and which parts competed, in words.
+
+The plan's parts index the input mesh's faces (``Part.faces``; a face may be listed more than
+once when the planner split it): a part's handle share is over the distinct input faces it
+holds, and a contact's face is the nearest face among those the plan's parts hold. On an
+assembly (closed shells pushed into each other) a contact inside another shell is buried:
+no fingertip reaches it, so it is not on the handle whatever face it lies on."""
 
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 
 import numpy as np
+import trimesh
 
 from benchmarks.everyday.objects import EverydayObject
 from handlegrasp.errors import HandleGraspError
 
-__all__ = ["STAGES", "part_text", "measure_one"]
+__all__ = ["STAGES", "part_shares", "part_text", "winding_numbers", "measure_one"]
 
 STAGES = ("ok", "segmentation", "fit/size", "no handle", "choice", "grasp", "plan failed")
+INSIDE_WINDING = 0.75  # a point is inside a closed shell (winding 1), not on it (1/2) or out (0)
+
+
+def winding_numbers(mesh: trimesh.Trimesh, points: np.ndarray) -> np.ndarray:
+    """(k,) float: the winding number of the closed, outward-wound ``mesh`` about each of the
+    (k, 3) ``points`` (1 inside, 0 outside, 1/2 on the surface), the sum of its triangles'
+    solid angles (Van Oosterom and Strackee) over 4 pi."""
+    d = np.asarray(mesh.triangles)[None] - np.asarray(points, dtype=float)[:, None, None]
+    a, b, c = d[:, :, 0], d[:, :, 1], d[:, :, 2]  # (k, F, 3) each
+    la, lb, lc = (np.linalg.norm(v, axis=2) for v in (a, b, c))
+    numerator = np.einsum("kfi,kfi->kf", a, np.cross(b, c))
+    denominator = (la * lb * lc + np.einsum("kfi,kfi->kf", a, b) * lc
+                   + np.einsum("kfi,kfi->kf", a, c) * lb + np.einsum("kfi,kfi->kf", b, c) * la)
+    return np.arctan2(numerator, denominator).sum(axis=1) / (2 * np.pi)
+
+
+def part_shares(obj: EverydayObject, parts: Sequence[np.ndarray]) -> list[float]:
+    """Per part (its (m,) indices into the input mesh's faces, repeats allowed), the share of
+    the area of its distinct faces that lies on the grasped solids."""
+    area, on = obj.mesh.area_faces, obj.on_handle
+    out = []
+    for faces in parts:
+        f = np.unique(faces)
+        out.append(float(area[f][on[f]].sum() / max(area[f].sum(), 1e-300)))
+    return out
+
+
+def _buried(obj: EverydayObject, points: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """(k,) bool: on an assembly, the point (on face ``faces[j]``) lies inside a shell other
+    than its own (the shells are the faces of one solid label each); never on a fused body."""
+    out = np.zeros(len(points), dtype=bool)
+    if not obj.assembled:
+        return out
+    for label in np.unique(obj.solid_labels):
+        shell = obj.solid_labels == label
+        other = obj.solid_labels[faces] != label
+        if other.any():
+            mesh = trimesh.Trimesh(obj.mesh.vertices, obj.mesh.faces[shell], process=False)
+            out[other] |= winding_numbers(mesh, points[other]) > INSIDE_WINDING
+    return out
 
 
 def part_text(plan, index: int, obj: EverydayObject) -> str:
     """One part in words: its index, area (cm^2), share on the handle, network score, the
     superquadric's half-sizes (cm) and the solids it mostly lies on."""
+    faces = np.unique(plan.parts[index].faces)
     part = plan.parts[index]
-    area = obj.mesh.area_faces[part.faces]
-    share = float(area[obj.on_handle[part.faces]].sum() / max(area.sum(), 1e-300))
-    by_solid = np.bincount(obj.solid_labels[part.faces], weights=area,
+    area = obj.mesh.area_faces[faces]
+    share = part_shares(obj, [faces])[0]
+    by_solid = np.bincount(obj.solid_labels[faces], weights=area,
                            minlength=len(obj.solid_names))
     top = [obj.solid_names[i] for i in np.argsort(by_solid)[::-1][:2]
            if by_solid[i] > 0.2 * area.sum()]
@@ -51,10 +100,14 @@ def measure_one(obj: EverydayObject, seed: int = 0, method: str | None = None) -
                 "seconds": time.perf_counter() - start, "error": f"{type(err).__name__}: {err}"}
     seconds = time.perf_counter() - start
     area, on = obj.mesh.area_faces, obj.on_handle
-    share = [float(area[p.faces][on[p.faces]].sum() / max(area[p.faces].sum(), 1e-300))
-             for p in plan.parts]
+    part_faces = [np.unique(p.faces) for p in plan.parts]
+    share = part_shares(obj, part_faces)
     handle_parts = [i for i, s in enumerate(share) if s > 0.5]
-    contact_on = on[closest_point(obj.mesh, plan.contacts)[2]]
+    planned = np.unique(np.concatenate(part_faces))
+    near = planned[closest_point(trimesh.Trimesh(obj.mesh.vertices, obj.mesh.faces[planned],
+                                                 process=False), plan.contacts)[2]]
+    buried = _buried(obj, np.asarray(plan.contacts, dtype=float), near)
+    contact_on = on[near] & ~buried
     chose = plan.handle_found and plan.handle in handle_parts
     contacts = bool(np.all(contact_on))
     if chose and contacts:
@@ -68,11 +121,12 @@ def measure_one(obj: EverydayObject, seed: int = 0, method: str | None = None) -
     else:
         stage = "grasp" if chose else "choice"
     scores = np.array([p.score for p in plan.parts])
-    on_area = [float(area[p.faces][on[p.faces]].sum()) for p in plan.parts]
+    on_area = [float(area[f][on[f]].sum()) for f in part_faces]
     best = max(range(len(plan.parts)), key=lambda i: (share[i] > 0.5, on_area[i]))
     top = int(np.nanargmax(scores)) if np.isfinite(scores).any() else plan.handle
     return {**rec, "stage": stage, "chose": bool(chose), "contacts": contacts,
-            "contact_share": float(contact_on.mean()), "strategy": plan.strategy,
+            "contact_share": float(contact_on.mean()), "buried": int(buried.sum()),
+            "strategy": plan.strategy,
             "no_handle": not plan.handle_found, "no_handle_reason": plan.no_handle_reason,
             "parts": len(plan.parts), "handle": plan.handle, "grasp_part": plan.grasp_part,
             "seconds": seconds, "chosen_text": part_text(plan, plan.handle, obj),

@@ -7,6 +7,11 @@ each face of the result lies on (as in :mod:`handlegrasp.synth.weld`), so a face
 handle exactly when it lies on a solid marked ``handle``. ``KINDS`` is the table of the kinds
 and their grasped parts; ``probe`` marks the 16 designs of the session-7 probe.
 
+Two other builds of the same kinds, as real model sets hold them: :func:`assemble`, an
+assembly (each solid its own closed shell, pushed into the others, never fused), and any build
+at a coarse :class:`~benchmarks.everyday.shapes.Detail` (a low-poly model: about 1/F of the
+sections of every primitive).
+
 A measuring set only: it is not in the training data and nothing is tuned to it.
 """
 
@@ -19,20 +24,22 @@ import numpy as np
 import trimesh
 
 from benchmarks.everyday import kitchen, tools
-from benchmarks.everyday.shapes import Solid
+from benchmarks.everyday.shapes import FULL, Detail, Solid
 from handlegrasp.errors import InputError, MeshError
 
-__all__ = ["Kind", "KINDS", "EverydayObject", "fuse", "build", "kind_names"]
+__all__ = ["Kind", "KINDS", "EverydayObject", "fuse", "shells", "build", "assemble",
+           "kind_names"]
 
 
 @dataclass(frozen=True)
 class Kind:
-    """An everyday kind: its name, the part a person grasps, its solids' maker, and whether the
+    """An everyday kind: its name, the part a person grasps, its solids' maker (given the
+    :class:`~benchmarks.everyday.shapes.Detail` to tessellate them at), and whether the
     session-7 probe had it."""
 
     name: str
     grasped: str
-    solids: Callable[[], list[Solid]]
+    solids: Callable[[Detail], list[Solid]]
     probe: bool = False
 
 
@@ -88,18 +95,22 @@ def kind_names() -> list[str]:
 
 @dataclass(frozen=True)
 class EverydayObject:
-    """A fused everyday object.
+    """A fused (or assembled) everyday object.
 
     Attributes
     ----------
     name, grasped : the kind and its grasped part (:data:`KINDS`).
     mesh : trimesh.Trimesh
-        One watertight body, metres.
+        One watertight body, metres (assembled: several closed shells that interpenetrate).
     solid_labels : (n_faces,) int
-        The index into ``solid_names`` of the solid each face lies on.
+        The index into ``solid_names`` of the solid each face lies on (assembled: of the
+        solid whose shell it belongs to).
     solid_names : tuple of str
     handle_solids : tuple of int
         The solids that make up the grasped part.
+    assembled : bool
+        The mesh is an assembly (:func:`shells`): the faces of each solid label are one closed
+        shell of their own.
     """
 
     name: str
@@ -108,6 +119,7 @@ class EverydayObject:
     solid_labels: np.ndarray
     solid_names: tuple[str, ...]
     handle_solids: tuple[int, ...]
+    assembled: bool = False
 
     @property
     def on_handle(self) -> np.ndarray:
@@ -176,18 +188,78 @@ def fuse(solids: Sequence[Solid]) -> tuple[trimesh.Trimesh, np.ndarray]:
     return mesh, labels
 
 
-def build(kind: Kind | str) -> EverydayObject:
-    """The fused, labelled object of ``kind`` (a :class:`Kind` or its name)."""
-    if isinstance(kind, str):
-        found = [k for k in KINDS if k.name == kind]
-        if not found:
-            raise InputError(f"unknown everyday kind {kind!r}; known: {', '.join(kind_names())}")
-        kind = found[0]
-    solids = kind.solids()
+def shells(solids: Sequence[Solid]) -> tuple[trimesh.Trimesh, np.ndarray]:
+    """The solids as an assembly: each solid that is not a cut its own closed shell, that solid
+    minus the union of the cuts (dropped when nothing is left), the shells concatenated as they
+    are (interpenetrating, not fused); (mesh, (n_faces,) int index into ``solids`` of the shell
+    each face belongs to: a face of a shell's cut wall is labelled with the shell's solid).
+
+    Raises MeshError when a solid is not closed, a shell's faces come from neither its solid nor
+    a cut, or a shell is not watertight.
+    """
+    import manifold3d
+
+    from handlegrasp.synth.weld import labelled_mesh, to_manifold
+
+    made = [to_manifold(s.mesh, i) for i, s in enumerate(solids)]
+    ids = {m.original_id(): i for i, m in enumerate(made)}
+    cut_ids = {i for i, s in enumerate(solids) if s.cut}
+    cuts = [made[i] for i in sorted(cut_ids)]
+    if len(cut_ids) == len(solids):
+        raise InputError("an object needs at least one solid that is not a cut")
+    meshes, labels = [], []
+    for i, (m, s) in enumerate(zip(made, solids, strict=True)):
+        if s.cut:
+            continue
+        shell = (manifold3d.Manifold.batch_boolean([m, *cuts], manifold3d.OpType.Subtract)
+                 if cuts else m)
+        if shell.is_empty():
+            continue
+        mesh, origin = labelled_mesh(shell, ids)
+        if not set(np.unique(origin).tolist()) <= {i} | cut_ids:
+            raise MeshError(f"the shell of solid {s.name!r} has faces of another solid")
+        if not mesh.is_watertight:
+            raise MeshError(f"the shell of solid {s.name!r} is not watertight")
+        meshes.append(mesh)
+        labels.append(np.full(len(mesh.faces), i, dtype=np.int64))
+    if not meshes:
+        raise MeshError("the cuts leave nothing of the solids")
+    return trimesh.util.concatenate(meshes), np.concatenate(labels)
+
+
+def _kind(kind: Kind | str) -> Kind:
+    if isinstance(kind, Kind):
+        return kind
+    found = [k for k in KINDS if k.name == kind]
+    if not found:
+        raise InputError(f"unknown everyday kind {kind!r}; known: {', '.join(kind_names())}")
+    return found[0]
+
+
+def _made(kind: Kind | str, detail: Detail,
+          join: Callable[[Sequence[Solid]], tuple[trimesh.Trimesh, np.ndarray]],
+          ) -> EverydayObject:
+    """The object of ``kind`` at ``detail``, its solids joined into one mesh by ``join``."""
+    kind = _kind(kind)
+    solids = kind.solids(detail)
     try:
-        mesh, labels = fuse(solids)
+        mesh, labels = join(solids)
     except MeshError as err:
-        raise MeshError(f"everyday kind {kind.name!r}: {err}") from err
+        where = "" if detail == FULL else f" at coarse {detail.coarse}"
+        raise MeshError(f"everyday kind {kind.name!r}{where}: {err}") from err
     return EverydayObject(kind.name, kind.grasped, mesh, labels,
                           tuple(s.name for s in solids),
-                          tuple(i for i, s in enumerate(solids) if s.handle))
+                          tuple(i for i, s in enumerate(solids) if s.handle),
+                          assembled=join is shells)
+
+
+def build(kind: Kind | str, detail: Detail = FULL) -> EverydayObject:
+    """The fused, labelled object of ``kind`` (a :class:`Kind` or its name) at ``detail``
+    (:func:`fuse`)."""
+    return _made(kind, detail, fuse)
+
+
+def assemble(kind: Kind | str, detail: Detail = FULL) -> EverydayObject:
+    """The object of ``kind`` (a :class:`Kind` or its name) at ``detail`` as an assembly of
+    closed shells, each face labelled with its shell's solid (:func:`shells`)."""
+    return _made(kind, detail, shells)

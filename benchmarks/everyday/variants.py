@@ -1,6 +1,8 @@
 """Variants of the everyday objects that keep their shape or their kind: other proportions
 (every axis scaled), other face and vertex orders (the same mesh), and the comparison of two
-runs' stages. An outcome that changes with them is luck, not a property of the kind."""
+runs' stages. An outcome that changes with them is luck, not a property of the kind. (The
+assembled and low-poly builds are builds of their own: ``objects.assemble``, ``shapes.Detail``.)
+"""
 
 from __future__ import annotations
 
@@ -11,7 +13,8 @@ import numpy as np
 from benchmarks.everyday.measure import measure_one
 from benchmarks.everyday.objects import KINDS, Kind, build
 
-__all__ = ["STRETCH", "stretch_records", "shuffle_records", "variant_table", "flips"]
+__all__ = ["STRETCH", "stretch_records", "shuffle_records", "variant_table", "flips",
+           "summary_table"]
 
 STRETCH = 0.2  # proportion variations: each axis scaled by a factor within 20% of 1
 
@@ -68,12 +71,29 @@ def variant_table(records: Sequence[dict]) -> list[str]:
     return lines
 
 
-def flips(coarse: Sequence[dict], fine: Sequence[dict]) -> list[str]:
-    """Markdown lines: the objects whose stage differs between the two tessellations."""
+def flips(coarse: Sequence[dict], fine: Sequence[dict],
+          labels: tuple[str, str] = ("coarse", "fine")) -> list[str]:
+    """Markdown lines: the objects whose stage differs between the two runs (two tessellations,
+    or any two builds named by ``labels``)."""
     by = {r["name"]: r for r in fine}
     changed = [(r, by[r["name"]]) for r in coarse
                if r["name"] in by and r["stage"] != by[r["name"]]["stage"]]
-    lines = ["| object | coarse: stage (faces) | fine: stage (faces) |", "|---|---|---|"]
+    lines = [f"| object | {labels[0]}: stage (faces) | {labels[1]}: stage (faces) |",
+             "|---|---|---|"]
     lines += [f"| {a['name']} | {a['stage']} ({a['faces']}) | {b['stage']} ({b['faces']}) |"
               for a, b in changed]
     return lines if changed else ["No object changed stage."]
+
+
+def summary_table(runs: Sequence[tuple[str, Sequence[dict]]]) -> list[str]:
+    """Markdown lines: per named run of records, the objects whose plan chose the handle, had
+    all contacts on it, and were ok, and the median faces."""
+    lines = ["| build | objects | chosen | contacts on handle | ok | median faces |",
+             "|---|---|---|---|---|---|"]
+    for name, records in runs:
+        n = len(records)
+        faces = float(np.median([r["faces"] for r in records])) if n else 0.0
+        lines.append(f"| {name} | {n} | {sum(r['chose'] for r in records)} | "
+                     f"{sum(r['contacts'] for r in records)} | "
+                     f"{sum(r['stage'] == 'ok' for r in records)} | {faces:.0f} |")
+    return lines
