@@ -3,7 +3,8 @@
     handlegrasp bench [--corpus NAME|DIR]... [--corpus-if-present NAME|DIR]... [--planner NAME]...
                       [--trials N] [--limit N] [--corpus-limit NAME=N]...
                       [--seed S] [--out DIR] [--executor local|ray] [--address ADDR]
-                      [--mass-model realistic|volume]
+                      [--mass-model realistic|volume] [--harness FIELD=VALUE]...
+                      [--planner-option FIELD=VALUE]...
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ from typing import Any
 __all__ = ["register", "config_from_args", "cmd_bench"]
 
 
-def _harness_pair(text: str) -> tuple[str, Any]:
+def _field_pair(text: str) -> tuple[str, Any]:
     if "=" not in text:
         raise argparse.ArgumentTypeError(f"expected FIELD=VALUE, got {text!r}")
     key, value = text.split("=", 1)
@@ -81,9 +82,15 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--perturbation", type=non_negative_float, default=0.002,
                    help="std (m) per axis of the rigid misplacement of the hand (0.002; plus a "
                    "2-degree rotation)")
-    p.add_argument("--harness", action="append", type=_harness_pair, metavar="FIELD=VALUE",
+    p.add_argument("--harness", action="append", type=_field_pair, metavar="FIELD=VALUE",
                    help="override a TrialConfig field, e.g. --harness shake_frequency=3 "
                    "(the bench's own defaults: coacd_timeout=120 coacd_attempts=1)")
+    p.add_argument("--planner-option", action="append", type=_field_pair,
+                   metavar="FIELD=VALUE",
+                   help="change a plan_grasp setting of the handle planner: a PlanConfig "
+                   "field or synthesis.FIELD of SynthesisConfig, e.g. --planner-option "
+                   "synthesis.brace_below=0 (no braced grasps); repeatable, recorded in "
+                   "run.json and the report")
     p.add_argument("--mass-model", choices=MASS_MODELS, default=DEFAULT_MASS_MODEL,
                    help="realistic: YCB's published masses, containers as empty shells, other "
                    "objects density x volume by category (benchmarks/mass.py); volume: the old "
@@ -153,7 +160,7 @@ def config_from_args(args: argparse.Namespace) -> Any:
         perturbation=args.perturbation, harness={**HARNESS_DEFAULTS, **dict(args.harness or [])},
         replays=not args.no_replays, gallery=args.gallery, retry_errors=args.retry_errors,
         report_only=args.report_only, mass_model=args.mass_model, view=args.view,
-        folder_up=args.up,
+        folder_up=args.up, planner_options=dict(args.planner_option or []),
     )
     recorded = _recorded_selection(args)
     return dataclasses.replace(config, **recorded) if recorded else config

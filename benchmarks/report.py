@@ -144,6 +144,18 @@ def mass_section(summary: dict[str, Any]) -> list[str]:
     return out
 
 
+def changed_settings(cfg: dict[str, Any]) -> list[str]:
+    """``FIELD=VALUE`` of each setting a run changed from the bench's defaults: its harness
+    overrides (``--harness``) and ``plan_grasp`` options (``--planner-option``)."""
+    from .runner import HARNESS_DEFAULTS
+
+    harness = {k: v for k, v in (cfg.get("harness") or {}).items()
+               if k not in HARNESS_DEFAULTS or HARNESS_DEFAULTS[k] != v}
+    return ([f"harness {k}={json.dumps(v)}" for k, v in harness.items()]
+            + [f"planner option {k}={json.dumps(v)}"
+               for k, v in (cfg.get("planner_options") or {}).items()])
+
+
 def render_report(summary: dict[str, Any]) -> str:
     """``report.md``: headline, per corpus, per category, handle contacts, stages, failures."""
     planners = list(summary["planners"])
@@ -156,6 +168,8 @@ def render_report(summary: dict[str, Any]) -> str:
            f"{summary['objects']} objects, wall time {summary['wall_time']:.0f} s on "
            f"{m.get('cores')} cores ({m.get('cpu')}; executor {m.get('executor')}, "
            f"{m.get('workers')} workers).", "",
+           *([f"Changed from the defaults: {', '.join(f'`{c}`' for c in changed)}.", ""]
+             if (changed := changed_settings(cfg)) else []),
            *([f"**Incomplete run: {summary['trials_done']} of {summary['trials_expected']} "
               "trials done** (run the same command again to finish it).", ""]
              if summary.get("trials_done", 0) < summary.get("trials_expected", 0) else []),

@@ -34,7 +34,7 @@ from handlegrasp.errors import choices
 from .corpora import BenchObject, get_corpus, psb_seg_dir, up_axis
 from .executors import WorkerCrash, make_executor
 from .mass import DEFAULT_MASS_MODEL, MASS_MODELS
-from .planners import Budget, get_planner, planner_names
+from .planners import PLANNERS, Budget, get_planner, planner_names
 from .trial import TrialTask, prepare_pair, run_task, trial_seed
 from .view_mode import planner_label, views_of
 
@@ -97,6 +97,9 @@ class BenchConfig:
     view: str = "full"  # "full", "single" (one noisy depth view) or "both" (benchmarks.view_mode)
     folder_up: str | None = None  # the up axis of folder corpora (corpora.UP_AXES); None: as stored
     harness: dict[str, Any] = field(default_factory=lambda: dict(HARNESS_DEFAULTS))
+    #: plan_grasp's settings changed, {field: value} (benchmarks.plan_options), for the
+    #: planners that run it (``Planner.takes_options``)
+    planner_options: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         if self.trials < 1:
@@ -117,6 +120,13 @@ class BenchConfig:
             raise BenchError(f"timeout must be > 0 seconds, got {self.timeout}")
         for name in self.planners:
             get_planner(name)  # BenchError listing the valid names
+        if self.planner_options:
+            takers = [n for n in self.planner_list if PLANNERS[n].takes_options]
+            if not takers:
+                raise BenchError(f"planner options {sorted(self.planner_options)} change "
+                                 "plan_grasp, which none of the planners "
+                                 f"{self.planner_list} runs")
+            get_planner(takers[0], options=self.planner_options)  # BenchError: a bad field
         if self.mass_model not in MASS_MODELS:
             raise BenchError(f"unknown mass model {self.mass_model!r}: one of "
                              f"{choices(MASS_MODELS)}")
@@ -133,7 +143,9 @@ class BenchConfig:
         return envs.TrialConfig(**self.harness)
 
     def identity(self) -> dict[str, Any]:
-        return {**{k: getattr(self, k) for k in IDENTITY}, "protocol": PROTOCOL}
+        # planner options only when given, so the folders of earlier runs still resume
+        changed = {"planner_options": self.planner_options} if self.planner_options else {}
+        return {**{k: getattr(self, k) for k in IDENTITY}, **changed, "protocol": PROTOCOL}
 
     def to_dict(self) -> dict[str, Any]:
         out = dataclasses.asdict(self)
@@ -214,7 +226,8 @@ def make_tasks(config: BenchConfig, objects: Iterable[BenchObject], out: Path) -
     """Every (object, planner, trial) of the run, in a fixed order: trial-major, so a run cut
     short has every object and planner at least once."""
     budget = Budget(sets=config.sets, edges=config.edges)
-    planners = [get_planner(name, budget) for name in config.planner_list]
+    planners = [get_planner(name, budget, config.planner_options)
+                for name in config.planner_list]
     harness = config.trial_config()
     objects = list(objects)
     tasks = []

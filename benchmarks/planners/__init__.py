@@ -6,6 +6,9 @@ A new planner is one class (a :class:`Planner` subclass with a ``name``) and one
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from typing import Any
+
 from benchmarks.errors import BenchError
 from handlegrasp.errors import choices
 
@@ -43,10 +46,12 @@ def planner_names() -> list[str]:
     return list(PLANNERS)
 
 
-def get_planner(name: str, budget: Budget | None = None) -> Planner:
+def get_planner(name: str, budget: Budget | None = None,
+                options: Mapping[str, Any] | None = None) -> Planner:
     """An instance of the planner registered as ``name`` (:class:`BenchError` lists the valid
-    ones otherwise)."""
+    ones otherwise), with ``options`` (``plan_grasp``'s settings changed,
+    :mod:`benchmarks.plan_options`) when it takes them; a planner that does not ignores them."""
     cls = PLANNERS.get(name)
     if cls is None:
         raise BenchError(f"unknown planner {name!r}; valid: {choices(PLANNERS)}")
-    return cls(budget)
+    return cls(budget, options) if options and cls.takes_options else cls(budget)

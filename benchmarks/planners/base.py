@@ -10,6 +10,7 @@ comparable whatever a planner reports about itself.
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
@@ -110,9 +111,19 @@ class Planner(ABC):
 
     name: ClassVar[str] = ""
     description: ClassVar[str] = ""
+    #: whether the planner runs ``plan_grasp`` and takes ``--planner-option`` changes
+    #: (:mod:`benchmarks.plan_options`)
+    takes_options: ClassVar[bool] = False
 
-    def __init__(self, budget: Budget | None = None) -> None:
+    def __init__(self, budget: Budget | None = None,
+                 options: Mapping[str, Any] | None = None) -> None:
         self.budget = budget if budget is not None else Budget()
+        if options and not self.takes_options:
+            raise BenchError(f"planner {self.name!r} takes no planner options (plan_grasp's "
+                             f"settings), got {sorted(options)}")
+        #: ``{field: value}`` changes of ``plan_grasp``'s settings, held by the instance so
+        #: they travel with it to worker processes
+        self.options: dict[str, Any] = dict(options or {})
 
     @abstractmethod
     def plan(
@@ -153,4 +164,5 @@ class Planner(ABC):
         """
 
     def __repr__(self) -> str:
-        return f"{type(self).__name__}(budget={self.budget})"
+        extra = f", options={self.options}" if self.options else ""
+        return f"{type(self).__name__}(budget={self.budget}{extra})"
