@@ -4,7 +4,8 @@ docstring defines the stages) and which parts competed, in words.
 
 The plan's parts index the input mesh's faces (``Part.faces``; a face may be listed more than
 once when the planner split it): a part's handle share is over the distinct input faces it
-holds, and a contact's face is the nearest face among those the plan's parts hold. On an
+holds (on an assembly, over the fused surface the plan analysed: :func:`analysed_shares`),
+and a contact's face is the nearest face among those the plan's parts hold. On an
 assembly (closed shells pushed into each other) a contact inside another shell is buried:
 no fingertip reaches it, so it is not on the handle whatever face it lies on."""
 
@@ -19,7 +20,8 @@ import trimesh
 from benchmarks.everyday.objects import EverydayObject
 from handlegrasp.errors import HandleGraspError
 
-__all__ = ["STAGES", "part_shares", "part_text", "winding_numbers", "measure_one"]
+__all__ = ["STAGES", "part_shares", "analysed_shares", "part_text", "winding_numbers",
+           "measure_one"]
 
 STAGES = ("ok", "segmentation", "fit/size", "no handle", "choice", "grasp", "plan failed")
 INSIDE_WINDING = 0.75  # a point is inside a closed shell (winding 1), not on it (1/2) or out (0)
@@ -49,6 +51,27 @@ def part_shares(obj: EverydayObject, parts: Sequence[np.ndarray]) -> list[float]
     return out
 
 
+def analysed_shares(obj: EverydayObject, plan) -> list[float] | None:
+    """Per part of ``plan``, the share of its area on the grasped solids, measured on the surface
+    the plan analysed: for an assembly, the union of its shells
+    (:func:`handlegrasp.shells.fuse_shells`), each of whose faces lies on one input face, where
+    an input face along a seam (a bowl's long sliver where a lug sinks in) is split between
+    parts and its whole area would count for each. The analysis is repeated with the plan's
+    own settings; None when it does not give the plan's parts and handle again."""
+    from handlegrasp.analysis import find_handle
+
+    c = plan.config
+    found = find_handle(obj.mesh, c.fit_seed, segment=c.segment, fit_points=c.fit_points,
+                        weights=c.weights, load=c.load, handle_method=c.handle_method,
+                        fingertip_radius="rule" if c.fingertip_radius is None
+                        else c.fingertip_radius)
+    if len(found.part_faces) != len(plan.parts) or found.handle != plan.handle:
+        return None
+    index = np.asarray(found.mesh.metadata.get("face_index", np.arange(len(found.mesh.faces))))
+    area, on = np.asarray(found.mesh.area_faces), obj.on_handle[index]
+    return [float(area[f][on[f]].sum() / max(area[f].sum(), 1e-300)) for f in found.part_faces]
+
+
 def _buried(obj: EverydayObject, points: np.ndarray, faces: np.ndarray) -> np.ndarray:
     """(k,) bool: on an assembly, the point (on face ``faces[j]``) lies inside a shell other
     than its own (the shells are the faces of one solid label each); never on a fused body."""
@@ -64,13 +87,14 @@ def _buried(obj: EverydayObject, points: np.ndarray, faces: np.ndarray) -> np.nd
     return out
 
 
-def part_text(plan, index: int, obj: EverydayObject) -> str:
-    """One part in words: its index, area (cm^2), share on the handle, network score, the
-    superquadric's half-sizes (cm) and the solids it mostly lies on."""
+def part_text(plan, index: int, obj: EverydayObject, share: float | None = None) -> str:
+    """One part in words: its index, area (cm^2), share on the handle (``share``, else over its
+    input faces), network score, the superquadric's half-sizes (cm) and the solids it mostly
+    lies on."""
     faces = np.unique(plan.parts[index].faces)
     part = plan.parts[index]
     area = obj.mesh.area_faces[faces]
-    share = part_shares(obj, [faces])[0]
+    share = part_shares(obj, [faces])[0] if share is None else share
     by_solid = np.bincount(obj.solid_labels[faces], weights=area,
                            minlength=len(obj.solid_names))
     top = [obj.solid_names[i] for i in np.argsort(by_solid)[::-1][:2]
@@ -101,7 +125,7 @@ def measure_one(obj: EverydayObject, seed: int = 0, method: str | None = None) -
     seconds = time.perf_counter() - start
     area, on = obj.mesh.area_faces, obj.on_handle
     part_faces = [np.unique(p.faces) for p in plan.parts]
-    share = part_shares(obj, part_faces)
+    share = (analysed_shares(obj, plan) if obj.assembled else None) or part_shares(obj, part_faces)
     handle_parts = [i for i, s in enumerate(share) if s > 0.5]
     planned = np.unique(np.concatenate(part_faces))
     near = planned[closest_point(trimesh.Trimesh(obj.mesh.vertices, obj.mesh.faces[planned],
@@ -129,8 +153,10 @@ def measure_one(obj: EverydayObject, seed: int = 0, method: str | None = None) -
             "strategy": plan.strategy,
             "no_handle": not plan.handle_found, "no_handle_reason": plan.no_handle_reason,
             "parts": len(plan.parts), "handle": plan.handle, "grasp_part": plan.grasp_part,
-            "seconds": seconds, "chosen_text": part_text(plan, plan.handle, obj),
-            "top_text": part_text(plan, top, obj), "best_text": part_text(plan, best, obj),
+            "seconds": seconds,
+            "chosen_text": part_text(plan, plan.handle, obj, share[plan.handle]),
+            "top_text": part_text(plan, top, obj, share[top]),
+            "best_text": part_text(plan, best, obj, share[best]),
             "scores": [None if np.isnan(s) else round(float(s), 2) for s in scores],
-            "parts_text": [part_text(plan, i, obj) for i in range(len(plan.parts))],
+            "parts_text": [part_text(plan, i, obj, share[i]) for i in range(len(plan.parts))],
             "notes": list(plan.notes)}
