@@ -156,9 +156,10 @@ def take_apart(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *,
     fit_config
         The parts' fit (None: the default; a single view's: :data:`VIEW_FIT`).
     partial
-        The mesh is one view's open surface: a part's model that runs on past what was seen
-        of it is cut back to its points before the span test
-        (:func:`handlegrasp.superquadric.parts.trim_to_seen`).
+        The mesh is one view's open surface (its fit and no shell fusion). On any mesh a
+        part's model that runs on past its points (the open tube of a bar whose ends are seams
+        with other parts; what was seen of a part in a view) is cut back to them before the
+        span test (:func:`handlegrasp.superquadric.parts.trim_to_seen`).
     fingertip_radius
         The radius (mesh units) of the fingertips that will grasp the object: parts are kept
         and compete down to :func:`handlegrasp.fingertip.hand_area_scale` times the usual
@@ -194,7 +195,7 @@ def take_apart(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *,
         areas = np.array([float(unit.area_faces[f].sum()) for f in part_faces])
     with clock.stage("fit"):
         explained = fit_parts_explained(unit, part_faces, rng, int(fit_points), fit_config,
-                                        trim=partial)
+                                        trim=True)
     parts = Parts(mesh, body, frame, size, unit, part_faces, areas,
                   [sq for sq, _ in explained], [why for _, why in explained], area_scale,
                   shells)

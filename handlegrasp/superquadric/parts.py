@@ -45,8 +45,11 @@ VIEW_FIT = FitConfig(arc_cost=None, refine_cost=None, select_margin=0.8,
 # A one-sided part's radial fit is free to run on past the part's ends (the rays from its
 # centre to points on its side meet the side however long it is), and an elongated part seen
 # from one side, the camera seeing its side and not its end caps, comes out two to five times
-# its length (the synthetic hammer's handle strip: 3.5 times). :func:`trim_to_seen` cuts such
-# a model back to the points' reach along each of its axes, this much beyond the farthest point.
+# its length (the synthetic hammer's handle strip: 3.5 times). The same holds on a whole mesh
+# for a bar whose two ends are seams with other parts (a golf club's shaft, an umbrella's, a
+# dumbbell's bar): an open tube, whose length no point constrains (the umbrella's shaft: 10.4
+# times its points). :func:`trim_to_seen` cuts such a model back to the points' reach along
+# each of its axes, this much beyond the farthest point.
 SEEN_MARGIN = 0.05
 # Only a part seen curved across is cut back: its points' thickness (least principal extent)
 # at least this share of their width (the middle one), the sagitta over the chord of an arc of
@@ -120,8 +123,8 @@ def fit_parts_explained(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
                         ) -> list[tuple[Superquadric | None, str | None]]:
     """:func:`fit_parts` with the reason for each missing superquadric.
 
-    With ``trim`` (a single view's parts), a model of a part seen curved across
-    (:data:`CURVED_SHARE`) that fails the span test is cut back to its points' reach
+    With ``trim`` (as :func:`handlegrasp.parts.take_apart` fits), a model of a part curved
+    across (:data:`CURVED_SHARE`) that fails the span test is cut back to its points' reach
     (:func:`trim_to_seen`) and tested again: kept when it passes.
 
     Returns
