@@ -11,8 +11,10 @@ of the same kinds fused.
 
 :func:`fuse_shells` replaces such a mesh by the boundary of the union of its shells
 (manifold3d), when every connected piece is a closed, outward-facing manifold and at least two
-of them overlap. Anything else is left as it is: an open surface (a single-surface cup, a
-view), pieces that only lie near each other (a scan's floating part), a triangle soup. The
+of them overlap; pieces meet only at edges that two faces share, so shells touching along an
+edge (their coincident vertices merged on loading) count as two. Anything else is left as it
+is: an open surface (a single-surface cup, a view), pieces that only lie near each other (a
+scan's floating part), a triangle soup. The
 fused mesh's ``metadata["face_index"]`` maps each of its faces to the input face it lies on:
 faces the union did not cut keep their input face exactly (and their vertices their input
 coordinates); a face along a seam maps to the input face nearest its centroid on its own shell.
@@ -65,15 +67,22 @@ class ShellFusion:
                 "faces_before": self.faces_before, "faces_after": self.faces_after}
 
 
-def _pieces(mesh: trimesh.Trimesh) -> tuple[int, np.ndarray]:
-    """(count, (n_faces,) int piece of each face), pieces joined by shared edges."""
+def _pieces(mesh: trimesh.Trimesh) -> tuple[int, np.ndarray] | None:
+    """(count, (n_faces,) int piece of each face), pieces joined by edges that exactly two faces
+    share, so shells that touch along an edge (loading merged their coincident vertices) stay
+    apart; None when an edge has an odd number of faces (some piece is open)."""
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import connected_components
 
     n = len(mesh.faces)
-    adjacency = np.asarray(mesh.face_adjacency, dtype=np.int64).reshape(-1, 2)
-    graph = coo_matrix((np.ones(len(adjacency)), (adjacency[:, 0], adjacency[:, 1])),
-                       shape=(n, n))
+    edge = np.asarray(mesh.edges_unique_inverse, dtype=np.int64)
+    count = np.bincount(edge)
+    if np.any(count % 2):
+        return None
+    order = np.argsort(edge, kind="stable")
+    two = count[edge[order]] == 2
+    face = np.asarray(mesh.edges_face, dtype=np.int64)[order][two].reshape(-1, 2)
+    graph = coo_matrix((np.ones(len(face)), (face[:, 0], face[:, 1])), shape=(n, n))
     return connected_components(graph, directed=False)
 
 
@@ -103,9 +112,10 @@ def fuse_shells(mesh: trimesh.Trimesh) -> tuple[trimesh.Trimesh, ShellFusion | N
 
     from handlegrasp.manifold import mesh_solid
 
-    if not mesh.is_watertight:
+    found = _pieces(mesh)
+    if found is None:
         return mesh, None  # some piece is open: nothing to take the union of
-    count, piece = _pieces(mesh)
+    count, piece = found
     if count < 2 or count > MAX_SHELLS:
         return mesh, None
     lo, hi = mesh.bounds

@@ -56,6 +56,20 @@ def test_an_assembly_is_fused_into_one_closed_surface(assembly) -> None:
     assert kept.all(axis=1).sum() > 0.5 * len(fused.faces)
 
 
+def test_shells_that_share_an_edge_are_still_two_and_fused() -> None:
+    # a cube and a copy turned 30 degrees about one of its vertical edges: loading merges that
+    # edge's two vertices, so four faces meet on it, and it joins no two pieces
+    cube = trimesh.creation.box((0.1, 0.1, 0.1))
+    cube.apply_translation([0.05, 0.05, 0.05])
+    turned = cube.copy()
+    turned.apply_transform(trimesh.transformations.rotation_matrix(np.radians(30), [0, 0, 1]))
+    loaded = load_mesh(trimesh.util.concatenate([cube, turned]))
+    assert not loaded.is_watertight  # the shared edge has four faces
+    fused, fusion = fuse_shells(loaded)
+    assert fusion is not None and fusion.shells == 2 and fusion.pieces == 1
+    assert fused.is_watertight and cube.volume < fused.volume < 2 * cube.volume
+
+
 def test_separate_open_or_single_meshes_are_left_as_they_are(assembly) -> None:
     box = trimesh.creation.box((0.1, 0.1, 0.1))
     apart = box.copy()
