@@ -87,7 +87,10 @@ class Part:
     Attributes
     ----------
     faces : (m,) int
-        Indices of the part's faces in the INPUT mesh.
+        Indices of the part's faces in the INPUT mesh, each once. On an assembly planned on
+        its union (:mod:`handlegrasp.shells`) an input face cut by a seam can be in two parts,
+        and an input face hidden inside another shell is in none; ``area`` is measured on the
+        surface that was planned on.
     superquadric : Superquadric or None
         The fitted model, in the input mesh's coordinates (None: see ``fit_error``).
     code : (8,) float

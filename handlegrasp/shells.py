@@ -47,12 +47,16 @@ class ShellFusion:
         Connected pieces of the union (fewer than ``shells``: some passed into each other).
     faces_before, faces_after : int
         Face counts of the input and of the fused mesh.
+    hidden : int
+        Shells of which the union kept no face: wholly inside another (a liner, a wrongly
+        wound cavity), dropped with their surface.
     """
 
     shells: int
     pieces: int
     faces_before: int
     faces_after: int
+    hidden: int = 0
 
     @property
     def note(self) -> str:
@@ -60,10 +64,12 @@ class ShellFusion:
         return (f"the mesh is {self.shells} closed shells that pass into each other (an "
                 f"assembly); planned on their union ({self.pieces} piece(s), "
                 f"{self.faces_after} faces from {self.faces_before}), as a CAD union fuses "
-                "them, so the parts meet at seams and hidden surface is dropped")
+                "them, so the parts meet at seams and hidden surface is dropped"
+                + (f"; {self.hidden} shell(s) lay wholly inside another and were dropped"
+                   if self.hidden else ""))
 
     def to_dict(self) -> dict[str, int]:
-        return {"shells": self.shells, "pieces": self.pieces,
+        return {"shells": self.shells, "pieces": self.pieces, "hidden": self.hidden,
                 "faces_before": self.faces_before, "faces_after": self.faces_after}
 
 
@@ -150,8 +156,9 @@ def fuse_shells(mesh: trimesh.Trimesh) -> tuple[trimesh.Trimesh, ShellFusion | N
     index = np.asarray(mesh.metadata.get("face_index", np.arange(len(faces))))
     fused.metadata.update({k: v for k, v in mesh.metadata.items() if k != "face_index"})
     fused.metadata["face_index"] = index[origin]
+    hidden = count - len(np.unique(shell[shell >= 0]))
     return fused, ShellFusion(shells=count, pieces=pieces, faces_before=len(faces),
-                              faces_after=len(new_faces))
+                              faces_after=len(new_faces), hidden=hidden)
 
 
 def _shell_of_face(out, ids: dict[int, int], n_faces: int) -> np.ndarray:
@@ -171,34 +178,46 @@ def _input_faces(unit: np.ndarray, faces: np.ndarray, piece: np.ndarray,
     (m,) int each face lies on."""
     from scipy.spatial import cKDTree
 
-    from handlegrasp.geometry import closest_point
-
     distance, nearest = cKDTree(unit).query(vertices)
     same = np.where(distance <= _SAME_VERTEX, nearest, -1)
     origin = np.full(len(new_faces), -1, dtype=np.int64)
-    whole = (same[new_faces] >= 0).all(axis=1)
-    keys = np.sort(faces, axis=1)
-    order = np.lexsort(keys.T[::-1])
-    at = _find_rows(keys[order], np.sort(same[new_faces[whole]], axis=1))
-    found = at >= 0
-    origin[np.flatnonzero(whole)[found]] = order[at[found]]
-    for k in np.unique(shell[origin < 0]):
-        rest = np.flatnonzero((origin < 0) & (shell == k))
-        own = np.flatnonzero(piece == k) if k >= 0 else np.arange(len(faces))
+    whole = np.flatnonzero((same[new_faces] >= 0).all(axis=1))
+    origin[whole] = _find_rows(np.sort(faces, axis=1), np.sort(same[new_faces[whole]], axis=1))
+    rest = np.flatnonzero(origin < 0)
+    if len(rest):
         centroids = vertices[new_faces[rest]].mean(axis=1)
-        origin[rest] = own[closest_point(trimesh.Trimesh(unit, faces[own], process=False),
-                                         centroids)[2]]
+        origin[rest] = _face_under(unit, faces, piece, shell[rest], centroids)
     return same, origin
 
 
-def _find_rows(sorted_rows: np.ndarray, query: np.ndarray) -> np.ndarray:
-    """(q,) int: the index in the lexicographically sorted (n, 3) ``sorted_rows`` of each
-    (q, 3) ``query`` row, -1 where it is absent."""
+def _face_under(unit: np.ndarray, faces: np.ndarray, piece: np.ndarray, shells: np.ndarray,
+                points: np.ndarray) -> np.ndarray:
+    """(q,) int: for each of the (q, 3) ``points`` (seam faces' centroids, which lie on their
+    own shell's surface), the nearest face of its shell (``shells`` (q,); -1: any shell).
+    Only faces whose bounding box holds the point (within the union's rounding) are measured,
+    so the cost grows with the seam, not with the seam times the shell."""
+    from handlegrasp.geometry import _closest_on_triangles
+
+    tri = unit[faces]
+    lo, hi = tri.min(axis=1) - _SAME_VERTEX, tri.max(axis=1) + _SAME_VERTEX
+    out = np.zeros(len(points), dtype=np.int64)
+    for j, (p, k) in enumerate(zip(points, shells, strict=True)):
+        near = np.flatnonzero(np.all((lo <= p) & (p <= hi), axis=1)
+                              & ((piece == k) if k >= 0 else True))
+        if len(near) == 0:  # rounding put it outside every box: all of its shell's faces
+            near = np.flatnonzero(piece == k) if k >= 0 else np.arange(len(faces))
+        q = _closest_on_triangles(p[None], tri[near])[0]
+        out[j] = near[int(np.argmin(np.linalg.norm(q - p, axis=1)))]
+    return out
+
+
+def _find_rows(rows: np.ndarray, query: np.ndarray) -> np.ndarray:
+    """(q,) int: the index in the (n, 3) ``rows`` (distinct) of each (q, 3) ``query`` row, -1
+    where it is absent."""
     if len(query) == 0:
         return np.zeros(0, dtype=np.int64)
-    width = int(max(sorted_rows.max(), query.max())) + 1
-    code = (sorted_rows[:, 0] * width + sorted_rows[:, 1]) * width + sorted_rows[:, 2]
-    wanted = (query[:, 0] * width + query[:, 1]) * width + query[:, 2]
-    at = np.searchsorted(code, wanted)
-    at = np.minimum(at, len(code) - 1)
-    return np.where(code[at] == wanted, at, -1)
+    _, ids = np.unique(np.vstack([rows, query]), axis=0, return_inverse=True)
+    ids = np.asarray(ids).ravel()
+    lookup = np.full(int(ids.max()) + 1, -1, dtype=np.int64)
+    lookup[ids[: len(rows)]] = np.arange(len(rows))
+    return lookup[ids[len(rows):]]

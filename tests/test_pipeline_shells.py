@@ -70,6 +70,25 @@ def test_shells_that_share_an_edge_are_still_two_and_fused() -> None:
     assert fused.is_watertight and cube.volume < fused.volume < 2 * cube.volume
 
 
+def test_a_shell_wholly_inside_another_is_dropped_and_said() -> None:
+    # an outward-wound shell inside another (a liner, a mis-wound cavity): the union keeps none
+    # of it, and the fusion says so
+    outer = trimesh.creation.box((0.1, 0.1, 0.1))
+    inner = trimesh.creation.box((0.05, 0.05, 0.05))
+    fused, fusion = fuse_shells(load_mesh(trimesh.util.concatenate([outer, inner])))
+    assert fusion is not None and fusion.hidden == 1 and "wholly inside" in fusion.note
+    assert len(fused.faces) == len(outer.faces)
+    assert np.all(fused.metadata["face_index"] < len(outer.faces))
+
+
+def test_views_are_not_fused(assembly) -> None:
+    from handlegrasp.parts import take_apart
+
+    mesh, _ = assembly
+    assert take_apart(mesh, 0).shells is not None
+    assert take_apart(mesh, 0, partial=True).shells is None
+
+
 def test_separate_open_or_single_meshes_are_left_as_they_are(assembly) -> None:
     box = trimesh.creation.box((0.1, 0.1, 0.1))
     apart = box.copy()

@@ -2,8 +2,8 @@
 contacts on it, and, when not, which stage lost it (``benchmarks.handle_everyday``'s
 docstring defines the stages) and which parts competed, in words.
 
-The plan's parts index the input mesh's faces (``Part.faces``; a face may be listed more than
-once when the planner split it): a part's handle share is over the distinct input faces it
+The plan's parts index the input mesh's faces (``Part.faces``, each once; on an assembly a
+face cut by a seam may be in two parts): a part's handle share is over the input faces it
 holds (on an assembly, over the fused surface the plan analysed: :func:`analysed_shares`),
 and a contact's face is the nearest face among those the plan's parts hold. On an
 assembly (closed shells pushed into each other) a contact inside another shell is buried:
@@ -65,9 +65,11 @@ def analysed_shares(obj: EverydayObject, plan) -> list[float] | None:
                         weights=c.weights, load=c.load, handle_method=c.handle_method,
                         fingertip_radius="rule" if c.fingertip_radius is None
                         else c.fingertip_radius)
-    if len(found.part_faces) != len(plan.parts) or found.handle != plan.handle:
-        return None
     index = np.asarray(found.mesh.metadata.get("face_index", np.arange(len(found.mesh.faces))))
+    if (len(found.part_faces) != len(plan.parts) or found.handle != plan.handle
+            or any(not np.array_equal(np.unique(index[f]), p.faces)
+                   for f, p in zip(found.part_faces, plan.parts, strict=True))):
+        return None
     area, on = np.asarray(found.mesh.area_faces), obj.on_handle[index]
     return [float(area[f][on[f]].sum() / max(area[f].sum(), 1e-300)) for f in found.part_faces]
 
