@@ -132,6 +132,21 @@ class BenchConfig:
                              f"{choices(MASS_MODELS)}")
         views_of(self.view)  # BenchError listing the valid modes
         up_axis(self.folder_up)  # BenchError listing the valid axes
+        self._check_harness()
+
+    def _check_harness(self) -> None:
+        """The ``harness`` overrides name TrialConfig fields with values it accepts: a
+        BenchError up front (listing the valid fields), not a TypeError in the first trial."""
+        from envs.config import TrialConfig
+
+        valid = [f.name for f in dataclasses.fields(TrialConfig)]
+        unknown = sorted(set(self.harness) - set(valid))
+        if unknown:
+            raise BenchError(f"unknown harness field(s) {unknown}; valid: {', '.join(valid)}")
+        try:
+            TrialConfig(**self.harness)
+        except (ValueError, TypeError) as exc:
+            raise BenchError(f"harness: {exc}") from exc
 
     @property
     def planner_list(self) -> list[str]:

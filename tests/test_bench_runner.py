@@ -183,3 +183,16 @@ def test_cli_bad_input_is_one_error_line(capsys: pytest.CaptureFixture, tmp_path
     with pytest.raises(SystemExit) as exc:
         main(["bench", "--help"])
     assert exc.value.code == 0
+
+
+def test_a_bad_harness_override_is_one_error_line_before_anything_runs(capsys, tmp_path) -> None:
+    from handlegrasp.cli import main
+
+    for override, named in (("no_such=3", "no_such"), ("shake_frequency=-1", "shake_frequency")):
+        code = main(["bench", "--harness", override, "--planner", "random", "--limit", "1",
+                     "--trials", "1", "--out", str(tmp_path)])
+        err = capsys.readouterr().err.splitlines()
+        assert code == 2 and len(err) == 1 and err[0].startswith("error: ") and named in err[0]
+    with pytest.raises(BenchError, match="valid: .*shake_frequency"):
+        BenchConfig(harness={"no_such": 3})
+    assert not any(tmp_path.iterdir())  # refused before anything ran
