@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-__all__ = ["build_solid", "mesh_solid", "MIN_TRIANGLES"]
+__all__ = ["build_solid", "mesh_solid", "face_origins", "MIN_TRIANGLES"]
 
 MIN_TRIANGLES = 4  # the fewest triangles of a closed solid (a tetrahedron)
 
@@ -72,3 +72,15 @@ def mesh_solid(
         tri_verts=np.ascontiguousarray(faces, dtype=np.uint32),
     )
     return build_solid(lambda: m3d.Manifold(mesh), m3d)
+
+
+def face_origins(out: Any, ids: dict[int, int]) -> np.ndarray:
+    """(n_faces,) int: for each triangle of ``out`` (the ``MeshGL`` of a boolean result), the
+    label ``ids[original_id]`` of the input solid whose surface it lies on; -1 where its run's
+    original id is not in ``ids``."""
+    n_faces = len(np.asarray(out.tri_verts))
+    labels = np.full(n_faces, -1, dtype=np.int64)
+    starts = np.asarray(out.run_index, dtype=np.int64) // 3
+    for run, original in enumerate(np.asarray(out.run_original_id)):
+        labels[starts[run]:starts[run + 1]] = ids.get(int(original), -1)
+    return labels

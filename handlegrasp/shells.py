@@ -116,7 +116,7 @@ def fuse_shells(mesh: trimesh.Trimesh) -> tuple[trimesh.Trimesh, ShellFusion | N
     """
     import manifold3d
 
-    from handlegrasp.manifold import mesh_solid
+    from handlegrasp.manifold import face_origins, mesh_solid
 
     found = _pieces(mesh)
     if found is None:
@@ -128,7 +128,7 @@ def fuse_shells(mesh: trimesh.Trimesh) -> tuple[trimesh.Trimesh, ShellFusion | N
     centre, scale = (lo + hi) / 2.0, float(np.linalg.norm(hi - lo))
     unit = (np.asarray(mesh.vertices, dtype=float) - centre) / scale
     faces = np.asarray(mesh.faces, dtype=np.int64)
-    solids, members = [], []
+    solids = []
     for k in range(count):
         own = np.flatnonzero(piece == k)
         used, local = np.unique(faces[own], return_inverse=True)
@@ -139,7 +139,6 @@ def fuse_shells(mesh: trimesh.Trimesh) -> tuple[trimesh.Trimesh, ShellFusion | N
         if solid is None:
             return mesh, None  # an open or non-manifold piece
         solids.append(solid.as_original())
-        members.append(own)
     union = manifold3d.Manifold.batch_boolean(solids, manifold3d.OpType.Add)
     pieces = len(union.decompose())
     if pieces >= count:
@@ -147,8 +146,7 @@ def fuse_shells(mesh: trimesh.Trimesh) -> tuple[trimesh.Trimesh, ShellFusion | N
     out = union.to_mesh()
     vertices = np.asarray(out.vert_properties[:, :3], dtype=float)
     new_faces = np.asarray(out.tri_verts, dtype=np.int64)
-    shell = _shell_of_face(out, {s.original_id(): k for k, s in enumerate(solids)},
-                           len(new_faces))
+    shell = face_origins(out, {s.original_id(): k for k, s in enumerate(solids)})
     same, origin = _input_faces(unit, faces, piece, vertices, new_faces, shell)
     vertices = vertices * scale + centre
     vertices[same >= 0] = np.asarray(mesh.vertices, dtype=float)[same[same >= 0]]
@@ -159,15 +157,6 @@ def fuse_shells(mesh: trimesh.Trimesh) -> tuple[trimesh.Trimesh, ShellFusion | N
     hidden = count - len(np.unique(shell[shell >= 0]))
     return fused, ShellFusion(shells=count, pieces=pieces, faces_before=len(faces),
                               faces_after=len(new_faces), hidden=hidden)
-
-
-def _shell_of_face(out, ids: dict[int, int], n_faces: int) -> np.ndarray:
-    """(n_faces,) int: the input shell each face of the union lies on (its provenance)."""
-    shell = np.full(n_faces, -1, dtype=np.int64)
-    starts = np.asarray(out.run_index, dtype=np.int64) // 3
-    for run, original in enumerate(np.asarray(out.run_original_id)):
-        shell[starts[run]:starts[run + 1]] = ids.get(int(original), -1)
-    return shell
 
 
 def _input_faces(unit: np.ndarray, faces: np.ndarray, piece: np.ndarray,

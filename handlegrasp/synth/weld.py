@@ -16,7 +16,7 @@ import numpy as np
 import trimesh
 
 from handlegrasp.errors import MeshError
-from handlegrasp.manifold import mesh_solid
+from handlegrasp.manifold import face_origins, mesh_solid
 
 __all__ = ["weld", "to_manifold", "labelled_mesh"]
 
@@ -50,10 +50,7 @@ def labelled_mesh(solid, ids: dict[int, int]) -> tuple[trimesh.Trimesh, np.ndarr
     """
     out = solid.to_mesh()
     faces = np.asarray(out.tri_verts, dtype=np.int64)
-    labels = np.full(len(faces), -1, dtype=np.int64)
-    starts = np.asarray(out.run_index, dtype=np.int64) // 3
-    for run, original in enumerate(np.asarray(out.run_original_id)):
-        labels[starts[run] : starts[run + 1]] = ids.get(int(original), -1)
+    labels = face_origins(out, ids)
     if np.any(labels < 0):
         raise MeshError("the boolean produced faces that belong to no input solid")
     mesh = trimesh.Trimesh(
