@@ -123,16 +123,18 @@ def add_noise(view: DepthView, model: NoiseModel, rng: np.random.Generator) -> D
     sigma = model.a + model.b * (depth - 0.4) ** 2
     depth = np.where(valid, depth + sigma * rng.normal(size=depth.shape), 0.0)
     depth[grazing | edge | (depth < 0)] = 0.0
-    return DepthView(depth, view.K, view.camera_to_world)
+    return DepthView(depth, view.K, view.camera_to_world, view.support)
 
 
 def render_view(mesh: trimesh.Trimesh, rng: np.random.Generator,
                 noise: NoiseModel | None = NoiseModel(),
                 shape: tuple[int, int] = IMAGE_SHAPE) -> DepthView:
     """One random view (camera drawn from ``rng``) of ``mesh`` resting on the table (z = its
-    lowest point; +z up), with ``noise`` (None: exact)."""
+    lowest point; +z up), with ``noise`` (None: exact). The view carries the table's plane as
+    its ``support``, as a robot that sees its table knows it."""
     centre = np.asarray(mesh.bounds).mean(axis=0)
     K = intrinsics(shape)
     pose = sample_camera(centre, rng)
-    view = DepthView(rasterise(mesh.vertices, mesh.faces, pose, K, shape), K, pose)
+    table = np.array([0.0, 0.0, 1.0, -float(mesh.bounds[0, 2])])
+    view = DepthView(rasterise(mesh.vertices, mesh.faces, pose, K, shape), K, pose, table)
     return view if noise is None else add_noise(view, noise, rng)

@@ -24,6 +24,7 @@ import numpy as np
 
 from handlegrasp.errors import InputError, MeshError
 from handlegrasp.pointcloud import MIN_POINTS, PointCloud
+from handlegrasp.support import check_support
 
 __all__ = ["DepthView", "load_depth", "PRINCIPAL_POINT_TOLERANCE", "RIGID_TOLERANCE"]
 
@@ -47,11 +48,15 @@ class DepthView:
         Pinhole intrinsics in pixels.
     camera_to_world : (4, 4) float
         Rigid pose of the (OpenCV) camera frame in the world.
+    support : (4,) float or None
+        The plane the object rests on in the world, ``(a, b, c, d)``
+        (:mod:`handlegrasp.support`); None: unknown.
     """
 
     depth: np.ndarray
     K: np.ndarray
     camera_to_world: np.ndarray
+    support: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         depth = np.array(self.depth, dtype=float)
@@ -73,6 +78,7 @@ class DepthView:
         object.__setattr__(self, "depth", depth)
         object.__setattr__(self, "K", K)
         object.__setattr__(self, "camera_to_world", pose)
+        object.__setattr__(self, "support", check_support(self.support))
 
     @property
     def camera(self) -> np.ndarray:
@@ -101,11 +107,13 @@ class DepthView:
 
     def point_cloud(self) -> PointCloud:
         """The valid pixels as a world-frame :class:`PointCloud` carrying the camera position."""
-        return PointCloud(self.world_points()[self.valid], camera=self.camera)
+        return PointCloud(self.world_points()[self.valid], camera=self.camera,
+                          support=self.support)
 
     def to_npz(self, path: str | PathLike[str]) -> None:
         """Write the view as an ``.npz`` that :func:`load_depth` reads."""
-        np.savez(path, depth=self.depth, K=self.K, camera_to_world=self.camera_to_world)
+        extra = {} if self.support is None else {"support": self.support}
+        np.savez(path, depth=self.depth, K=self.K, camera_to_world=self.camera_to_world, **extra)
 
 
 def _check_intrinsics(value: object, shape: tuple[int, int]) -> np.ndarray:
@@ -146,7 +154,7 @@ def _check_pose(value: object) -> np.ndarray:
 
 def load_depth(path: str | PathLike[str]) -> DepthView:
     """Read a :class:`DepthView` from an ``.npz`` with arrays ``depth``, ``K`` and
-    ``camera_to_world``.
+    ``camera_to_world``, and optionally ``support`` (4,).
 
     Raises
     ------
@@ -168,6 +176,7 @@ def load_depth(path: str | PathLike[str]) -> DepthView:
         raise MeshError(f"{p}: missing array(s) {missing}; a depth view .npz holds depth (H, W) "
                         "metres, K (3, 3) and camera_to_world (4, 4)")
     try:
-        return DepthView(arrays["depth"], arrays["K"], arrays["camera_to_world"])
+        return DepthView(arrays["depth"], arrays["K"], arrays["camera_to_world"],
+                         arrays.get("support"))
     except InputError as exc:
         raise InputError(f"{p}: {exc}") from None

@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from handlegrasp.errors import InputError, MeshError, choices
+from handlegrasp.support import check_support
 
 __all__ = ["PointCloud", "estimate_normals", "load_point_cloud", "is_point_cloud_file",
            "MIN_POINTS", "NORMAL_NEIGHBOURS", "POINT_CLOUD_FORMATS"]
@@ -67,11 +68,16 @@ class PointCloud:
         The camera's position in the points' coordinates; None: unknown (the surface
         reconstruction then takes it at the origin, as depth sensors give clouds in their own
         frame).
+    support : (4,) float or None
+        The plane the object rests on, ``(a, b, c, d)`` in the points' coordinates
+        (:mod:`handlegrasp.support`: the object where ``(a, b, c) . x + d > 0``); the parts'
+        fits keep from under it. None: unknown.
     """
 
     points: np.ndarray
     normals: np.ndarray | None = None
     camera: np.ndarray | None = None
+    support: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         points = _finite_array(self.points, (None, 3), "points")
@@ -98,6 +104,7 @@ class PointCloud:
             camera = _finite_array(self.camera, (3,), "camera")
             camera.setflags(write=False)
             object.__setattr__(self, "camera", camera)
+        object.__setattr__(self, "support", check_support(self.support))
 
     def __len__(self) -> int:
         return len(self.points)
@@ -112,15 +119,20 @@ class PointCloud:
         if self.normals is not None:
             return self
         return PointCloud(self.points, estimate_normals(self.points, self.viewpoint, k),
-                          self.camera)
+                          self.camera, self.support)
 
     def transformed(self, matrix: np.ndarray) -> PointCloud:
-        """The cloud (points, normals and camera) moved by a rigid (4, 4) transform."""
+        """The cloud (points, normals, camera and support) moved by a rigid (4, 4)
+        transform."""
         m = np.asarray(matrix, dtype=float)
         rot, shift = m[:3, :3], m[:3, 3]
+        support = None
+        if self.support is not None:
+            normal = rot @ self.support[:3]
+            support = np.r_[normal, self.support[3] - normal @ shift]
         return PointCloud(self.points @ rot.T + shift,
                           None if self.normals is None else self.normals @ rot.T,
-                          None if self.camera is None else rot @ self.camera + shift)
+                          None if self.camera is None else rot @ self.camera + shift, support)
 
 
 def estimate_normals(points: np.ndarray, viewpoint: np.ndarray,

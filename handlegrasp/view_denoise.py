@@ -70,7 +70,7 @@ def smooth_depth(view: DepthView) -> DepthView:
     full = _masked_gaussian(np.ones_like(inverse), np.ones_like(inverse))[1]
     enough = valid & same_side & (den >= MIN_SUPPORT * full) & (num > 0)
     smoothed = np.where(enough, den / np.maximum(num, 1e-300), depth)
-    return DepthView(np.where(valid, smoothed, 0.0), view.K, view.camera_to_world)
+    return DepthView(np.where(valid, smoothed, 0.0), view.K, view.camera_to_world, view.support)
 
 
 def smooth_cloud(cloud: PointCloud, subset: np.ndarray | None = None) -> PointCloud:
@@ -112,4 +112,4 @@ def smooth_cloud(cloud: PointCloud, subset: np.ndarray | None = None) -> PointCl
     t = np.einsum("ij,ij->i", centre - camera, normal) / np.where(ok, facing, 1.0)
     moved = np.where(ok[:, None], camera + t[:, None] * dirs, points)
     normals = None if cloud.normals is None else np.asarray(cloud.normals)[pick]
-    return PointCloud(moved, normals, cloud.camera)
+    return PointCloud(moved, normals, cloud.camera, cloud.support)

@@ -224,6 +224,8 @@ class ViewInput:
         The file the view came from.
     seconds : float
         Time spent loading and reconstructing.
+    support : (4,) float or None
+        The plane the object rests on (:mod:`handlegrasp.support`), in the mesh's coordinates.
     """
 
     mesh: trimesh.Trimesh
@@ -231,6 +233,7 @@ class ViewInput:
     notes: list[str] = field(default_factory=list)
     input_path: str | None = None
     seconds: float = 0.0
+    support: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         camera = np.asarray(self.camera, dtype=float)
@@ -307,7 +310,12 @@ def single_view_input(source: object) -> ViewInput | None:
         if suffix != ".npz" and not is_point_cloud_file(source):
             return None
         path = str(source)
+        source = load_depth(source) if suffix == ".npz" else load_point_cloud(source)
     elif not isinstance(source, PointCloud | DepthView | np.ndarray):
         return None
     mesh, notes, camera = reconstruct(source)  # type: ignore[arg-type]
-    return ViewInput(mesh, camera, notes, path, time.perf_counter() - start)
+    support = getattr(source, "support", None)
+    if support is not None:
+        notes.append("single view: the object rests on the given support plane; the parts' "
+                     "fits keep from under it")
+    return ViewInput(mesh, camera, notes, path, time.perf_counter() - start, support)
