@@ -118,7 +118,9 @@ def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *
                 clock: Clock | None = None, handle_method: str = DEFAULT_METHOD,
                 partial: bool = False,
                 fit_config: FitConfig | None = None,
-                fingertip_radius: float | str | None = "rule") -> Analysis:
+                fingertip_radius: float | str | None = "rule",
+                camera: np.ndarray | None = None,
+                support: np.ndarray | None = None) -> Analysis:
     """Load, frame, segment, fit and code the object, and choose its handle.
 
     A mesh that holds several separate bodies is taken apart on loading and only its largest
@@ -157,6 +159,9 @@ def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *
         the mesh taken to be in metres; None: none): on an object much bigger than the hand,
         parts as big as a grip are kept and compete although they are a small share of its
         surface (:func:`handlegrasp.parts.take_apart`).
+    camera, support
+        A ``partial`` mesh's camera position (3,) and support plane (4,) or None: the parts'
+        fits keep out of what the view saw empty (:func:`handlegrasp.parts.take_apart`).
 
     Raises
     ------
@@ -178,7 +183,7 @@ def find_handle(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *
     clock = clock or Clock()
     parts = take_apart(mesh_or_path, seed, segment=segment, fit_points=fit_points, load=load,
                        clock=clock, fit_config=fit_config, partial=partial,
-                       fingertip_radius=fingertip_radius)
+                       fingertip_radius=fingertip_radius, camera=camera, support=support)
     mesh, frame, size, unit = parts.mesh, parts.frame, parts.size, parts.unit
     part_faces, areas, fitted = parts.part_faces, parts.areas, parts.fitted
     if not parts.usable:  # the whole object is one part: there is nothing to choose between

@@ -131,7 +131,8 @@ def take_apart(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *,
                segment: dict | None = None, fit_points: int = FIT_POINTS,
                load: dict | None = None, clock: Clock | None = None,
                fit_config: FitConfig | None = None, partial: bool = False,
-               fingertip_radius: float | str | None = None) -> Parts:
+               fingertip_radius: float | str | None = None,
+               camera: np.ndarray | None = None, support: np.ndarray | None = None) -> Parts:
     """Load, frame, segment and fit the object (stages ``load``, ``frame``, ``segment``,
     ``fit`` of ``clock``).
 
@@ -168,6 +169,10 @@ def take_apart(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *,
         (:func:`handlegrasp.fingertip.fingertip_radius`, the mesh taken to be in metres; none
         when its largest extent is over :data:`handlegrasp.fingertip.METRES_HINT_EXTENT`).
         None: the usual shares, scale-free.
+    camera, support
+        (3,) Where the camera of a ``partial`` mesh stood and (4,) the plane the object rests
+        on (or None), in the mesh's coordinates: the parts' fits keep out of the space the
+        view saw empty (:mod:`handlegrasp.superquadric.free_space`).
 
     Raises
     ------
@@ -179,6 +184,7 @@ def take_apart(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *,
     from handlegrasp.bodies import choose_body
     from handlegrasp.segmentation import segment as segment_mesh
     from handlegrasp.shells import fuse_shells
+    from handlegrasp.support import support_in_frame
 
     rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
     clock = clock or Clock()
@@ -194,8 +200,11 @@ def take_apart(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *,
         part_faces = [np.flatnonzero(labels == i) for i in range(int(labels.max()) + 1)]
         areas = np.array([float(unit.area_faces[f].sum()) for f in part_faces])
     with clock.stage("fit"):
+        eye = None if camera is None else frame.to_local(np.asarray(camera)[None])[0] / size
+        table = (None if support is None or camera is None else
+                 support_in_frame(support, frame.to_local, frame.directions_to_local, size))
         explained = fit_parts_explained(unit, part_faces, rng, int(fit_points), fit_config,
-                                        trim=True)
+                                        trim=True, camera=eye, support=table)
     parts = Parts(mesh, body, frame, size, unit, part_faces, areas,
                   [sq for sq, _ in explained], [why for _, why in explained], area_scale,
                   shells)

@@ -120,15 +120,17 @@ def plan_grasp(
     view = single_view_input(mesh_or_path)  # a point cloud or depth view: plan on its surface
     if view is not None:
         return view.finish(_plan(view.mesh, fingers, mu, seed, gravity, config, opts,
-                                 camera=view.camera))
+                                 camera=view.camera, support=view.support))
     return _plan(mesh_or_path, fingers, mu, seed, gravity, config, opts)
 
 
 def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity: object,
-          config: PlanConfig | None, opts: dict, camera: np.ndarray | None = None) -> GraspPlan:
+          config: PlanConfig | None, opts: dict, camera: np.ndarray | None = None,
+          support: np.ndarray | None = None) -> GraspPlan:
     """:func:`plan_grasp` on a mesh; with ``camera`` (3,), the mesh is one view's open surface
     seen from there, and contacts may also go on its parts' fitted unseen side
-    (:mod:`handlegrasp.view_completion`)."""
+    (:mod:`handlegrasp.view_completion`); the parts' fits keep out of the space the view saw
+    empty and from under the ``support`` plane (4,) where it is given."""
     from handlegrasp import forceclosure as fc
 
     config, g_world = _check_args(fingers, mu, gravity, config, opts)
@@ -141,7 +143,7 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
     found = find_handle(mesh_or_path, config.fit_seed, segment=config.segment,
                         fit_points=config.fit_points, weights=config.weights, load=config.load,
                         clock=clock, handle_method=config.handle_method,
-                        partial=camera is not None,
+                        partial=camera is not None, camera=camera, support=support,
                         fit_config=VIEW_FIT if camera is not None else None,
                         fingertip_radius=("rule" if config.fingertip_radius is None
                                           else config.fingertip_radius))

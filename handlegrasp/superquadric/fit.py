@@ -316,6 +316,7 @@ def fit_with_info(
     *,
     rng: np.random.Generator | int | None = None,
     config: FitConfig | None = None,
+    free: np.ndarray | None = None,
 ) -> FitResult:
     """Fit a superquadric to surface points and report how it went.
 
@@ -326,6 +327,9 @@ def fit_with_info(
     rng : generator or seed for the subsamples; None means seed 0. The fit is deterministic
         given it and moves with the points under a rigid motion.
     config : FitConfig or None for the defaults
+    free : (m, 3) float or None
+        Points known to lie outside the object (what a camera saw empty): every candidate
+        that holds one inside pays its radial residual (:func:`.lm.levenberg_marquardt`).
 
     Returns
     -------
@@ -343,7 +347,8 @@ def fit_with_info(
     centre, scale, axes = principal_axes(p)
     pn = (p - centre) / scale
     lm_opts = {"cost": cfg.cost, "f_scale": cfg.robust, "size_bounds": _SIZE_BOUNDS,
-               "ftol": cfg.ftol}  # fmt: skip
+               "ftol": cfg.ftol,
+               "free": None if free is None else (np.asarray(free, float) - centre) / scale}
 
     cands, family = _starts(_subsample(pn, _START_POINTS, gen), axes, cfg)
     start_ids = np.arange(len(cands.shape))
@@ -390,6 +395,7 @@ def fit(
     *,
     rng: np.random.Generator | int | None = None,
     config: FitConfig | None = None,
+    free: np.ndarray | None = None,
 ) -> Superquadric:
     """Fit a deformable superquadric (15 parameters) to surface points.
 
@@ -399,6 +405,8 @@ def fit(
         Points on (or near) the part's surface, n >= 20, spread in 3-D.
     rng : generator or seed for the subsamples (None: seed 0); deterministic given it
     config : FitConfig, optional (the defaults are what the benchmark measures)
+    free : (m, 3) float or None -- points known to lie outside the object (see
+        :func:`fit_with_info`)
 
     Returns
     -------
@@ -409,4 +417,4 @@ def fit(
     FitError
         With the reason: too few points, non-finite input, coplanar or collinear points.
     """
-    return fit_with_info(points, rng=rng, config=config).superquadric
+    return fit_with_info(points, rng=rng, config=config, free=free).superquadric

@@ -77,6 +77,19 @@ def _robust(r: np.ndarray, f_scale: float | None) -> tuple[np.ndarray, np.ndarra
     return cost, 1.0 / np.sqrt(s)
 
 
+def _residuals(c: Candidates, points: np.ndarray, free: np.ndarray | None, cost: str,
+               normal: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+    """Residuals (S, n [+ m]) and Jacobian (S, 15, n [+ m]) of the points and of the ``free``
+    points that lie inside (a hinge: zero outside the surface)."""
+    r, jac = residuals(c.shape, c.rot, c.trans, points, cost=cost, normal=normal)
+    if free is None or not len(free):
+        return r, jac
+    r_free, jac_free = residuals(c.shape, c.rot, c.trans, free, cost="radial")
+    inside = r_free < 0
+    return (np.concatenate([r, np.where(inside, r_free, 0.0)], axis=1),
+            np.concatenate([jac, jac_free * inside[:, None, :]], axis=2))
+
+
 def _step(c: Candidates, delta: np.ndarray, size_bounds: tuple[float, float]) -> Candidates:
     shape = project(c.shape + delta[:, :9], size_bounds)
     rot = c.rot @ rotvec_to_matrix(delta[:, 9:12])
@@ -96,6 +109,7 @@ def levenberg_marquardt(
     atol: float = ATOL,
     lambda0: float = 1e-2,
     normal: np.ndarray | None = None,
+    free: np.ndarray | None = None,
 ) -> tuple[Candidates, np.ndarray, np.ndarray]:
     """Iterate every candidate to convergence (or ``max_iter`` residual evaluations).
 
@@ -110,6 +124,8 @@ def levenberg_marquardt(
         by large fractions long after the surface has converged)
     normal : (S,) bool or None -- with ``cost="radial"``, the candidates fitted by the
         ``"normal"`` residual instead (see :func:`residuals`)
+    free : (m, 3) float or None -- points known to lie outside the object (space a camera saw
+        empty): each inside a candidate adds its radial residual, pushing the surface past it
 
     Returns
     -------
@@ -118,7 +134,7 @@ def levenberg_marquardt(
     iterations : (S,) int
     """
     n_cand = len(cands.shape)
-    r, jac = residuals(cands.shape, cands.rot, cands.trans, points, cost=cost, normal=normal)
+    r, jac = _residuals(cands, points, free, cost, normal)
     cur_cost, sw = _robust(r, f_scale)
     lam = np.full(n_cand, lambda0)
     iters = np.zeros(n_cand, dtype=int)
@@ -139,8 +155,8 @@ def levenberg_marquardt(
         lhs = jtj + (lam[idx, None] * diag)[:, :, None] * eye
         delta = -np.linalg.solve(lhs, grad)[..., 0]
         trial = _step(cands if everyone else cands.take(idx), delta, size_bounds)
-        r_t, jac_t = residuals(trial.shape, trial.rot, trial.trans, points, cost=cost,
-                               normal=None if normal is None else normal[idx])
+        r_t, jac_t = _residuals(trial, points, free, cost,
+                                None if normal is None else normal[idx])
         cost_t, sw_t = _robust(r_t, f_scale)
         ok = np.isfinite(cost_t) & (cost_t < cur_cost[idx])
         iters[idx] += 1

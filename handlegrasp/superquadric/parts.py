@@ -120,6 +120,7 @@ def fit_parts(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray], rng: np.r
 def fit_parts_explained(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
                         rng: np.random.Generator, n_points: int = FIT_POINTS,
                         config: FitConfig | None = None, trim: bool = False,
+                        camera: np.ndarray | None = None, support: np.ndarray | None = None,
                         ) -> list[tuple[Superquadric | None, str | None]]:
     """:func:`fit_parts` with the reason for each missing superquadric.
 
@@ -127,18 +128,26 @@ def fit_parts_explained(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
     across (:data:`CURVED_SHARE`) that fails the span test is cut back to its points' reach
     (:func:`trim_to_seen`) and tested again: kept when it passes.
 
+    With ``camera`` (3,), the mesh is one view seen from there: each part's fit keeps its
+    surface out of the space the view saw empty, and out from under the ``support`` plane (4,)
+    where it is given (:mod:`handlegrasp.superquadric.free_space`).
+
     Returns
     -------
     list of (Superquadric or None, str or None)
         Per part, the model and None, or None and why there is no model (the fit's error, or
         the span test that rejected it). Same draws from ``rng`` as :func:`fit_parts`.
     """
+    from handlegrasp.superquadric.free_space import free_points
+
     triangles = np.asarray(mesh.triangles)
     fitted: list[tuple[Superquadric | None, str | None]] = []
     for faces in part_faces:
         try:
             points = sample_part(triangles[faces], n_points, rng)
-            sq = fit(points, rng=rng, config=config)
+            free = (None if camera is None else
+                    free_points(points, np.asarray(mesh.vertices), camera, rng, support))
+            sq = fit(points, rng=rng, config=config, free=free)
         except FitError as exc:
             fitted.append((None, f"the fit failed: {exc}"))
             continue
