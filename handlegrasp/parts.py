@@ -127,6 +127,27 @@ def _scaled_min_area(options: dict, area_scale: float) -> dict:
     return options if base is None else {**options, "min_area": base * area_scale}
 
 
+def _view_checks(camera: object, support: object
+                 ) -> tuple[np.ndarray | None, np.ndarray | None]:
+    """The camera (3,) and the support plane (4,) of a view, checked; a plane needs a camera
+    above it (its normal points up, out of the table, towards where the camera looks from)."""
+    from handlegrasp.support import check_support, height_above
+
+    plane = check_support(support)
+    if camera is None:
+        if plane is not None:
+            raise InputError("a support plane is used by a single view's fit: give the view's "
+                             "camera too")
+        return None, None
+    eye = np.asarray(camera, dtype=float)
+    if eye.shape != (3,) or not np.isfinite(eye).all():
+        raise InputError(f"camera must be a finite (3,) position, got {camera!r}")
+    if plane is not None and not height_above(plane, eye[None])[0] > 0:
+        raise InputError("the camera lies on or under the support plane: its normal (a, b, c) "
+                         "must point up, out of the table (flip the plane's sign)")
+    return eye, plane
+
+
 def take_apart(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *,
                segment: dict | None = None, fit_points: int = FIT_POINTS,
                load: dict | None = None, clock: Clock | None = None,
@@ -188,8 +209,10 @@ def take_apart(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *,
 
     rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
     clock = clock or Clock()
+    eye_world, plane = _view_checks(camera, support)
     with clock.stage("load"):
-        mesh, body = choose_body(load_mesh(mesh_or_path, **dict(load or {})))
+        loaded = load_mesh(mesh_or_path, **dict(load or {}))
+        mesh, body = choose_body(loaded)
         mesh, shells = (mesh, None) if partial else fuse_shells(mesh)
     with clock.stage("frame"):
         frame, size, unit = normalised(mesh)
@@ -200,11 +223,14 @@ def take_apart(mesh_or_path: MeshSource, seed: int | np.random.Generator = 0, *,
         part_faces = [np.flatnonzero(labels == i) for i in range(int(labels.max()) + 1)]
         areas = np.array([float(unit.area_faces[f].sum()) for f in part_faces])
     with clock.stage("fit"):
-        eye = None if camera is None else frame.to_local(np.asarray(camera)[None])[0] / size
-        table = (None if support is None or camera is None else
-                 support_in_frame(support, frame.to_local, frame.directions_to_local, size))
+        eye = seen = table = None
+        if eye_world is not None:  # a view: the space it saw empty, with every body's points
+            eye = frame.to_local(eye_world[None])[0] / size
+            seen = frame.to_local(np.asarray(loaded.vertices, dtype=float)) / size
+            table = (None if plane is None else
+                     support_in_frame(plane, frame.to_local, frame.directions_to_local, size))
         explained = fit_parts_explained(unit, part_faces, rng, int(fit_points), fit_config,
-                                        trim=True, camera=eye, support=table)
+                                        trim=True, camera=eye, support=table, seen=seen)
     parts = Parts(mesh, body, frame, size, unit, part_faces, areas,
                   [sq for sq, _ in explained], [why for _, why in explained], area_scale,
                   shells)

@@ -30,7 +30,7 @@ def check_support(plane: object, name: str = "support") -> np.ndarray | None:
     if plane is None:
         return None
     try:
-        p = np.array(plane, dtype=float).reshape(-1)
+        p = np.array(plane, dtype=float)
     except (TypeError, ValueError):
         raise InputError(f"{name} must be a plane (a, b, c, d), four numbers, got "
                          f"{plane!r}") from None

@@ -84,3 +84,12 @@ def test_fits_of_noisy_views_keep_close_to_the_true_surface() -> None:
                 errors[kind].append(float(np.abs(signed_distance(obj, surface)).mean()))
     assert max(errors["free"]) <= FIT_WORST_M, errors
     assert np.mean(errors["free"]) < np.mean(errors["plain"]), errors
+
+
+@pytest.mark.parametrize("bad", [np.zeros((5, 2)), np.full((5, 3), np.nan), "empty"])
+def test_bad_free_points_are_refused(bad: object) -> None:
+    from handlegrasp.errors import FitError
+
+    points = np.random.default_rng(7).normal(size=(100, 3))
+    with pytest.raises(FitError, match="free points"):
+        fit(points, rng=np.random.default_rng(0), free=bad)

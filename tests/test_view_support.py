@@ -19,7 +19,9 @@ from benchmarks.views import look_at, rasterise, render_view
 from handlegrasp import PointCloud
 from handlegrasp.depth import DepthView, load_depth
 from handlegrasp.errors import InputError
-from handlegrasp.support import check_support, height_above
+from handlegrasp.frame import ObjectFrame
+from handlegrasp.parts import take_apart
+from handlegrasp.support import check_support, height_above, support_in_frame
 
 EXACT = 1e-12  # plane arithmetic on a few points
 
@@ -88,3 +90,22 @@ def test_the_cli_refuses_a_bad_plane_in_one_line(tmp_path: Path) -> None:
     assert run.returncode == 2, run.stderr
     lines = run.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("error:") and "support" in lines[0]
+
+
+def test_the_plane_goes_into_the_object_frame() -> None:
+    rng = np.random.default_rng(6)
+    frame = ObjectFrame.from_points(rng.normal(size=(200, 3)) * [3.0, 2.0, 1.0] + [1, 2, 3])
+    plane = check_support([0.3, -0.2, 0.9, 0.4])
+    size = 2.5
+    local = support_in_frame(plane, frame.to_local, frame.directions_to_local, size)
+    points = rng.normal(size=(20, 3))
+    np.testing.assert_allclose(height_above(local, frame.to_local(points) / size),
+                               height_above(plane, points) / size, atol=EXACT)
+
+
+def test_a_camera_under_the_plane_is_refused() -> None:
+    ball = trimesh.creation.icosphere(3, radius=0.05)
+    view = _view(ball, (0.3, 0.0, 0.25), None)
+    cloud = view.point_cloud()
+    with pytest.raises(InputError, match="flip the plane"):
+        take_apart(cloud.points, camera=cloud.camera, support=[0, 0, -1, -0.05], partial=True)

@@ -186,6 +186,21 @@ def _check_points(points: object) -> np.ndarray:
     return p
 
 
+def _check_free(free: object) -> np.ndarray | None:
+    if free is None:
+        return None
+    try:
+        f = np.asarray(free, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise FitError(f"free points must be an (m, 3) array of numbers: {exc}") from None
+    if f.ndim != 2 or f.shape[1] != 3:
+        raise FitError(f"free points must have shape (m, 3), got {f.shape}")
+    if not np.all(np.isfinite(f)):
+        raise FitError(f"free points must be finite; {int(np.sum(~np.isfinite(f).all(1)))} are "
+                       "not")
+    return f
+
+
 def _subsample(p: np.ndarray, n: int | None, gen: np.random.Generator) -> np.ndarray:
     """At most ``n`` of the (m, 3) points, drawn without replacement (all if n is None)."""
     if n is None or len(p) <= n:
@@ -338,17 +353,19 @@ def fit_with_info(
     Raises
     ------
     FitError
-        Too few points, non-finite values, coplanar or collinear points.
+        Too few points, non-finite values, coplanar or collinear points; free points that are
+        not a finite (m, 3) array.
     """
     t0 = time.perf_counter()
     cfg = config or FitConfig()
     p = _check_points(points)
+    free_points = _check_free(free)
     gen = np.random.default_rng(0 if rng is None else rng)
     centre, scale, axes = principal_axes(p)
     pn = (p - centre) / scale
     lm_opts = {"cost": cfg.cost, "f_scale": cfg.robust, "size_bounds": _SIZE_BOUNDS,
                "ftol": cfg.ftol,
-               "free": None if free is None else (np.asarray(free, float) - centre) / scale}
+               "free": None if free_points is None else (free_points - centre) / scale}
 
     cands, family = _starts(_subsample(pn, _START_POINTS, gen), axes, cfg)
     start_ids = np.arange(len(cands.shape))

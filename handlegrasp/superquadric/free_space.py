@@ -17,7 +17,8 @@ import numpy as np
 
 from handlegrasp.support import height_above
 
-__all__ = ["RAY_GAP", "RING_SPACINGS", "FRONT_SHARES", "SUPPORT_SHARES", "free_points"]
+__all__ = ["RAY_GAP", "RING_SPACINGS", "FRONT_SHARES", "SUPPORT_SHARES", "MIN_SPACING",
+           "free_points"]
 
 #: A line of sight is empty when no observed point lies within this many median angular
 #: spacings of it (the completion's :data:`handlegrasp.view_completion.RAY_WIDTH` plus one:
@@ -29,6 +30,9 @@ RING_SPACINGS = (4.0, 6.0, 9.0)
 FRONT_SHARES = (0.1, 0.25)
 #: Points under the support plane, at these shares of the part's span below it.
 SUPPORT_SHARES = (0.05, 0.2)
+#: The least angular spacing (radians) the lines are measured in: a tenth of a milliradian,
+#: far below any camera's pixel.
+MIN_SPACING = 1e-4
 #: Empty lines per ring, and depths sampled along each.
 _DIRECTIONS = 96
 _DEPTHS = 6
@@ -67,7 +71,8 @@ def free_points(part: np.ndarray, seen: np.ndarray, camera: np.ndarray,
     rays = np.asarray(seen, dtype=float) - cam
     dirs = rays / np.linalg.norm(rays, axis=1)[:, None]
     tree = cKDTree(dirs)
-    spacing = float(np.median(tree.query(dirs, k=2)[0][:, 1]))
+    # repeated points must not shrink the spacing to nothing (every line would be empty)
+    spacing = max(float(np.median(tree.query(dirs, k=2)[0][:, 1])), MIN_SPACING)
     prays = p - cam
     dist = np.linalg.norm(prays, axis=1)
     pdirs = prays / dist[:, None]

@@ -87,7 +87,7 @@ def _residuals(c: Candidates, points: np.ndarray, free: np.ndarray | None, cost:
     r_free, jac_free = residuals(c.shape, c.rot, c.trans, free, cost="radial")
     inside = r_free < 0
     return (np.concatenate([r, np.where(inside, r_free, 0.0)], axis=1),
-            np.concatenate([jac, jac_free * inside[:, None, :]], axis=2))
+            np.concatenate([jac, np.where(inside[:, None, :], jac_free, 0.0)], axis=2))
 
 
 def _step(c: Candidates, delta: np.ndarray, size_bounds: tuple[float, float]) -> Candidates:

@@ -121,6 +121,7 @@ def fit_parts_explained(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
                         rng: np.random.Generator, n_points: int = FIT_POINTS,
                         config: FitConfig | None = None, trim: bool = False,
                         camera: np.ndarray | None = None, support: np.ndarray | None = None,
+                        seen: np.ndarray | None = None,
                         ) -> list[tuple[Superquadric | None, str | None]]:
     """:func:`fit_parts` with the reason for each missing superquadric.
 
@@ -130,13 +131,15 @@ def fit_parts_explained(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
 
     With ``camera`` (3,), the mesh is one view seen from there: each part's fit keeps its
     surface out of the space the view saw empty, and out from under the ``support`` plane (4,)
-    where it is given (:mod:`handlegrasp.superquadric.free_space`).
+    where it is given (:mod:`handlegrasp.superquadric.free_space`); ``seen`` (V, 3) are every
+    point the view observed (None: the mesh's vertices).
 
     Returns
     -------
     list of (Superquadric or None, str or None)
         Per part, the model and None, or None and why there is no model (the fit's error, or
-        the span test that rejected it). Same draws from ``rng`` as :func:`fit_parts`.
+        the span test that rejected it). Same draws from ``rng`` as :func:`fit_parts`
+        (with a ``camera``, the free points' draws come between each part's sample and fit).
     """
     from handlegrasp.superquadric.free_space import free_points
 
@@ -146,7 +149,8 @@ def fit_parts_explained(mesh: trimesh.Trimesh, part_faces: Sequence[np.ndarray],
         try:
             points = sample_part(triangles[faces], n_points, rng)
             free = (None if camera is None else
-                    free_points(points, np.asarray(mesh.vertices), camera, rng, support))
+                    free_points(points, np.asarray(mesh.vertices if seen is None else seen),
+                                camera, rng, support))
             sq = fit(points, rng=rng, config=config, free=free)
         except FitError as exc:
             fitted.append((None, f"the fit failed: {exc}"))
