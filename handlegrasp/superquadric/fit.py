@@ -172,33 +172,28 @@ class FitResult:
     config: FitConfig = field(repr=False)
 
 
-def _check_points(points: object) -> np.ndarray:
+def _finite_rows(values: object, name: str) -> np.ndarray:
+    """``values`` as a finite (n, 3) float array, or FitError naming them ``name``."""
     try:
-        p = np.asarray(points, dtype=float)
+        p = np.asarray(values, dtype=float)
     except (TypeError, ValueError) as exc:
-        raise FitError(f"points must be an (n, 3) array of numbers: {exc}") from None
+        raise FitError(f"{name} must be an (n, 3) array of numbers: {exc}") from None
     if p.ndim != 2 or p.shape[1] != 3:
-        raise FitError(f"points must have shape (n, 3), got {p.shape}")
+        raise FitError(f"{name} must have shape (n, 3), got {p.shape}")
+    if not np.all(np.isfinite(p)):
+        raise FitError(f"{name} must be finite; {int(np.sum(~np.isfinite(p).all(1)))} are not")
+    return p
+
+
+def _check_points(points: object) -> np.ndarray:
+    p = _finite_rows(points, "points")
     if len(p) < MIN_POINTS:
         raise FitError(f"need at least {MIN_POINTS} points to fit a superquadric, got {len(p)}")
-    if not np.all(np.isfinite(p)):
-        raise FitError(f"points must be finite; {int(np.sum(~np.isfinite(p).all(1)))} are not")
     return p
 
 
 def _check_free(free: object) -> np.ndarray | None:
-    if free is None:
-        return None
-    try:
-        f = np.asarray(free, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise FitError(f"free points must be an (m, 3) array of numbers: {exc}") from None
-    if f.ndim != 2 or f.shape[1] != 3:
-        raise FitError(f"free points must have shape (m, 3), got {f.shape}")
-    if not np.all(np.isfinite(f)):
-        raise FitError(f"free points must be finite; {int(np.sum(~np.isfinite(f).all(1)))} are "
-                       "not")
-    return f
+    return None if free is None else _finite_rows(free, "free points")
 
 
 def _subsample(p: np.ndarray, n: int | None, gen: np.random.Generator) -> np.ndarray:
