@@ -110,13 +110,10 @@ def _ray_depths(points: np.ndarray, seen: np.ndarray, seen_normals: np.ndarray,
     it in direction (``seen`` (V, 3), unit ``seen_normals`` (V, 3)), or that vertex's own
     distance where the ray grazes the plane; inf where no observed vertex lies within
     :data:`RAY_WIDTH` spacings of the ray (the camera saw nothing there)."""
-    from scipy.spatial import cKDTree
+    from handlegrasp.sightlines import SightLines
 
-    rays = seen - camera
-    dist = np.linalg.norm(rays, axis=1)
-    dirs = rays / dist[:, None]
-    tree = cKDTree(dirs)
-    spacing = float(np.median(tree.query(dirs, k=2)[0][:, 1]))
+    lines = SightLines.of(seen, camera)
+    rays, dist, tree, spacing = lines.rays, lines.distances, lines.tree, lines.spacing
     p = points - camera
     pd = p / np.maximum(np.linalg.norm(p, axis=1), 1e-300)[:, None]
     near, idx = tree.query(pd, k=1)

@@ -56,7 +56,7 @@ def free_points(part: np.ndarray, seen: np.ndarray, camera: np.ndarray,
     support : (4,) float or None
         The plane the object rests on (:mod:`handlegrasp.support`), or None.
     """
-    from scipy.spatial import cKDTree
+    from handlegrasp.sightlines import SightLines
 
     cam = np.asarray(camera, dtype=float)
     p = np.asarray(part, dtype=float)
@@ -68,11 +68,10 @@ def free_points(part: np.ndarray, seen: np.ndarray, camera: np.ndarray,
     towards /= np.linalg.norm(towards, axis=1)[:, None]
     out += [pick + share * span * towards for share in FRONT_SHARES]
     # lines of sight beside the part that met nothing
-    rays = np.asarray(seen, dtype=float) - cam
-    dirs = rays / np.linalg.norm(rays, axis=1)[:, None]
-    tree = cKDTree(dirs)
+    lines = SightLines.of(seen, cam)
+    tree = lines.tree
     # repeated points must not shrink the spacing to nothing (every line would be empty)
-    spacing = max(float(np.median(tree.query(dirs, k=2)[0][:, 1])), MIN_SPACING)
+    spacing = max(lines.spacing, MIN_SPACING)
     prays = p - cam
     dist = np.linalg.norm(prays, axis=1)
     pdirs = prays / dist[:, None]
