@@ -6,6 +6,12 @@ prints two markdown tables and writes them to ``results/single_view.md``. A view
 "handle visible" when at least half of what one view can see of the true handle is seen: a
 quarter of its area (:data:`VISIBLE_SHARE`; a closed part shows at most about half its surface
 to one camera) faces the camera unoccluded (face centres within 2 mm of the exact depth).
+
+Each half-visible view whose contacts are not all on the handle is put down to the first stage
+that lost it (:func:`loss_stage`): the segmentation (no candidate part lies mostly on the true
+handle), the choice (one does, another was chosen), the no-handle rule (the chosen part is the
+handle, but the plan says no handle is visible and grasps the body) or the contacts (the plan
+knew the handle and still put contacts off it). A third table counts them.
 """
 
 from __future__ import annotations
@@ -20,6 +26,8 @@ from .views import NoiseModel, intrinsics, look_at, rasterise, render_view
 
 VISIBLE_ATOL = 0.002
 VISIBLE_SHARE = 0.25
+PART_ON_HANDLE = 0.5  # a view's part is the handle's when at least half its area lies on it
+STAGES = ("on the handle", "segmentation", "choice", "no-handle rule", "contacts")
 TIMING_POINTS = 20_000
 
 
@@ -79,16 +87,47 @@ def handle_visible(obj, view) -> float:  # type: ignore[no-untyped-def]
     return float(area[handle & seen].sum() / max(area[handle].sum(), 1e-12))
 
 
+def part_handle_shares(obj, mesh, plan, surface) -> np.ndarray:  # type: ignore[no-untyped-def]
+    """(S,) float: share of each plan part's area whose faces of the view's ``surface`` (the
+    mesh the plan's part faces index) lie nearest a face of the true handle (by face centres)."""
+    from scipy.spatial import cKDTree
+
+    nearest = cKDTree(np.asarray(mesh.triangles_center)).query(
+        np.asarray(surface.triangles_center))[1]
+    on = obj.face_labels[nearest] == obj.handle_label
+    area = np.asarray(surface.area_faces)
+    return np.array([float(area[p.faces][on[p.faces]].sum() / max(area[p.faces].sum(), 1e-12))
+                     for p in plan.parts])
+
+
+def loss_stage(rate: float, shares: np.ndarray, candidates: list[int], chosen: int,
+               handle_found: bool) -> str:
+    """The first stage that lost the handle on a view (one of :data:`STAGES`).
+
+    ``rate`` is the share of contacts on the true handle, ``shares`` (S,) each part's share of
+    area on it, ``candidates`` the parts the choice was among and ``chosen`` the part it chose.
+    """
+    if rate >= 1.0:
+        return "on the handle"
+    if not any(shares[i] >= PART_ON_HANDLE for i in candidates):
+        return "segmentation"
+    if shares[chosen] < PART_ON_HANDLE:
+        return "choice"
+    return "contacts" if handle_found else "no-handle rule"
+
+
 def handle_contacts(corpora: list[str], limit: int, views: int, seed: int) -> str:
     """Per object: views, views with the handle half visible, plans, handle-contact rate."""
     from benchmarks.corpora import get_corpus
     from benchmarks.placement import handle_contact_rate
     from handlegrasp import plan_grasp
     from handlegrasp.errors import HandleGraspError
+    from handlegrasp.view_surface import single_view_input
 
     lines = ["| object | views | handle visible | planned | handle contacts (visible "
              "views) | handle found | plan s (median) |", "|---|---|---|---|---|---|---|"]
-    totals = {"visible": 0, "rate": []}
+    totals: dict = {"visible": 0, "rate": []}
+    stages: dict[str, int] = dict.fromkeys(STAGES, 0)
     for name in corpora:
         for obj in get_corpus(name).objects(limit):
             if not obj.labelled or not obj.has_handle:
@@ -113,6 +152,11 @@ def handle_contacts(corpora: list[str], limit: int, views: int, seed: int) -> st
                 found += plan.handle_found
                 if visible:
                     rates.append(handle_contact_rate(obj, mesh, plan.contacts))
+                    surface = single_view_input(view).mesh  # type: ignore[union-attr]
+                    shares = part_handle_shares(obj, mesh, plan, surface)
+                    candidates = [i for i, p in enumerate(plan.parts) if np.isfinite(p.score)]
+                    stages[loss_stage(rates[-1], shares, candidates or [plan.handle],
+                                      plan.handle, plan.handle_found)] += 1
             totals["visible"] += n_vis
             totals["rate"] += rates
             rate = f"{np.mean(rates):.0%} ({len(rates)})" if rates else "-"
@@ -121,6 +165,11 @@ def handle_contacts(corpora: list[str], limit: int, views: int, seed: int) -> st
     rate = np.mean(totals["rate"]) if totals["rate"] else float("nan")
     lines.append(f"| **all** | | {totals['visible']} | | **{rate:.1%}** "
                  f"({len(totals['rate'])} planned visible views) | | |")
+    n = max(len(totals["rate"]), 1)
+    lines += ["", "Where the half-visible views lost the handle (the first stage that lost it; "
+              "see the module docstring):", "", "| " + " | ".join(STAGES) + " |",
+              "|" + "---|" * len(STAGES),
+              "| " + " | ".join(f"{stages[k]} ({stages[k] / n:.0%})" for k in STAGES) + " |"]
     return "\n".join(lines)
 
 
