@@ -152,7 +152,7 @@ def handle_contacts(corpora: list[str], limit: int, views: int, seed: int) -> st
                 found += plan.handle_found
                 if visible:
                     rates.append(handle_contact_rate(obj, mesh, plan.contacts))
-                    surface = single_view_input(view).mesh  # type: ignore[union-attr]
+                    surface = single_view_input(view).world_mesh()  # type: ignore[union-attr]
                     shares = part_handle_shares(obj, mesh, plan, surface)
                     candidates = [i for i, p in enumerate(plan.parts) if np.isfinite(p.score)]
                     stages[loss_stage(rates[-1], shares, candidates or [plan.handle],

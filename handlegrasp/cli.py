@@ -204,7 +204,7 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
         from handlegrasp.viz import log_plan
 
         view = single_view_input(_mesh_arg(args))  # a view is shown as its reconstructed surface
-        log_plan(_mesh_arg(args) if view is None else view.mesh, plan, args.rrd)
+        log_plan(_mesh_arg(args) if view is None else view.world_mesh(), plan, args.rrd)
     if args.json:
         text = json.dumps(plan.to_dict(), indent=2)
         if args.json == "-":

@@ -24,7 +24,7 @@ import numpy as np
 
 from handlegrasp.errors import InputError, MeshError
 from handlegrasp.pointcloud import MIN_POINTS, PointCloud
-from handlegrasp.support import check_support
+from handlegrasp.support import check_support, moved_support
 
 __all__ = ["DepthView", "load_depth", "PRINCIPAL_POINT_TOLERANCE", "RIGID_TOLERANCE"]
 
@@ -104,6 +104,15 @@ class DepthView:
         centre where invalid)."""
         rot, shift = self.camera_to_world[:3, :3], self.camera_to_world[:3, 3]
         return self.camera_points() @ rot.T + shift
+
+    def in_camera_frame(self) -> DepthView:
+        """The same image with its camera's frame as the world: the identity pose, and the
+        support plane moved into that frame. ``plan_grasp`` plans a view there, so the same
+        image gives the same plan wherever the camera stands."""
+        rot, shift = self.camera_to_world[:3, :3], self.camera_to_world[:3, 3]
+        to_camera = np.eye(4)
+        to_camera[:3, :3], to_camera[:3, 3] = rot.T, -rot.T @ shift
+        return DepthView(self.depth, self.K, np.eye(4), moved_support(self.support, to_camera))
 
     def point_cloud(self) -> PointCloud:
         """The valid pixels as a world-frame :class:`PointCloud` carrying the camera position."""

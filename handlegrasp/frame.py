@@ -172,6 +172,12 @@ class ObjectFrame:
         """Frame (n, 3) directions to world coordinates: rotation only."""
         return _points(vectors) @ self.rotation.T
 
+    def transformed(self, matrix: np.ndarray) -> ObjectFrame:
+        """The same frame after the rigid (4, 4) motion ``x -> R x + t`` of the world."""
+        m = np.asarray(matrix, dtype=float)
+        return ObjectFrame(m[:3, :3] @ self.origin + m[:3, 3], m[:3, :3] @ self.rotation,
+                           self.eigenvalues, self.method, self.ties)
+
     @property
     def matrix(self) -> np.ndarray:
         """(4, 4) homogeneous transform T taking frame coordinates to world coordinates."""

@@ -119,8 +119,10 @@ def plan_grasp(
 
     view = single_view_input(mesh_or_path)  # a point cloud or depth view: plan on its surface
     if view is not None:
-        return view.finish(_plan(view.mesh, fingers, mu, seed, gravity, config, opts,
-                                 camera=view.camera, support=view.support))
+        g_world = None if gravity is None else unit_gravity(gravity)
+        return view.finish(_plan(view.mesh, fingers, mu, seed, view.local_gravity(g_world),
+                                 config, opts, camera=view.camera, support=view.support),
+                           g_world)
     return _plan(mesh_or_path, fingers, mu, seed, gravity, config, opts)
 
 

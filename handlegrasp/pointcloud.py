@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from handlegrasp.errors import InputError, MeshError, choices
-from handlegrasp.support import check_support
+from handlegrasp.support import check_support, moved_support
 
 __all__ = ["PointCloud", "estimate_normals", "load_point_cloud", "is_point_cloud_file",
            "MIN_POINTS", "NORMAL_NEIGHBOURS", "POINT_CLOUD_FORMATS"]
@@ -126,10 +126,7 @@ class PointCloud:
         transform."""
         m = np.asarray(matrix, dtype=float)
         rot, shift = m[:3, :3], m[:3, 3]
-        support = None
-        if self.support is not None:
-            normal = rot @ self.support[:3]
-            support = np.r_[normal, self.support[3] - normal @ shift]
+        support = moved_support(self.support, m)
         return PointCloud(self.points @ rot.T + shift,
                           None if self.normals is None else self.normals @ rot.T,
                           None if self.camera is None else rot @ self.camera + shift, support)

@@ -57,6 +57,15 @@ def support_in_frame(plane: np.ndarray, to_local: object, directions_to_local: o
     return np.r_[n, -float(n @ point)]
 
 
+def moved_support(plane: np.ndarray | None, matrix: np.ndarray) -> np.ndarray | None:
+    """The (4,) ``plane`` after the rigid (4, 4) motion ``x -> R x + t`` (None stays None)."""
+    if plane is None:
+        return None
+    m = np.asarray(matrix, dtype=float)
+    normal = m[:3, :3] @ plane[:3]
+    return np.r_[normal, plane[3] - normal @ m[:3, 3]]
+
+
 def height_above(plane: np.ndarray, points: np.ndarray) -> np.ndarray:
     """(k,) float: the signed height of (k, 3) ``points`` above the unit-normal ``plane``
     (negative below it)."""

@@ -226,6 +226,9 @@ class ViewInput:
         Time spent loading and reconstructing.
     support : (4,) float or None
         The plane the object rests on (:mod:`handlegrasp.support`), in the mesh's coordinates.
+    to_world : (4, 4) float or None
+        Where the mesh is in its camera's frame (a depth image's), the rigid motion from it to
+        the world: :meth:`finish` moves the plan there. None: the mesh is in world coordinates.
     """
 
     mesh: trimesh.Trimesh
@@ -234,6 +237,22 @@ class ViewInput:
     input_path: str | None = None
     seconds: float = 0.0
     support: np.ndarray | None = None
+    to_world: np.ndarray | None = None
+
+    def world_mesh(self) -> trimesh.Trimesh:
+        """:attr:`mesh` in world coordinates, where the plan's contacts are (a copy where the
+        mesh is in its camera's frame)."""
+        if self.to_world is None:
+            return self.mesh
+        moved = self.mesh.copy()
+        moved.apply_transform(self.to_world)
+        return moved
+
+    def local_gravity(self, gravity: np.ndarray | None) -> np.ndarray | None:
+        """A world (3,) direction in the mesh's coordinates (None stays None)."""
+        if gravity is None or self.to_world is None:
+            return gravity
+        return np.asarray(gravity, dtype=float) @ self.to_world[:3, :3]
 
     def __post_init__(self) -> None:
         camera = np.asarray(self.camera, dtype=float)
@@ -241,11 +260,20 @@ class ViewInput:
             raise InputError(f"ViewInput.camera must be a finite (3,) position, got {camera!r}")
         object.__setattr__(self, "camera", camera)
 
-    def finish(self, plan: Any) -> Any:
+    def finish(self, plan: Any, gravity: np.ndarray | None = None) -> Any:
         """``plan`` (a GraspPlan on :attr:`mesh`, its ``observed`` flags set by the contact
-        search) with the view's notes, its input path and the reconstruction time
-        (``timings["view"]``, added to ``total``); a plan that found no handle says that the
-        handle may be out of sight."""
+        search) in world coordinates (its geometry moved by :attr:`to_world`, its gravity the
+        caller's ``gravity``), with the view's notes, its input path and the reconstruction
+        time (``timings["view"]``, added to ``total``); a plan that found no handle says that
+        the handle may be out of sight."""
+        if self.to_world is not None:
+            m = self.to_world
+            plan = replace(plan, contacts=plan.contacts @ m[:3, :3].T + m[:3, 3],
+                           normals=plan.normals @ m[:3, :3].T, gravity=gravity,
+                           frame=None if plan.frame is None else plan.frame.transformed(m),
+                           parts=[part if part.superquadric is None else replace(
+                               part, superquadric=part.superquadric.transformed(m))
+                               for part in plan.parts])
         timings = dict(plan.timings)
         timings["view"] = self.seconds
         timings["total"] = timings.get("total", 0.0) + self.seconds
@@ -313,9 +341,13 @@ def single_view_input(source: object) -> ViewInput | None:
         source = load_depth(source) if suffix == ".npz" else load_point_cloud(source)
     elif not isinstance(source, PointCloud | DepthView | np.ndarray):
         return None
+    to_world = None
+    if isinstance(source, DepthView):  # planned in its camera's frame: the pose cannot reach it
+        to_world = source.camera_to_world
+        source = source.in_camera_frame()
     mesh, notes, camera = reconstruct(source)  # type: ignore[arg-type]
     support = getattr(source, "support", None)
     if support is not None:
         notes.append("single view: the object rests on the given support plane; the parts' "
                      "fits keep from under it")
-    return ViewInput(mesh, camera, notes, path, time.perf_counter() - start, support)
+    return ViewInput(mesh, camera, notes, path, time.perf_counter() - start, support, to_world)

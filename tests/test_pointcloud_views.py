@@ -1,5 +1,6 @@
 """Single views on known answers: a box seen from a corner shows exactly three faces, a ball's
-view fits a ball, and a view moved rigidly with its camera gives the same grasp, moved.
+view fits a ball, and a depth view moved rigidly with its camera gives the same grasp, moved
+(it is planned in its camera's frame).
 
 Views are rendered exactly by the benchmark's z-buffer rasteriser in numpy
 (:func:`benchmarks.views.rasterise`: the perspective-correct depth of each pixel centre), so the
@@ -96,7 +97,7 @@ def test_ball_view_fits_a_ball() -> None:
     assert a3 > 0
 
 
-@pytest.mark.xfail(strict=True, reason="issue 15, open: from other viewpoints the fitter "
+@pytest.mark.xfail(strict=True, reason="known limitation: from other viewpoints the fitter "
                    "trades the unseen half for a taper; the radius along the line of sight "
                    "comes out ~23% short (0.038 for 0.05)")
 def test_ball_view_fits_a_ball_from_any_side() -> None:
@@ -118,23 +119,33 @@ def _moved(plan_a, plan_b, matrix: np.ndarray, size: float) -> None:
                                + matrix[:3, 3], atol=POSE_RTOL * size)
     np.testing.assert_allclose(plan_b.normals, plan_a.normals @ matrix[:3, :3].T, atol=1e-6)
     assert plan_b.handle == plan_a.handle and plan_b.grasp_part == plan_a.grasp_part
+    np.testing.assert_array_equal(plan_b.observed, plan_a.observed)
+    for part_a, part_b in zip(plan_a.parts, plan_b.parts, strict=True):
+        if part_a.superquadric is not None:  # the parts' models moved with the view
+            probe = part_a.superquadric.sample_surface(50, 0)
+            np.testing.assert_allclose(
+                part_b.superquadric.inside_outside(probe @ matrix[:3, :3].T + matrix[:3, 3]),
+                1.0, atol=POSE_RTOL * 100)
 
 
-@pytest.mark.xfail(strict=True, reason="issue 15, open: the segmentation of the moved "
-                   "view moves faces between parts under rounding (the normalised surfaces "
-                   "agree to 2e-15), so the fits, their unseen faces and the grasp differ. "
-                   "Rounding the normalised view to a 2**-32 grid makes this test and the "
-                   "cloud's pass, but moves the tie-breaks of exact renders (the box seen from "
-                   "a corner then puts all four contacts on the fitted side); the default "
-                   "fingertip radius no longer depends on the pose (object-frame extent)")
-def test_depth_view_moved_with_its_camera_gives_the_same_grasp(mug_view) -> None:
-    m = trimesh.transformations.rotation_matrix(2.0, [0.3, -1, 0.5], point=[0.1, 0, 0])
-    m[:3, 3] += [0.5, -0.2, 1.0]
-    moved = DepthView(mug_view.depth, mug_view.K, m @ mug_view.camera_to_world)
-    a, b = plan_grasp(mug_view, seed=0), plan_grasp(moved, seed=0)
-    assert a.observed.shape == (4,) and np.array_equal(a.observed, b.observed)
+@pytest.mark.parametrize("motion", [0, 1, 2])
+def test_depth_view_moved_with_its_camera_gives_the_same_grasp(mug_view, motion) -> None:
+    rng = np.random.default_rng(motion)
+    m = trimesh.transformations.rotation_matrix(rng.uniform(-np.pi, np.pi), rng.normal(size=3))
+    m[:3, 3] = rng.uniform(-2.0, 2.0, 3)
+    table = np.array([0.0, 0.0, 1.0, 0.0])
+    moved_table = np.r_[m[:3, :3] @ table[:3], -(m[:3, :3] @ table[:3]) @ m[:3, 3]]
+    gravity = np.array([0.0, 0.0, -1.0])
+    a = plan_grasp(DepthView(mug_view.depth, mug_view.K, mug_view.camera_to_world, table),
+                   seed=0, gravity=gravity)
+    b = plan_grasp(DepthView(mug_view.depth, mug_view.K, m @ mug_view.camera_to_world,
+                             moved_table), seed=0, gravity=m[:3, :3] @ gravity)
+    assert a.observed.shape == (4,)
     assert any(n.startswith("single view: a 96x72 depth image") for n in a.notes)
     _moved(a, b, m, float(np.ptp(mug_view.point_cloud().points, axis=0).max()))
+    np.testing.assert_allclose(b.gravity, m[:3, :3] @ gravity, atol=1e-12)
+    np.testing.assert_allclose(b.frame.origin, m[:3, :3] @ a.frame.origin + m[:3, 3],
+                               atol=POSE_RTOL)
 
 
 def _jittered_cloud(view: DepthView) -> PointCloud:
@@ -159,11 +170,12 @@ def test_cloud_moved_with_its_camera_gives_the_same_surface(mug_view) -> None:
                                + CLOUD_MOTION[:3, 3], atol=POSE_RTOL * size)
 
 
-@pytest.mark.xfail(strict=True, reason="issue 15, open: the segmentation of this jittered "
-                   "surface moves 1-2 of ~1300 faces between parts under the rounding a "
-                   "rotation brings (the surface and its frame agree to 1e-6), and the contact "
-                   "search then lands elsewhere (see the depth view's test above: a 2**-32 "
-                   "grid on the normalised view makes both pass, at the box test's expense)")
+@pytest.mark.xfail(strict=True, reason="known limitation: the segmentation of this "
+                   "jittered surface moves 1-2 of ~1300 faces between parts under the rounding "
+                   "a rotation brings (the surface and its frame agree to 1e-6), and the "
+                   "contact search then lands elsewhere. A depth view is planned in its "
+                   "camera's frame, where a moved copy is the same image (the test above); a "
+                   "cloud carries its camera's position but not its orientation")
 def test_cloud_moved_with_its_camera_gives_the_same_grasp(mug_view) -> None:
     cloud = _jittered_cloud(mug_view)
     a, b = plan_grasp(cloud, seed=1), plan_grasp(cloud.transformed(CLOUD_MOTION), seed=1)

@@ -49,11 +49,11 @@ def _box() -> trimesh.Trimesh:
 def test_free_points_lie_outside_the_object(make) -> None:
     obj = make()
     for seed in SEEDS:
-        view = single_view_input(render_view(obj, np.random.default_rng(seed), noise=None))
-        seen = np.asarray(view.mesh.vertices)
-        free = free_points(seen[::3], seen, view.camera, np.random.default_rng(0),
-                           view.support)
-        under = height_above(view.support, free) < 0
+        depth = render_view(obj, np.random.default_rng(seed), noise=None)
+        seen = np.asarray(single_view_input(depth).world_mesh().vertices)  # as the object is
+        free = free_points(seen[::3], seen, depth.camera, np.random.default_rng(0),
+                           depth.support)
+        under = height_above(depth.support, free) < 0
         assert under.any() and (~under).sum() > 100
         assert (signed_distance(obj, free[~under]) > OUTSIDE_M).all()
 
@@ -73,12 +73,13 @@ def test_fits_of_noisy_views_keep_close_to_the_true_surface() -> None:
     errors = {"plain": [], "free": []}
     for obj in (_bar(), _box()):
         for seed in SEEDS:
-            view = single_view_input(render_view(obj, np.random.default_rng(seed)))
-            whole = [np.arange(len(view.mesh.faces))]
-            for kind, camera in (("plain", None), ("free", view.camera)):
-                (sq, why), = fit_parts_explained(view.mesh, whole, np.random.default_rng(0),
+            depth = render_view(obj, np.random.default_rng(seed))
+            mesh = single_view_input(depth).world_mesh()  # fitted as the object is
+            whole = [np.arange(len(mesh.faces))]
+            for kind, camera in (("plain", None), ("free", depth.camera)):
+                (sq, why), = fit_parts_explained(mesh, whole, np.random.default_rng(0),
                                                  config=VIEW_FIT, trim=True, camera=camera,
-                                                 support=view.support)
+                                                 support=depth.support)
                 assert sq is not None, why
                 surface = sq.sample_surface(2000, np.random.default_rng(0))
                 errors[kind].append(float(np.abs(signed_distance(obj, surface)).mean()))
