@@ -106,6 +106,8 @@ def loss_stage(rate: float, shares: np.ndarray, candidates: list[int], chosen: i
 
     ``rate`` is the share of contacts on the true handle, ``shares`` (S,) each part's share of
     area on it, ``candidates`` the parts the choice was among and ``chosen`` the part it chose.
+    "contacts" also holds the plans that went off the handle by design: a braced grasp (a
+    finger on the body) and a grasp on another part after none closed on the handle.
     """
     if rate >= 1.0:
         return "on the handle"

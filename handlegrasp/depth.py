@@ -26,7 +26,8 @@ from handlegrasp.errors import InputError, MeshError
 from handlegrasp.pointcloud import MIN_POINTS, PointCloud
 from handlegrasp.support import check_support, moved_support
 
-__all__ = ["DepthView", "load_depth", "PRINCIPAL_POINT_TOLERANCE", "RIGID_TOLERANCE"]
+__all__ = ["DepthView", "load_depth", "PRINCIPAL_POINT_TOLERANCE", "RIGID_TOLERANCE",
+           "EXACT_ROTATION_ATOL"]
 
 #: The principal point must lie within this share of the image's width and height of its
 #: centre: real cameras keep it within a few per cent, and a depth image stored transposed, or
@@ -34,6 +35,7 @@ __all__ = ["DepthView", "load_depth", "PRINCIPAL_POINT_TOLERANCE", "RIGID_TOLERA
 PRINCIPAL_POINT_TOLERANCE = 0.1
 #: ``camera_to_world``'s rotation must be orthonormal with determinant +1 within this.
 RIGID_TOLERANCE = 1e-6
+EXACT_ROTATION_ATOL = 1e-12  # a pose's rotation this close to orthonormal is used as it is
 
 
 @dataclass(frozen=True)
@@ -105,11 +107,24 @@ class DepthView:
         rot, shift = self.camera_to_world[:3, :3], self.camera_to_world[:3, 3]
         return self.camera_points() @ rot.T + shift
 
+    @property
+    def rigid_pose(self) -> np.ndarray:
+        """(4, 4) float: ``camera_to_world`` with its rotation made exactly orthonormal (the
+        nearest rotation, where it is off by more than :data:`EXACT_ROTATION_ATOL`; the pose
+        accepts up to :data:`RIGID_TOLERANCE`), so the frames it moves stay rotations."""
+        pose = np.array(self.camera_to_world)
+        rot = pose[:3, :3]
+        if np.abs(rot.T @ rot - np.eye(3)).max() > EXACT_ROTATION_ATOL:
+            u, _, vt = np.linalg.svd(rot)
+            pose[:3, :3] = u @ vt
+        return pose
+
     def in_camera_frame(self) -> DepthView:
         """The same image with its camera's frame as the world: the identity pose, and the
-        support plane moved into that frame. ``plan_grasp`` plans a view there, so the same
-        image gives the same plan wherever the camera stands."""
-        rot, shift = self.camera_to_world[:3, :3], self.camera_to_world[:3, 3]
+        support plane moved into that frame (by :attr:`rigid_pose`). ``plan_grasp`` plans a
+        view there, so the same image gives the same plan wherever the camera stands."""
+        pose = self.rigid_pose
+        rot, shift = pose[:3, :3], pose[:3, 3]
         to_camera = np.eye(4)
         to_camera[:3, :3], to_camera[:3, 3] = rot.T, -rot.T @ shift
         return DepthView(self.depth, self.K, np.eye(4), moved_support(self.support, to_camera))

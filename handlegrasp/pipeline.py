@@ -79,7 +79,8 @@ def plan_grasp(
     seed
         Seed of every random choice: the same seed gives the same plan.
     gravity
-        Optional (3,) direction of gravity in the mesh's coordinates; the contacts then also
+        Optional (3,) direction of gravity in the input's coordinates (a view's: the world's,
+        where its points, or its depth image's ``camera_to_world``, are); the contacts then also
         resist the object's weight.
     config
         The plan's settings (:class:`handlegrasp.config.PlanConfig`); None: built from
@@ -275,12 +276,7 @@ def _plan(mesh_or_path: MeshSource, fingers: int, mu: float, seed: int, gravity:
     contacts = frame.to_world(contacts_unit * size)
     normals = frame.directions_to_world(normals_unit)
     with clock.stage("check"):
-        force_closure = {
-            "sufficient": bool(fc.is_force_closure(contacts, normals, mu, edges=edges,
-                                                   method="sufficient")),
-            "hull": bool(fc.is_force_closure(contacts, normals, mu, edges=edges, method="hull")),
-            "epsilon": float(fc.epsilon_quality(contacts, normals, mu, edges=edges)),
-        }
+        force_closure = fc.force_closure_report(contacts, normals, mu, edges)
     parts = [
         Part(faces=np.unique(face_index[faces]),
              superquadric=None if found.fitted[i] is None

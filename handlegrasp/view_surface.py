@@ -267,13 +267,18 @@ class ViewInput:
         time (``timings["view"]``, added to ``total``); a plan that found no handle says that
         the handle may be out of sight."""
         if self.to_world is not None:
+            from handlegrasp.forceclosure import force_closure_report
+
             m = self.to_world
-            plan = replace(plan, contacts=plan.contacts @ m[:3, :3].T + m[:3, 3],
-                           normals=plan.normals @ m[:3, :3].T, gravity=gravity,
+            contacts, normals = plan.contacts @ m[:3, :3].T + m[:3, 3], plan.normals @ m[:3, :3].T
+            plan = replace(plan, contacts=contacts, normals=normals, gravity=gravity,
                            frame=None if plan.frame is None else plan.frame.transformed(m),
                            parts=[part if part.superquadric is None else replace(
                                part, superquadric=part.superquadric.transformed(m))
-                               for part in plan.parts])
+                               for part in plan.parts],
+                           # the cones' tangents depend on the frame: checked where the plan is
+                           force_closure=force_closure_report(contacts, normals, plan.mu,
+                                                              plan.config.edges))
         timings = dict(plan.timings)
         timings["view"] = self.seconds
         timings["total"] = timings.get("total", 0.0) + self.seconds
@@ -343,7 +348,7 @@ def single_view_input(source: object) -> ViewInput | None:
         return None
     to_world = None
     if isinstance(source, DepthView):  # planned in its camera's frame: the pose cannot reach it
-        to_world = source.camera_to_world
+        to_world = source.rigid_pose
         source = source.in_camera_frame()
     mesh, notes, camera = reconstruct(source)  # type: ignore[arg-type]
     support = getattr(source, "support", None)

@@ -14,7 +14,8 @@ import trimesh
 
 from benchmarks.views import look_at, rasterise
 from handlegrasp import PointCloud, plan_grasp
-from handlegrasp.depth import DepthView
+from handlegrasp.depth import EXACT_ROTATION_ATOL, RIGID_TOLERANCE, DepthView
+from handlegrasp.forceclosure import force_closure_report
 from handlegrasp.superquadric import fit
 from handlegrasp.synth import make_object
 from handlegrasp.view_surface import MAX_EDGE_FACTOR, cloud_mesh, grid_mesh
@@ -133,8 +134,8 @@ def test_depth_view_moved_with_its_camera_gives_the_same_grasp(mug_view, motion)
     rng = np.random.default_rng(motion)
     m = trimesh.transformations.rotation_matrix(rng.uniform(-np.pi, np.pi), rng.normal(size=3))
     m[:3, 3] = rng.uniform(-2.0, 2.0, 3)
-    table = np.array([0.0, 0.0, 1.0, 0.0])
-    moved_table = np.r_[m[:3, :3] @ table[:3], -(m[:3, :3] @ table[:3]) @ m[:3, 3]]
+    table = np.array([0.0, 0.0, 1.0, -float(make_object("mug", 40).mesh.bounds[0, 2])])
+    moved_table = np.r_[m[:3, :3] @ table[:3], table[3] - (m[:3, :3] @ table[:3]) @ m[:3, 3]]
     gravity = np.array([0.0, 0.0, -1.0])
     a = plan_grasp(DepthView(mug_view.depth, mug_view.K, mug_view.camera_to_world, table),
                    seed=0, gravity=gravity)
@@ -144,6 +145,9 @@ def test_depth_view_moved_with_its_camera_gives_the_same_grasp(mug_view, motion)
     assert any(n.startswith("single view: a 96x72 depth image") for n in a.notes)
     _moved(a, b, m, float(np.ptp(mug_view.point_cloud().points, axis=0).max()))
     np.testing.assert_allclose(b.gravity, m[:3, :3] @ gravity, atol=1e-12)
+    # the reported force closure is the moved contacts' own (the cones' tangents follow axes)
+    assert b.force_closure == force_closure_report(b.contacts, b.normals, b.mu,
+                                                   b.config.edges)
     np.testing.assert_allclose(b.frame.origin, m[:3, :3] @ a.frame.origin + m[:3, 3],
                                atol=POSE_RTOL)
 
@@ -180,3 +184,16 @@ def test_cloud_moved_with_its_camera_gives_the_same_grasp(mug_view) -> None:
     cloud = _jittered_cloud(mug_view)
     a, b = plan_grasp(cloud, seed=1), plan_grasp(cloud.transformed(CLOUD_MOTION), seed=1)
     _moved(a, b, CLOUD_MOTION, float(np.ptp(cloud.points, axis=0).max()))
+
+
+def test_a_nearly_rigid_camera_pose_is_planned_with_an_exact_rotation(mug_view) -> None:
+    # DepthView accepts rotations off by up to RIGID_TOLERANCE; the plan's frames must stay
+    # rotations when moved by it
+    skew = np.eye(4)
+    skew[:3, :3] += 0.4 * RIGID_TOLERANCE * np.array([[0, 1, 0], [1, 0, 0], [0, 0, 1]])
+    view = DepthView(mug_view.depth, mug_view.K, mug_view.camera_to_world @ skew)
+    rot = view.rigid_pose[:3, :3]
+    np.testing.assert_allclose(rot.T @ rot, np.eye(3), atol=EXACT_ROTATION_ATOL)
+    plan = plan_grasp(view, seed=0)
+    np.testing.assert_allclose(plan.frame.rotation.T @ plan.frame.rotation, np.eye(3),
+                               atol=EXACT_ROTATION_ATOL)

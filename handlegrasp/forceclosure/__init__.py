@@ -11,6 +11,7 @@ on ``c`` or ``L``; the epsilon quality does, which is why both are keyword argum
 Public API::
 
     is_force_closure(points, normals, mu, *, edges=8, method="sufficient") -> bool
+    force_closure_report(points, normals, mu, edges=8) -> dict (a plan's force_closure)
     closing_candidates(points, normals, cand_points, cand_normals, mu, *, edges=8) -> (k,) bool
     epsilon_quality(points, normals, mu, *, edges=8) -> float
     task_quality(points, normals, mu, gravity, *, edges=8, center=None, per_finger=False)
@@ -35,9 +36,9 @@ if TYPE_CHECKING:
     from handlegrasp.synthesis import SynthesizedGrasp as Grasp
     from handlegrasp.synthesis import synthesize
 
-__all__ = ["METHODS", "is_force_closure", "closing_candidates", "epsilon_quality",
-           "task_quality", "friction_cone", "contact_wrenches", "synthesize", "Grasp",
-           "SolverError"]
+__all__ = ["METHODS", "is_force_closure", "force_closure_report", "closing_candidates",
+           "epsilon_quality", "task_quality", "friction_cone", "contact_wrenches", "synthesize",
+           "Grasp", "SolverError"]
 
 #: the values ``is_force_closure(method=...)`` accepts.
 METHODS = ("sufficient", "hull", "lp")
@@ -87,6 +88,19 @@ def is_force_closure(points: object, normals: object, mu: float, *, edges: int =
     c, length = reference(p, center, scale)
     w = edge_wrenches(p, nrm, mu, edges, c, length)
     return hull_test(w) if method == "hull" else lp_test(w)
+
+
+def force_closure_report(points: object, normals: object, mu: float,
+                         edges: int = 8) -> dict[str, Any]:
+    """What a plan reports of its contacts: ``sufficient`` and ``hull`` (bool,
+    :func:`is_force_closure`) and ``epsilon`` (float, :func:`epsilon_quality`). Pyramid
+    tangents follow the coordinate axes, so compute it in the frame the contacts are given in."""
+    return {
+        "sufficient": bool(is_force_closure(points, normals, mu, edges=edges,
+                                            method="sufficient")),
+        "hull": bool(is_force_closure(points, normals, mu, edges=edges, method="hull")),
+        "epsilon": float(epsilon_quality(points, normals, mu, edges=edges)),
+    }
 
 
 def __getattr__(name: str) -> Any:
